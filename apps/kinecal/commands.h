@@ -1,0 +1,31 @@
+// The `kinecal` executable's subcommands. Each file cmd_<name>.cc adds one subcommand to the
+// CLI11 app and returns the function that runs it. The CLI is thin: it parses arguments, calls
+// core/sim, prints, and maps errors to exit codes.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+namespace kinecal::cli {
+
+/// Exit codes shared by all subcommands.
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitFailure = 1,     ///< unexpected internal error
+  kExitBadInput = 2,    ///< bad input: file:line: message on stderr, no output file written
+  kExitDegenerate = 3,  ///< degenerate data (too few poses, rotation about one axis, ...)
+  kExitDiverged = 4,    ///< the simulation diverged
+};
+
+using RunFn = std::function<int()>;
+
+RunFn AddSolveCommand(CLI::App& app);
+RunFn AddFkCommand(CLI::App& app);
+// RunFn AddCalibrateCommand(CLI::App& app);
+#ifdef KINECAL_HAVE_SIM
+RunFn AddSimulateCommand(CLI::App& app);
+RunFn AddRunCommand(CLI::App& app);
+#endif
+
+}  // namespace kinecal::cli

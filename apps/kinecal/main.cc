@@ -1,0 +1,41 @@
+#include <exception>
+#include <iostream>
+#include <utility>
+#include <vector>
+
+#include "commands.h"
+#include "kinecal/input_error.h"
+
+int main(int argc, char** argv) {
+  using namespace kinecal::cli;
+  CLI::App app{"kinecal: base-frame calibration of coupled robots (Gaspar et al. 2018)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("kinecal 0.1.0"));
+  std::vector<std::pair<CLI::App*, RunFn>> commands;
+  auto add = [&](RunFn fn) { commands.emplace_back(app.get_subcommands({}).back(), std::move(fn)); };
+  add(AddSolveCommand(app));
+  add(AddFkCommand(app));
+  // add(AddCalibrateCommand(app));  // issue 3 (pipeline)
+#ifdef KINECAL_HAVE_SIM
+  add(AddSimulateCommand(app));
+  add(AddRunCommand(app));
+#endif
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;
+  }
+  try {
+    for (auto& [sub, run] : commands) {
+      if (sub->parsed()) return run();
+    }
+  } catch (const kinecal::InputError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "kinecal: error: " << e.what() << "\n";
+    return kExitFailure;
+  }
+  return kExitFailure;
+}

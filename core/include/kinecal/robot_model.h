@@ -1,0 +1,79 @@
+// Serial-chain robot models read from URDF (through urdfdom) and their forward kinematics.
+//
+// The chain runs from a root link (default `base`, the controller's base frame = DH frame 0 in the
+// shipped UR models) to a tip link (default `tool0`, the flange = DH frame 6). Revolute,
+// continuous and prismatic joints move; fixed joints are folded into the next origin.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "kinecal/se3.h"
+
+namespace kinecal {
+
+/// Per-joint kinematic deviations in UR's calibration.conf form ([mounting] section): joint i's
+/// standard DH transform becomes Rz(q + d_theta) Tz(d + d_d) Tx(a + d_a) Rx(alpha + d_alpha).
+/// Angles in rad, lengths in m.
+struct DhDeltas {
+  std::vector<double> delta_theta, delta_a, delta_d, delta_alpha;
+  bool empty() const { return delta_theta.empty(); }
+};
+
+/// Reads a UR calibration.conf. Throws InputError naming file, line and field on a missing or
+/// malformed entry.
+DhDeltas ReadUrCalibration(const std::string& path);
+
+struct JointInfo {
+  std::string name;
+  enum class Type { kRevolute, kPrismatic } type;
+  Pose T_parent_joint;       ///< joint frame in the parent link frame at q = 0 (URDF origin)
+  Eigen::Vector3d axis;      ///< unit axis in the joint frame
+  double lower, upper;       ///< position limits [rad or m] (+-inf for continuous)
+  double velocity, effort;   ///< limits [rad/s, N m] (0 if not given)
+  std::string child_link;
+};
+
+/// An immutable serial chain. Forward kinematics is a free function of the model and q.
+class RobotModel {
+ public:
+  /// Parses a URDF file; throws InputError (file, and the link or joint at fault) if the file
+  /// cannot be parsed or there is no serial chain from root to tip.
+  static RobotModel FromUrdfFile(const std::string& path, const std::string& root_link = "base",
+                                 const std::string& tip_link = "tool0");
+  static RobotModel FromUrdfString(const std::string& xml, const std::string& source_name,
+                                   const std::string& root_link = "base",
+                                   const std::string& tip_link = "tool0");
+
+  /// Returns a copy with DH deviations applied. Each moving joint i becomes
+  ///   origin_i' = [Tx(d_a_{i-1}) Rx(d_alpha_{i-1})] * origin_i * [Tz(d_d_i) Rz(d_theta_i)]
+  /// with the last joint's post-factor applied to the fixed tip offset. This equals the DH rule
+  /// above for chains in DH form (joint axes +z, child x along the common normal), which the
+  /// shipped UR models are; throws std::invalid_argument for other chains or wrong sizes.
+  RobotModel WithDhDeltas(const DhDeltas& deltas) const;
+
+  int dof() const { return static_cast<int>(joints_.size()); }
+  const std::vector<JointInfo>& joints() const { return joints_; }
+  const Pose& T_last_tip() const { return T_last_tip_; }
+  const std::string& name() const { return name_; }
+  const std::string& source() const { return source_; }
+  const std::string& root_link() const { return root_link_; }
+  const std::string& tip_link() const { return tip_link_; }
+
+  /// T_root_tip(q). q.size() must equal dof() (throws std::invalid_argument otherwise).
+  Pose Fk(const Eigen::VectorXd& q) const;
+  /// The pose of every moving joint's child link in the root frame, and the tip last.
+  std::vector<Pose> FkAll(const Eigen::VectorXd& q) const;
+
+ private:
+  std::string name_, source_, root_link_, tip_link_;
+  std::vector<JointInfo> joints_;
+  Pose T_last_tip_;  // fixed offset from the last moving joint's child link to the tip
+};
+
+/// Standard DH chain T_0_n = prod_i Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i) (for tests and tools).
+Pose DhChain(const std::vector<double>& theta, const std::vector<double>& d,
+             const std::vector<double>& a, const std::vector<double>& alpha);
+
+}  // namespace kinecal

@@ -1,0 +1,231 @@
+#include "kinecal/robot_model.h"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+#include <urdf_model/model.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include "kinecal/atomic_file.h"
+#include "kinecal/input_error.h"
+
+namespace kinecal {
+namespace {
+
+Pose ToPose(const urdf::Pose& p) {
+  const Eigen::Quaterniond q(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z);
+  return Pose::FromProjected(q.normalized().toRotationMatrix(),
+                             Eigen::Vector3d(p.position.x, p.position.y, p.position.z));
+}
+
+Pose TransZ(double d) { return Pose::Translation(Eigen::Vector3d(0, 0, d)); }
+Pose TransX(double a) { return Pose::Translation(Eigen::Vector3d(a, 0, 0)); }
+
+Pose JointMotion(const JointInfo& j, double q) {
+  if (j.type == JointInfo::Type::kPrismatic) return Pose::Translation(j.axis * q);
+  return Pose::Rotation(Eigen::AngleAxisd(q, j.axis).toRotationMatrix());
+}
+
+}  // namespace
+
+RobotModel RobotModel::FromUrdfFile(const std::string& path, const std::string& root_link,
+                                    const std::string& tip_link) {
+  return FromUrdfString(ReadFile(path), path, root_link, tip_link);
+}
+
+RobotModel RobotModel::FromUrdfString(const std::string& xml, const std::string& source_name,
+                                      const std::string& root_link, const std::string& tip_link) {
+  urdf::ModelInterfaceSharedPtr urdf_model = urdf::parseURDF(xml);
+  if (!urdf_model) {
+    throw InputError(source_name, 0, "",
+                     "not a valid URDF (urdfdom could not parse it; its message is printed above)");
+  }
+  RobotModel model;
+  model.name_ = urdf_model->getName();
+  model.source_ = source_name;
+  model.root_link_ = root_link;
+  model.tip_link_ = tip_link;
+  if (!urdf_model->getLink(root_link)) {
+    throw InputError(source_name, 0, "link", "root link '" + root_link + "' not found");
+  }
+  urdf::LinkConstSharedPtr link = urdf_model->getLink(tip_link);
+  if (!link) throw InputError(source_name, 0, "link", "tip link '" + tip_link + "' not found");
+
+  // Walk from the tip to the root, then reverse.
+  std::vector<urdf::JointConstSharedPtr> chain;
+  while (link->name != root_link) {
+    urdf::JointConstSharedPtr joint = link->parent_joint;
+    if (!joint) {
+      throw InputError(source_name, 0, "link",
+                       "tip link '" + tip_link + "' is not below root link '" + root_link + "'");
+    }
+    chain.push_back(joint);
+    link = urdf_model->getLink(joint->parent_link_name);
+  }
+  std::reverse(chain.begin(), chain.end());
+
+  Pose pending = Pose::Identity();
+  for (const auto& joint : chain) {
+    const Pose origin = pending * ToPose(joint->parent_to_joint_origin_transform);
+    if (joint->type == urdf::Joint::FIXED) {
+      pending = origin;
+      continue;
+    }
+    JointInfo info;
+    info.name = joint->name;
+    info.child_link = joint->child_link_name;
+    info.T_parent_joint = origin;
+    const Eigen::Vector3d axis(joint->axis.x, joint->axis.y, joint->axis.z);
+    if (axis.norm() < 1e-9) throw InputError(source_name, 0, "joint " + joint->name, "zero axis");
+    info.axis = axis.normalized();
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    info.lower = -kInf;
+    info.upper = kInf;
+    info.velocity = 0.0;
+    info.effort = 0.0;
+    switch (joint->type) {
+      case urdf::Joint::REVOLUTE:
+      case urdf::Joint::CONTINUOUS:
+        info.type = JointInfo::Type::kRevolute;
+        break;
+      case urdf::Joint::PRISMATIC:
+        info.type = JointInfo::Type::kPrismatic;
+        break;
+      default:
+        throw InputError(source_name, 0, "joint " + joint->name,
+                         "unsupported joint type in a serial chain (only revolute, continuous, "
+                         "prismatic and fixed)");
+    }
+    if (joint->limits) {
+      if (joint->type != urdf::Joint::CONTINUOUS) {
+        info.lower = joint->limits->lower;
+        info.upper = joint->limits->upper;
+      }
+      info.velocity = joint->limits->velocity;
+      info.effort = joint->limits->effort;
+    }
+    model.joints_.push_back(info);
+    pending = Pose::Identity();
+  }
+  model.T_last_tip_ = pending;
+  if (model.joints_.empty()) {
+    throw InputError(source_name, 0, "joint", "no moving joint between '" + root_link + "' and '" +
+                                                  tip_link + "'");
+  }
+  return model;
+}
+
+RobotModel RobotModel::WithDhDeltas(const DhDeltas& deltas) const {
+  const size_t n = joints_.size();
+  if (deltas.delta_theta.size() != n || deltas.delta_a.size() != n || deltas.delta_d.size() != n ||
+      deltas.delta_alpha.size() != n) {
+    throw std::invalid_argument("WithDhDeltas: calibration has " +
+                                std::to_string(deltas.delta_theta.size()) +
+                                " joints, model '" + name_ + "' has " + std::to_string(n));
+  }
+  RobotModel out = *this;
+  for (size_t i = 0; i < n; ++i) {
+    const JointInfo& j = joints_[i];
+    if (j.type != JointInfo::Type::kRevolute || (j.axis - Eigen::Vector3d::UnitZ()).norm() > 1e-9) {
+      throw std::invalid_argument("WithDhDeltas: joint '" + j.name +
+                                  "' is not a revolute joint about +z (the chain is not in DH form)");
+    }
+    Pose pre = Pose::Identity();
+    if (i > 0) pre = TransX(deltas.delta_a[i - 1]) * Pose::RotX(deltas.delta_alpha[i - 1]);
+    out.joints_[i].T_parent_joint =
+        pre * j.T_parent_joint * TransZ(deltas.delta_d[i]) * Pose::RotZ(deltas.delta_theta[i]);
+  }
+  out.T_last_tip_ = TransX(deltas.delta_a[n - 1]) * Pose::RotX(deltas.delta_alpha[n - 1]) *
+                    T_last_tip_;
+  return out;
+}
+
+Pose RobotModel::Fk(const Eigen::VectorXd& q) const {
+  if (q.size() != dof()) {
+    throw std::invalid_argument("Fk: model '" + name_ + "' has " + std::to_string(dof()) +
+                                " joints, got " + std::to_string(q.size()) + " values");
+  }
+  Pose T_root_link = Pose::Identity();
+  for (int i = 0; i < dof(); ++i) {
+    T_root_link = T_root_link * joints_[i].T_parent_joint * JointMotion(joints_[i], q[i]);
+  }
+  return T_root_link * T_last_tip_;
+}
+
+std::vector<Pose> RobotModel::FkAll(const Eigen::VectorXd& q) const {
+  if (q.size() != dof()) {
+    throw std::invalid_argument("FkAll: wrong number of joint values");
+  }
+  std::vector<Pose> out;
+  Pose T_root_link = Pose::Identity();
+  for (int i = 0; i < dof(); ++i) {
+    T_root_link = T_root_link * joints_[i].T_parent_joint * JointMotion(joints_[i], q[i]);
+    out.push_back(T_root_link);
+  }
+  out.push_back(T_root_link * T_last_tip_);
+  return out;
+}
+
+DhDeltas ReadUrCalibration(const std::string& path) {
+  std::istringstream in(ReadFile(path));
+  DhDeltas deltas;
+  std::string line;
+  int lineno = 0;
+  bool in_mounting = false;
+  std::vector<int> found_line(4, 0);
+  const char* names[4] = {"delta_theta", "delta_a", "delta_d", "delta_alpha"};
+  std::vector<double>* targets[4] = {&deltas.delta_theta, &deltas.delta_a, &deltas.delta_d,
+                                     &deltas.delta_alpha};
+  while (std::getline(in, line)) {
+    ++lineno;
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line = line.substr(0, hash);
+    std::smatch m;
+    if (std::regex_match(line, m, std::regex(R"(\s*\[(\w+)\]\s*)"))) {
+      in_mounting = (m[1] == "mounting");
+      continue;
+    }
+    if (!in_mounting) continue;
+    if (!std::regex_match(line, m, std::regex(R"(\s*(\w+)\s*=\s*\[(.*)\]\s*)"))) continue;
+    for (int k = 0; k < 4; ++k) {
+      if (m[1] != names[k]) continue;
+      std::vector<double> values;
+      std::stringstream list(m[2].str());
+      std::string item;
+      while (std::getline(list, item, ',')) {
+        char* end = nullptr;
+        const double v = std::strtod(item.c_str(), &end);
+        while (end && *end == ' ') ++end;
+        if (end == item.c_str() || (end && *end != '\0') || !std::isfinite(v)) {
+          throw InputError(path, lineno, names[k], "not a number: '" + item + "'");
+        }
+        values.push_back(v);
+      }
+      *targets[k] = values;
+      found_line[k] = lineno;
+    }
+  }
+  for (int k = 0; k < 4; ++k) {
+    if (!found_line[k]) throw InputError(path, 0, names[k], "missing in the [mounting] section");
+    if (targets[k]->size() != deltas.delta_theta.size()) {
+      throw InputError(path, found_line[k], names[k],
+                       "has " + std::to_string(targets[k]->size()) + " entries, delta_theta has " +
+                           std::to_string(deltas.delta_theta.size()));
+    }
+  }
+  return deltas;
+}
+
+Pose DhChain(const std::vector<double>& theta, const std::vector<double>& d,
+             const std::vector<double>& a, const std::vector<double>& alpha) {
+  Pose T = Pose::Identity();
+  for (size_t i = 0; i < theta.size(); ++i) {
+    T = T * Pose::RotZ(theta[i]) * TransZ(d[i]) * TransX(a[i]) * Pose::RotX(alpha[i]);
+  }
+  return T;
+}
+
+}  // namespace kinecal

@@ -1,0 +1,27 @@
+include(GoogleTest)
+
+# A small shared testing library: pose matchers and seeded synthetic data.
+add_library(kinecal_testing INTERFACE)
+target_include_directories(kinecal_testing INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(kinecal_testing INTERFACE kinecal::core GTest::gtest GTest::gtest_main)
+target_compile_definitions(kinecal_testing INTERFACE
+  KINECAL_SOURCE_DIR="${KINECAL_SOURCE_DIR}"
+  KINECAL_SHARED_DIR="${KINECAL_SHARED_DIR}"
+  KINECAL_CLI="$<TARGET_FILE:kinecal>")
+
+# kinecal_test(<name> <source> [LIBS ...] [LABELS ...]): one test executable per source file.
+function(kinecal_test name source)
+  cmake_parse_arguments(KT "" "" "LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE kinecal_testing kinecal_warnings ${KT_LIBS})
+  if(NOT KT_LABELS)
+    set(KT_LABELS unit)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${KT_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(core)
+if(KINECAL_BUILD_SIM)
+  add_subdirectory(sim)
+endif()
+add_subdirectory(cli)

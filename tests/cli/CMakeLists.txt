@@ -1,0 +1,3 @@
+# End-to-end tests of the kinecal executable (exit codes, output files, stderr messages).
+kinecal_test(cli_solve_test cli_solve_test.cc)
+add_dependencies(cli_solve_test kinecal)

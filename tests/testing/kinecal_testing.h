@@ -1,0 +1,42 @@
+// Shared test helpers: pose matchers and seeded synthetic data.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+
+#include "kinecal/se3.h"
+
+namespace kinecal::testing {
+
+/// Paths to shipped data and to ../shared.
+inline std::string SourcePath(const std::string& rel) { return std::string(KINECAL_SOURCE_DIR) + "/" + rel; }
+inline std::string SharedPath(const std::string& rel) { return std::string(KINECAL_SHARED_DIR) + "/" + rel; }
+
+/// gtest predicate: poses agree within rot_tol [rad] and trans_tol [m].
+inline ::testing::AssertionResult PoseNear(const Pose& a, const Pose& b, double rot_tol,
+                                           double trans_tol) {
+  const PoseError e = PoseDistance(a, b);
+  if (e.rotation_rad <= rot_tol && e.translation_m <= trans_tol) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "poses differ by " << e.rotation_rad << " rad (tol "
+                                       << rot_tol << ") and " << e.translation_m << " m (tol "
+                                       << trans_tol << ")\n a =\n"
+                                       << a.matrix() << "\n b =\n"
+                                       << b.matrix();
+}
+
+/// A random rotation, uniform on SO(3), from a seeded engine.
+inline Eigen::Matrix3d RandomRotation(std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
+  return q.normalized().toRotationMatrix();
+}
+
+inline Pose RandomPose(std::mt19937_64& rng, double max_translation) {
+  std::uniform_real_distribution<double> u(-max_translation, max_translation);
+  return Pose(RandomRotation(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)));
+}
+
+}  // namespace kinecal::testing
