@@ -80,8 +80,8 @@ def urdf(r):
            '  <link name="base">',
            f'    <inertial><origin xyz="0 0 0.03" rpy="0 0 0"/><mass value="{r["base_mass"]}"/>'
            '<inertia ixx="0.0061" iyy="0.0061" izz="0.0112" ixy="0" ixz="0" iyz="0"/></inertial>',
-           f'    <visual><origin xyz="0 0 0.04" rpy="0 0 0"/><geometry><cylinder radius="{f(r["radius"][0])}" length="0.08"/></geometry></visual>',
-           f'    <collision><origin xyz="0 0 0.04" rpy="0 0 0"/><geometry><cylinder radius="{f(r["radius"][0])}" length="0.08"/></geometry></collision>',
+           f'    <visual><origin xyz="0 0 0.025" rpy="0 0 0"/><geometry><cylinder radius="{f(r["radius"][0])}" length="0.05"/></geometry></visual>',
+           f'    <collision><origin xyz="0 0 0.025" rpy="0 0 0"/><geometry><cylinder radius="{f(r["radius"][0])}" length="0.05"/></geometry></collision>',
            '  </link>']
     parent = "base"
     for i in range(6):
@@ -103,8 +103,11 @@ def urdf(r):
                    f'<mass value="{m}"/><inertia ixx="{I[0]}" iyy="{I[1]}" izz="{I[2]}" ixy="{I[3]}" ixz="{I[4]}" iyz="{I[5]}"/></inertial>')
         # Geometry: a tube along the joint axis at the joint, and a tube along the link's x to the next joint.
         rad = r["radius"][i]
-        out.append(f'    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><cylinder radius="{f(rad)}" length="{f(2.2 * rad)}"/></geometry></visual>')
-        out.append(f'    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><cylinder radius="{f(rad)}" length="{f(2.2 * rad)}"/></geometry></collision>')
+        # The last link's frame is the flange face: its housing ends there instead of sticking
+        # out past the flange (a coupler or tool sits on that face).
+        zc = -1.1 * rad if i == 5 else 0.0
+        out.append(f'    <visual><origin xyz="0 0 {f(zc)}" rpy="0 0 0"/><geometry><cylinder radius="{f(rad)}" length="{f(2.2 * rad)}"/></geometry></visual>')
+        out.append(f'    <collision><origin xyz="0 0 {f(zc)}" rpy="0 0 0"/><geometry><cylinder radius="{f(rad)}" length="{f(2.2 * rad)}"/></geometry></collision>')
         a_i = r["a"][i]
         if abs(a_i) > 1e-9:
             # the arm tube runs from this joint to the next along x, offset along z like the real arm

@@ -4,8 +4,8 @@
   <!-- link base = DH frame 0 (controller base frame); tool0 = DH frame 6 (flange) -->
   <link name="base">
     <inertial><origin xyz="0 0 0.03" rpy="0 0 0"/><mass value="4.0"/><inertia ixx="0.0061" iyy="0.0061" izz="0.0112" ixy="0" ixz="0" iyz="0"/></inertial>
-    <visual><origin xyz="0 0 0.04" rpy="0 0 0"/><geometry><cylinder radius="0.075" length="0.08"/></geometry></visual>
-    <collision><origin xyz="0 0 0.04" rpy="0 0 0"/><geometry><cylinder radius="0.075" length="0.08"/></geometry></collision>
+    <visual><origin xyz="0 0 0.025" rpy="0 0 0"/><geometry><cylinder radius="0.075" length="0.05"/></geometry></visual>
+    <collision><origin xyz="0 0 0.025" rpy="0 0 0"/><geometry><cylinder radius="0.075" length="0.05"/></geometry></collision>
   </link>
   <joint name="shoulder_pan_joint" type="revolute">
     <parent link="base"/><child link="shoulder_link"/>
@@ -74,8 +74,8 @@
   </joint>
   <link name="wrist_3_link">
     <inertial><origin xyz="0 0 -0.026" rpy="0 0 0"/><mass value="0.365"/><inertia ixx="0.0004" iyy="0.00041" izz="0.00034" ixy="0" ixz="0" iyz="0"/></inertial>
-    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><cylinder radius="0.032" length="0.0704"/></geometry></visual>
-    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><cylinder radius="0.032" length="0.0704"/></geometry></collision>
+    <visual><origin xyz="0 0 -0.0352" rpy="0 0 0"/><geometry><cylinder radius="0.032" length="0.0704"/></geometry></visual>
+    <collision><origin xyz="0 0 -0.0352" rpy="0 0 0"/><geometry><cylinder radius="0.032" length="0.0704"/></geometry></collision>
   </link>
   <joint name="flange_fixed_joint" type="fixed">
     <parent link="wrist_3_link"/><child link="tool0"/>

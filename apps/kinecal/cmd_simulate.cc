@@ -1,0 +1,45 @@
+// kinecal simulate SCENARIO.yaml --out DIR [--seed N]
+#include <iostream>
+
+#include "commands.h"
+#include "kinecal/sim/outputs.h"
+#include "kinecal/sim/scenario.h"
+#include "kinecal/sim/simulate.h"
+
+namespace kinecal::cli {
+
+RunFn AddSimulateCommand(CLI::App& app) {
+  struct Args {
+    std::string scenario, out;
+    std::uint64_t seed = 0;
+    bool has_seed = false;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand(
+      "simulate", "Simulate the two-robot experiment of a scenario and write its logs and truth");
+  sub->add_option("scenario", args->scenario, "scenario YAML file")->required();
+  sub->add_option("--out", args->out, "output directory")->required();
+  sub->add_option("--seed", args->seed, "seed (overrides the scenario's)")
+      ->each([args](const std::string&) { args->has_seed = true; });
+  return [args]() {
+    sim::Scenario scenario = sim::LoadScenario(args->scenario);
+    if (args->has_seed) scenario.seed = args->seed;
+    const sim::SimulationResult result = sim::Simulate(scenario);
+    if (result.status != sim::SimStatus::kOk) {
+      std::cerr << "kinecal simulate: " << args->scenario << ": " << result.message << "\n";
+      return int{result.status == sim::SimStatus::kDiverged ? kExitDiverged : kExitFailure};
+    }
+    sim::WriteSimulationOutputs(result, args->out);
+    const nlohmann::json stats = sim::SimStatsJson(result, true);
+    std::cout << "simulated " << scenario.name << " (seed " << scenario.seed << "): "
+              << stats["simulated_time_s"].get<double>() << " s in "
+              << stats["wall_time_s"].get<double>() << " s wall ("
+              << static_cast<long>(stats["steps_per_s"].get<double>()) << " steps/s); closure "
+              << stats["closure_moving_mm"].get<double>() * 1e3 << " um moving, "
+              << stats["closure_rest_mm"].get<double>() * 1e3 << " um at rest -> " << args->out
+              << "\n";
+    return int{kExitOk};
+  };
+}
+
+}  // namespace kinecal::cli

@@ -1,0 +1,81 @@
+// The operator of the paper's experiment: a script of target poses for the coupler and a compliant
+// virtual hand that pulls the coupler along a smooth path to each of them, then lets go.
+// Frames: W world; E1 flange of robot 1 (the coupler's master side) — targets are poses T_W_E1.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "kinecal/robot_model.h"
+#include "kinecal/se3.h"
+#include "kinecal/sim/pair_simulator.h"
+#include "kinecal/sim/random.h"
+#include "kinecal/sim/scenario.h"
+
+namespace kinecal::sim {
+
+/// Minimum-jerk interpolation s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5 on [0, 1] and its rate.
+double MinJerk(double tau);
+double MinJerkRate(double tau);
+
+/// A straight (geodesic) minimum-jerk path between two poses over `duration` seconds.
+class PosePath {
+ public:
+  PosePath(const Pose& T_start, const Pose& T_end, double duration);
+  /// Pose at time t (clamped to [0, duration]), with the linear velocity of the point p_E fixed
+  /// in the moving frame and the angular velocity (world axes).
+  Pose At(double t, const Eigen::Vector3d& p_E, Eigen::Vector3d* v_W, Eigen::Vector3d* w_W) const;
+  double duration() const { return duration_; }
+
+ private:
+  Pose T_start_;
+  Eigen::Vector3d dp_, phi_;  // translation and rotation vector (start frame) of the whole move
+  double duration_;
+};
+
+/// The hand: a spring-damper between where the hand wants the coupler and where it is, with the
+/// force and torque norms limited (a person cannot push harder).
+struct HandWrench {
+  Eigen::Vector3d force_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d torque_W = Eigen::Vector3d::Zero();
+  bool saturated = false;
+};
+HandWrench ComputeHandWrench(const OperatorSpec& op, const Pose& T_W_E1_des,
+                             const Eigen::Vector3d& v_des, const Eigen::Vector3d& w_des,
+                             const Pose& T_W_E1, const Eigen::Vector3d& v, const Eigen::Vector3d& w,
+                             const Eigen::Vector3d& grip_E1);
+
+/// A target with the joint values both arms reach it with (from IK on the true models).
+struct PlannedTarget {
+  Pose T_W_E1;
+  Eigen::VectorXd q1, q2;
+};
+
+struct PlanResult {
+  bool ok = false;
+  std::string message;  ///< why planning failed
+  std::vector<PlannedTarget> targets;
+};
+
+/// What planning needs to know about the cell.
+struct PlanningCell {
+  std::array<const RobotModel*, 2> true_models;
+  std::array<Pose, 2> T_W_M;
+  Pose T_E1_E2;
+  const PairSimulator* sim;  ///< for collision queries
+};
+
+/// Joint values of both arms with flange 1 at T_W_E1 (and flange 2 at T_W_E1 * T_E1_E2), from
+/// the given seeds. Returns false if either IK fails.
+bool SolvePair(const PlanningCell& cell, const Pose& T_W_E1, const Eigen::VectorXd& seed1,
+               const Eigen::VectorXd& seed2, Eigen::VectorXd* q1, Eigen::VectorXd* q2);
+
+/// Checks (IK along the path from `from` with joint continuity, joint limits with margin, no
+/// singular configuration, no collisions at the target) and plans a session's targets: the
+/// explicit ones from the scenario, or generated from `rng` around the home pose. Generated
+/// targets that fail a check are redrawn; explicit ones that fail make the plan fail.
+PlanResult PlanSession(const PlanningCell& cell, const OperatorSpec& op, const SessionSpec& session,
+                       const PlannedTarget& home, Rng& rng);
+
+}  // namespace kinecal::sim

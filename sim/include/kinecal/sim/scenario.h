@@ -1,0 +1,119 @@
+// Simulation scenarios: the cell (two robots, their bases, the coupler), the error sources (DH
+// deviations, payload errors, encoder noise, clocks, latency, drops), the operator's script and
+// the physics settings, read from a YAML file (scenarios/*.yaml; format in docs and the shipped
+// files). Frames: W = world, M_i = base of robot i (its DH frame 0), E_i = flange of robot i.
+// Lengths in m, angles in rad inside the structs (the YAML uses the units in its key names).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "kinecal/robot_model.h"
+#include "kinecal/se3.h"
+
+namespace kinecal::sim {
+
+/// How robot i's true kinematics deviate from its nominal URDF: explicit per-joint deltas, or
+/// drawn from N(0, sigma) per DH parameter with the scenario seed (delta_a, delta_d use the length
+/// sigma; delta_theta, delta_alpha the angle sigma).
+struct DeviationSpec {
+  DhDeltas explicit_deltas;  ///< used when non-empty
+  double sigma_length_m = 0.0;
+  double sigma_angle_rad = 0.0;
+};
+
+/// Robot i's controller as a sampler of its encoders and a sender of RTDE packets.
+struct SamplingSpec {
+  double rate_hz = 125.0;                ///< control and streaming rate (CB3: 125, e-Series: 500)
+  double encoder_noise_rad = 0.0;        ///< Gaussian sigma added to every joint reading
+  double encoder_resolution_rad = 0.0;   ///< quantisation step; 0 = none
+  double clock_offset_s = 0.0;           ///< controller clock = (1 + drift) * t_sim + offset
+  double clock_drift_ppm = 0.0;
+  double latency_s = 0.0;                ///< mean delay from sampling to PC arrival
+  double latency_jitter_s = 0.0;         ///< Gaussian sigma of the delay (truncated at 0)
+  double drop_probability = 0.0;         ///< chance that a packet never arrives
+};
+
+struct RobotSpec {
+  std::string urdf_path;            ///< resolved path of the nominal URDF
+  Pose T_W_M;                       ///< base frame in the world
+  Eigen::VectorXd q_seed;           ///< IK seed picking the arm's configuration branch [rad]
+  DeviationSpec deviations;
+  double payload_error_kg = 0.0;    ///< configured payload minus the true coupler half
+  SamplingSpec sampling;
+  std::vector<double> damping;      ///< per joint [N m s/rad]
+  std::vector<double> frictionloss; ///< per joint dry friction [N m]
+  std::vector<double> armature;     ///< per joint reflected rotor inertia [kg m^2]
+};
+
+/// The coupler (models/couplers/*.yaml): two halves, one on each flange, welded together.
+struct CouplerSpec {
+  std::string file;        ///< resolved path of the coupler description
+  std::string name;
+  double radius_m = 0.032;
+  double half_length_m[2] = {0.0129, 0.0129};  ///< along +z of E1 (master) and of E2 (tool)
+  double mass_kg[2] = {0.2, 0.2};
+  Pose T_E1_E2;            ///< the true coupler pose: flange 2 in flange 1
+};
+
+/// The operator's script for one session (calibration or evaluation).
+struct SessionSpec {
+  int poses = 0;                    ///< number of target poses
+  std::vector<Pose> targets;        ///< explicit targets T_W_E1 (if empty: generated)
+};
+
+/// The operator: targets for the coupler and the compliant virtual hand that pulls it there.
+struct OperatorSpec {
+  Pose T_W_E1_home;                 ///< coupler (flange 1) pose where both sessions start
+  SessionSpec calibration{37, {}};
+  SessionSpec evaluation{21, {}};
+  double max_rotation_rad = 0.6;    ///< generated targets: rotation from home up to this
+  double min_rotation_rad = 0.15;   ///< and at least this
+  double max_translation_m = 0.12;  ///< generated targets: offset from home up to this per axis
+  bool single_axis = false;         ///< degenerate scripts: rotate about one axis only
+  Eigen::Vector3d rotation_axis_E1 = Eigen::Vector3d::UnitZ();  ///< that axis, in E1 at home
+  double move_s = 1.2;              ///< min-jerk move duration
+  double hold_s = 0.2;              ///< hand keeps holding at the target before letting go
+  double dwell_s = 0.8;             ///< released, at rest
+  double stiffness_n_per_m = 3000, damping_n_s_per_m = 150;
+  double stiffness_nm_per_rad = 150, damping_nm_s_per_rad = 6;
+  double max_force_n = 80, max_torque_nm = 15;
+  double joint_limit_margin_rad = 0.15;  ///< targets keep this far from joint limits
+};
+
+struct PhysicsSpec {
+  double timestep_s = 0.001;
+  double weld_timeconst_s = 0.002;  ///< weld solref[0]; MuJoCo clamps it to >= 2 timesteps
+  double weld_dampratio = 1.0;
+  std::array<double, 5> weld_solimp{0.99, 0.999, 0.001, 0.5, 2.0};
+  double max_closure_error_m = 1e-4;    ///< beyond this the simulation counts as diverged
+  double max_closure_error_rad = 1e-3;
+  double gravity_m_s2 = 9.81;
+};
+
+struct Scenario {
+  std::string source;               ///< the file it was read from
+  std::string name;
+  std::uint64_t seed = 1;
+  std::array<RobotSpec, 2> robots;
+  CouplerSpec coupler;
+  OperatorSpec op;
+  PhysicsSpec physics;
+  std::string pipeline_yaml;        ///< the `pipeline:` section as YAML text ("" if absent)
+  std::string method;               ///< the `method:` field ("" if absent)
+};
+
+/// Reads a scenario file. Relative paths inside it are relative to the file's directory. Throws
+/// InputError with file:line and the field for a missing, malformed or out-of-range entry.
+Scenario LoadScenario(const std::string& path);
+/// The same from text; `source_name` is used in messages, `base_dir` to resolve paths.
+Scenario ParseScenario(const std::string& yaml, const std::string& source_name,
+                       const std::string& base_dir);
+
+/// The scenario as YAML that LoadScenario reads back to the same values (paths absolute, seed and
+/// the given true deviations included, so a run can be repeated exactly).
+std::string ScenarioToYaml(const Scenario& scenario, const std::array<DhDeltas, 2>& true_deltas);
+
+}  // namespace kinecal::sim

@@ -1,0 +1,97 @@
+// A whole simulated experiment: build the cell from a scenario, plan the operator's script, run
+// the calibration and evaluation sessions, and collect the logs and the truth.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "kinecal/robot_model.h"
+#include "kinecal/sim/gravity_controller.h"
+#include "kinecal/sim/operator.h"
+#include "kinecal/sim/pair_simulator.h"
+#include "kinecal/sim/sampling.h"
+#include "kinecal/sim/scenario.h"
+
+namespace kinecal::sim {
+
+/// The cell built from a scenario: nominal and true robots, the MuJoCo simulation of the true
+/// cell, each controller's gravity model (nominal kinematics, configured payload) and the home
+/// configuration that closes the chain at operator.home.
+struct Cell {
+  std::array<RobotModel, 2> nominal;
+  std::array<RobotModel, 2> truth;
+  std::array<DhDeltas, 2> true_deltas;  ///< empty when the robot is exact
+  std::string mjcf;
+  std::unique_ptr<PairSimulator> sim;
+  std::array<std::unique_ptr<GravityController>, 2> controllers;
+  PlannedTarget home;
+  Eigen::Vector3d grip_E1;              ///< where the hand holds the coupler, in E1
+};
+
+/// The planning view of a built cell (true models, bases, coupler, collision queries).
+PlanningCell MakePlanningCell(const Cell& cell, const Scenario& scenario);
+
+/// Builds the cell. Throws InputError (bad models), SimError (MuJoCo refused the scene) or
+/// std::runtime_error naming the robot when the home pose cannot be reached.
+Cell BuildCell(const Scenario& scenario);
+
+/// The DH deviations of robot i (0 or 1): explicit, or drawn from the seed.
+DhDeltas TrueDeltas(const Scenario& scenario, int robot, int dof);
+
+struct StationaryInterval {
+  int target = 0;
+  double start_s = 0.0, end_s = 0.0;  ///< simulated time: released and at rest, until moved on
+};
+
+struct TrajectorySample {
+  double t = 0.0;
+  Eigen::VectorXd q1, q2;
+};
+
+struct SessionResult {
+  std::string name;  ///< "calibration" or "evaluation"
+  std::vector<PlannedTarget> targets;
+  std::array<std::vector<Packet>, 2> packets;
+  std::array<StreamStats, 2> stream_stats;
+  std::vector<StationaryInterval> stationary;
+  std::vector<TrajectorySample> trajectory;  ///< true joint values at the trajectory rate
+  double max_closure_moving_m = 0.0, max_closure_moving_rad = 0.0;
+  double max_closure_rest_m = 0.0, max_closure_rest_rad = 0.0;
+  double max_hand_force_n = 0.0;
+  double sim_time_s = 0.0;
+  long steps = 0;
+};
+
+enum class SimStatus { kOk, kPlanningFailed, kDiverged };
+
+struct SimulationResult {
+  SimStatus status = SimStatus::kOk;
+  std::string message;                ///< what went wrong, and when
+  Scenario scenario;                  ///< as run (with the seed)
+  std::array<DhDeltas, 2> true_deltas;
+  Pose T_M1_M2;                       ///< truth: base of robot 2 in base of robot 1
+  Pose T_E1_E2;                       ///< truth: the coupler
+  SessionResult calibration, evaluation;
+  double wall_time_s = 0.0;           ///< excluded from every file (not reproducible)
+  long steps = 0;
+  std::string mjcf;
+};
+
+struct SimulateOptions {
+  bool record_trajectory = true;
+  double trajectory_rate_hz = 125.0;
+};
+
+/// Runs both sessions. Problems of the run itself (planning, divergence) come back as status and
+/// message; bad input throws InputError.
+SimulationResult Simulate(const Scenario& scenario, const SimulateOptions& options = {});
+
+/// Runs one session of a built cell from its home configuration through `targets`.
+/// Returns false (with `message`) if the simulation diverged.
+bool RunSession(Cell& cell, const Scenario& scenario, const std::vector<PlannedTarget>& targets,
+                const std::string& name, const SimulateOptions& options, SessionResult* out,
+                std::string* message);
+
+}  // namespace kinecal::sim

@@ -1,0 +1,175 @@
+#include "kinecal/sim/operator.h"
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+
+#include "kinecal/sim/ik.h"
+
+namespace kinecal::sim {
+namespace {
+
+constexpr int kPathChecks = 6;            // IK checkpoints along each move
+constexpr double kMaxJointStep = 0.6;     // rad between checkpoints: larger means a branch flip
+constexpr double kMinSingularValue = 0.03; // of the 6x6 Jacobian: keep away from singularities
+constexpr int kMaxDrawsPerTarget = 400;
+
+Eigen::Vector3d Clamp(const Eigen::Vector3d& v, double max_norm, bool* saturated) {
+  const double n = v.norm();
+  if (n <= max_norm) return v;
+  *saturated = true;
+  return v * (max_norm / n);
+}
+
+double MinSingular(const RobotModel& model, const Eigen::VectorXd& q) {
+  const std::vector<Pose> links = model.FkAll(q);
+  Eigen::MatrixXd J(6, model.dof());
+  const Eigen::Vector3d p_tip = links.back().translation();
+  for (int i = 0; i < model.dof(); ++i) {
+    const Eigen::Vector3d axis = links[i].rotation() * model.joints()[i].axis;
+    J.col(i) << axis.cross(p_tip - links[i].translation()), axis;
+  }
+  return Eigen::JacobiSVD<Eigen::MatrixXd>(J).singularValues().minCoeff();
+}
+
+// Why a move from `from` to T_W_E1 is not possible, or "" when it is; fills `to`.
+std::string CheckMove(const PlanningCell& cell, const OperatorSpec& op, const PlannedTarget& from,
+                      const Pose& T_W_E1, PlannedTarget* to) {
+  const PosePath path(from.T_W_E1, T_W_E1, 1.0);
+  Eigen::VectorXd q1 = from.q1, q2 = from.q2;
+  for (int k = 1; k <= kPathChecks; ++k) {
+    Eigen::Vector3d v, w;
+    const Pose T = path.At(static_cast<double>(k) / kPathChecks, Eigen::Vector3d::Zero(), &v, &w);
+    Eigen::VectorXd n1, n2;
+    if (!SolvePair(cell, T, q1, q2, &n1, &n2)) return "unreachable";
+    if ((n1 - q1).cwiseAbs().maxCoeff() > kMaxJointStep ||
+        (n2 - q2).cwiseAbs().maxCoeff() > kMaxJointStep) {
+      return "configuration flip along the path";
+    }
+    q1 = n1;
+    q2 = n2;
+  }
+  if (!WithinLimits(*cell.true_models[0], q1, op.joint_limit_margin_rad) ||
+      !WithinLimits(*cell.true_models[1], q2, op.joint_limit_margin_rad)) {
+    return "joint limits";
+  }
+  if (MinSingular(*cell.true_models[0], q1) < kMinSingularValue ||
+      MinSingular(*cell.true_models[1], q2) < kMinSingularValue) {
+    return "near a singular configuration";
+  }
+  const CollisionReport c = cell.sim->Collisions(q1, q2);
+  if (c.contacts > 0) return "collision " + c.first_pair;
+  to->T_W_E1 = T_W_E1;
+  to->q1 = q1;
+  to->q2 = q2;
+  return "";
+}
+
+Pose DrawTarget(const OperatorSpec& op, const Pose& home, Rng& rng) {
+  Eigen::Vector3d axis;
+  double angle = 0.0;
+  if (op.single_axis) {
+    axis = op.rotation_axis_E1;
+    angle = rng.Uniform(op.min_rotation_rad, op.max_rotation_rad);
+    if (rng.Uniform() < 0.5) angle = -angle;
+  } else {
+    do {
+      axis = Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal());
+    } while (axis.norm() < 1e-6);
+    axis.normalize();
+    angle = rng.Uniform(op.min_rotation_rad, op.max_rotation_rad);
+  }
+  const Eigen::Vector3d dt(rng.Uniform(-op.max_translation_m, op.max_translation_m),
+                           rng.Uniform(-op.max_translation_m, op.max_translation_m),
+                           rng.Uniform(-op.max_translation_m, op.max_translation_m));
+  return Pose(home.rotation() * ExpSO3(angle * axis), home.translation() + dt);
+}
+
+}  // namespace
+
+double MinJerk(double tau) {
+  tau = std::clamp(tau, 0.0, 1.0);
+  return tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau);
+}
+
+double MinJerkRate(double tau) {
+  if (tau <= 0.0 || tau >= 1.0) return 0.0;
+  return 30.0 * tau * tau * (1.0 - tau) * (1.0 - tau);
+}
+
+PosePath::PosePath(const Pose& T_start, const Pose& T_end, double duration)
+    : T_start_(T_start),
+      dp_(T_end.translation() - T_start.translation()),
+      phi_(LogSO3(T_start.rotation().transpose() * T_end.rotation())),
+      duration_(duration) {}
+
+Pose PosePath::At(double t, const Eigen::Vector3d& p_E, Eigen::Vector3d* v_W,
+                  Eigen::Vector3d* w_W) const {
+  const double tau = duration_ > 0.0 ? t / duration_ : 1.0;
+  const double s = MinJerk(tau);
+  const double s_dot = duration_ > 0.0 ? MinJerkRate(tau) / duration_ : 0.0;
+  const Eigen::Matrix3d R = T_start_.rotation() * ExpSO3(s * phi_);
+  // R(s) = R0 Exp(s phi): body rate s_dot phi, world rate R(s) s_dot phi = R0 s_dot phi.
+  *w_W = T_start_.rotation() * (s_dot * phi_);
+  *v_W = s_dot * dp_ + w_W->cross(R * p_E);
+  return Pose::FromProjected(R, T_start_.translation() + s * dp_);
+}
+
+HandWrench ComputeHandWrench(const OperatorSpec& op, const Pose& T_W_E1_des,
+                             const Eigen::Vector3d& v_des, const Eigen::Vector3d& w_des,
+                             const Pose& T_W_E1, const Eigen::Vector3d& v, const Eigen::Vector3d& w,
+                             const Eigen::Vector3d& grip_E1) {
+  HandWrench h;
+  const Eigen::Vector3d p_des = T_W_E1_des * grip_E1;
+  const Eigen::Vector3d p = T_W_E1 * grip_E1;
+  h.force_W = Clamp(op.stiffness_n_per_m * (p_des - p) + op.damping_n_s_per_m * (v_des - v),
+                    op.max_force_n, &h.saturated);
+  const Eigen::Vector3d e_R = LogSO3(T_W_E1_des.rotation() * T_W_E1.rotation().transpose());
+  h.torque_W = Clamp(op.stiffness_nm_per_rad * e_R + op.damping_nm_s_per_rad * (w_des - w),
+                     op.max_torque_nm, &h.saturated);
+  return h;
+}
+
+bool SolvePair(const PlanningCell& cell, const Pose& T_W_E1, const Eigen::VectorXd& seed1,
+               const Eigen::VectorXd& seed2, Eigen::VectorXd* q1, Eigen::VectorXd* q2) {
+  const IkResult r1 = SolveIk(*cell.true_models[0], cell.T_W_M[0].inverse() * T_W_E1, seed1);
+  if (!r1.converged) return false;
+  const IkResult r2 =
+      SolveIk(*cell.true_models[1], cell.T_W_M[1].inverse() * T_W_E1 * cell.T_E1_E2, seed2);
+  if (!r2.converged) return false;
+  *q1 = r1.q;
+  *q2 = r2.q;
+  return true;
+}
+
+PlanResult PlanSession(const PlanningCell& cell, const OperatorSpec& op, const SessionSpec& session,
+                       const PlannedTarget& home, Rng& rng) {
+  PlanResult result;
+  PlannedTarget from = home;
+  for (int n = 0; n < session.poses; ++n) {
+    PlannedTarget to;
+    if (!session.targets.empty()) {
+      const std::string why = CheckMove(cell, op, from, session.targets[n], &to);
+      if (!why.empty()) {
+        result.message = "target " + std::to_string(n) + ": " + why;
+        return result;
+      }
+    } else {
+      std::string why = "no draw";
+      for (int draw = 0; draw < kMaxDrawsPerTarget && !why.empty(); ++draw) {
+        why = CheckMove(cell, op, from, DrawTarget(op, home.T_W_E1, rng), &to);
+      }
+      if (!why.empty()) {
+        result.message = "target " + std::to_string(n) + ": no valid pose in " +
+                         std::to_string(kMaxDrawsPerTarget) + " draws (last: " + why + ")";
+        return result;
+      }
+    }
+    result.targets.push_back(to);
+    from = to;
+  }
+  result.ok = true;
+  return result;
+}
+
+}  // namespace kinecal::sim

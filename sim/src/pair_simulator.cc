@@ -1,0 +1,224 @@
+#include "kinecal/sim/pair_simulator.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "kinecal/sim/sim_error.h"
+#include "mj_convert.h"
+
+namespace kinecal::sim {
+namespace {
+
+constexpr int kRobots = 2;
+const char* const kPrefixes[kRobots] = {"r1_", "r2_"};
+
+const char* WarningName(int i) {
+  switch (i) {
+    case mjWARN_INERTIA: return "singular inertia matrix";
+    case mjWARN_CONTACTFULL: return "contact buffer full";
+    case mjWARN_CNSTRFULL: return "constraint buffer full";
+    case mjWARN_VGEOMFULL: return "visual geom buffer full";
+    case mjWARN_BADQPOS: return "bad number in qpos (simulation diverged)";
+    case mjWARN_BADQVEL: return "bad number in qvel (simulation diverged)";
+    case mjWARN_BADQACC: return "bad number in qacc (simulation diverged)";
+    case mjWARN_BADCTRL: return "bad number in ctrl";
+    default: return "MuJoCo warning";
+  }
+}
+
+int BodyId(const mjModel* m, const std::string& name) {
+  const int id = mj_name2id(m, mjOBJ_BODY, name.c_str());
+  if (id < 0) throw SimError("generated scene has no body '" + name + "'");
+  return id;
+}
+
+}  // namespace
+
+struct PairSimulator::Impl {
+  MjModelPtr m;
+  MjDataPtr d;
+  MjDataPtr scratch;  // planning and bias queries; never stepped
+  Pose T_E1_E2;
+  int flange_body[kRobots] = {-1, -1};
+  int hand_body = -1;  // the body the operator holds (robot 1's coupler half)
+  int dof_adr[kRobots] = {0, 0};
+  int dofs[kRobots] = {0, 0};
+  int warnings_seen[mjNWARNING] = {};
+  long steps = 0;
+};
+
+PairSimulator::PairSimulator(const std::string& mjcf, const Pose& T_E1_E2)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  s.m = LoadMjcfFromString(mjcf, "pair");
+  s.d = MjDataPtr(mj_makeData(s.m.get()));
+  s.scratch = MjDataPtr(mj_makeData(s.m.get()));
+  s.T_E1_E2 = T_E1_E2;
+  mjModel* m = s.m.get();
+  if (m->nq != m->nv) throw SimError("generated scene has non-hinge joints");
+  for (int r = 0; r < kRobots; ++r) {
+    s.flange_body[r] = BodyId(m, std::string(kPrefixes[r]) + "tool0");
+    int first = -1, count = 0;
+    for (int j = 0; j < m->njnt; ++j) {
+      const char* name = mj_id2name(m, mjOBJ_JOINT, j);
+      if (name && std::string(name).rfind(kPrefixes[r], 0) == 0) {
+        if (first < 0) first = m->jnt_dofadr[j];
+        ++count;
+      }
+    }
+    s.dof_adr[r] = first;
+    s.dofs[r] = count;
+  }
+  const int coupler = mj_name2id(m, mjOBJ_BODY, "r1_coupler");
+  s.hand_body = coupler >= 0 ? coupler : s.flange_body[0];
+  // Contacts only matter for planning queries; stepping without them is faster and the arms are
+  // kept apart by planning.
+  m->opt.disableflags |= mjDSBL_CONTACT;
+  mj_forward(m, s.d.get());
+}
+
+PairSimulator::~PairSimulator() = default;
+
+int PairSimulator::dof(int robot) const { return impl_->dofs[robot]; }
+double PairSimulator::time() const { return impl_->d->time; }
+double PairSimulator::timestep() const { return impl_->m->opt.timestep; }
+long PairSimulator::steps() const { return impl_->steps; }
+
+void PairSimulator::Reset(const Eigen::VectorXd& q1, const Eigen::VectorXd& q2) {
+  Impl& s = *impl_;
+  mj_resetData(s.m.get(), s.d.get());
+  const Eigen::VectorXd* qs[kRobots] = {&q1, &q2};
+  for (int r = 0; r < kRobots; ++r) {
+    for (int i = 0; i < s.dofs[r]; ++i) s.d->qpos[s.dof_adr[r] + i] = (*qs[r])[i];
+  }
+  mj_forward(s.m.get(), s.d.get());
+  for (int i = 0; i < mjNWARNING; ++i) s.warnings_seen[i] = s.d->warning[i].number;
+  s.steps = 0;
+}
+
+Eigen::VectorXd PairSimulator::q(int robot) const {
+  return Eigen::Map<const Eigen::VectorXd>(impl_->d->qpos + impl_->dof_adr[robot],
+                                           impl_->dofs[robot]);
+}
+
+Eigen::VectorXd PairSimulator::qvel(int robot) const {
+  return Eigen::Map<const Eigen::VectorXd>(impl_->d->qvel + impl_->dof_adr[robot],
+                                           impl_->dofs[robot]);
+}
+
+Pose PairSimulator::T_W_E(int robot) const {
+  return BodyPoseFromMj(impl_->d.get(), impl_->flange_body[robot]);
+}
+
+void PairSimulator::FlangeVelocity(const Eigen::Vector3d& p_W, Eigen::Vector3d* v_W,
+                                   Eigen::Vector3d* w_W) const {
+  const Impl& s = *impl_;
+  mjtNum rot_lin[6];  // MuJoCo order: [angular; linear] at the body frame origin, world axes
+  mj_objectVelocity(s.m.get(), s.d.get(), mjOBJ_XBODY, s.flange_body[0], rot_lin, 0);
+  *w_W = VecFromMj(rot_lin);
+  const Eigen::Vector3d o_W = VecFromMj(s.d->xpos + 3 * s.flange_body[0]);
+  *v_W = VecFromMj(rot_lin + 3) + w_W->cross(p_W - o_W);
+}
+
+void PairSimulator::SetJointTorques(int robot, const Eigen::VectorXd& tau) {
+  Impl& s = *impl_;
+  for (int i = 0; i < s.dofs[robot]; ++i) s.d->qfrc_applied[s.dof_adr[robot] + i] = tau[i];
+}
+
+void PairSimulator::SetHandWrench(const Eigen::Vector3d& f_W, const Eigen::Vector3d& tau_W,
+                                  const Eigen::Vector3d& p_W) {
+  Impl& s = *impl_;
+  // xfrc_applied is [force; torque] at the body's centre of mass, world axes.
+  mjtNum* x = s.d->xfrc_applied + 6 * s.hand_body;
+  const Eigen::Vector3d com_W = VecFromMj(s.d->xipos + 3 * s.hand_body);
+  const Eigen::Vector3d torque_com = tau_W + (p_W - com_W).cross(f_W);
+  for (int i = 0; i < 3; ++i) {
+    x[i] = f_W[i];
+    x[3 + i] = torque_com[i];
+  }
+}
+
+void PairSimulator::ClearHandWrench() {
+  mjtNum* x = impl_->d->xfrc_applied + 6 * impl_->hand_body;
+  for (int i = 0; i < 6; ++i) x[i] = 0.0;
+}
+
+StepStatus PairSimulator::Step() {
+  Impl& s = *impl_;
+  const double t = s.d->time;
+  mj_step(s.m.get(), s.d.get());
+  ++s.steps;
+  StepStatus status;
+  for (int i = 0; i < mjNWARNING; ++i) {
+    if (s.d->warning[i].number != s.warnings_seen[i]) {
+      s.warnings_seen[i] = s.d->warning[i].number;
+      std::ostringstream msg;
+      msg << "MuJoCo warning at t = " << t << " s: " << WarningName(i) << " (info "
+          << s.d->warning[i].lastinfo << ")";
+      status.ok = false;
+      status.message = msg.str();
+      return status;
+    }
+  }
+  for (int i = 0; i < s.m->nq; ++i) {
+    if (!std::isfinite(s.d->qpos[i]) || !std::isfinite(s.d->qvel[i])) {
+      std::ostringstream msg;
+      msg << "non-finite state at t = " << t << " s (dof " << i << ")";
+      status.ok = false;
+      status.message = msg.str();
+      return status;
+    }
+  }
+  return status;
+}
+
+ClosureError PairSimulator::Closure() const {
+  const Pose T_E1_E2_now = T_W_E(0).inverse() * T_W_E(1);
+  const PoseError e = PoseDistance(impl_->T_E1_E2, T_E1_E2_now);
+  return {e.translation_m, e.rotation_rad};
+}
+
+Eigen::VectorXd PairSimulator::GravityBias(int robot, const Eigen::VectorXd& q1,
+                                           const Eigen::VectorXd& q2) const {
+  const Impl& s = *impl_;
+  mjData* d = s.scratch.get();
+  mj_resetData(s.m.get(), d);
+  const Eigen::VectorXd* qs[kRobots] = {&q1, &q2};
+  for (int r = 0; r < kRobots; ++r) {
+    for (int i = 0; i < s.dofs[r]; ++i) d->qpos[s.dof_adr[r] + i] = (*qs[r])[i];
+  }
+  mj_kinematics(s.m.get(), d);
+  mj_comPos(s.m.get(), d);
+  mj_rne(s.m.get(), d, 0, d->qfrc_bias);
+  return Eigen::Map<const Eigen::VectorXd>(d->qfrc_bias + s.dof_adr[robot], s.dofs[robot]);
+}
+
+CollisionReport PairSimulator::Collisions(const Eigen::VectorXd& q1,
+                                          const Eigen::VectorXd& q2) const {
+  const Impl& s = *impl_;
+  mjModel* m = s.m.get();
+  mjData* d = s.scratch.get();
+  mj_resetData(m, d);
+  const Eigen::VectorXd* qs[kRobots] = {&q1, &q2};
+  for (int r = 0; r < kRobots; ++r) {
+    for (int i = 0; i < s.dofs[r]; ++i) d->qpos[s.dof_adr[r] + i] = (*qs[r])[i];
+  }
+  const int flags = m->opt.disableflags;
+  m->opt.disableflags &= ~mjDSBL_CONTACT;
+  mj_kinematics(m, d);
+  mj_collision(m, d);
+  m->opt.disableflags = flags;
+  CollisionReport report;
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    if (c.dist >= 0.0) continue;
+    if (report.contacts++ == 0) {
+      const char* b1 = mj_id2name(m, mjOBJ_BODY, m->geom_bodyid[c.geom1]);
+      const char* b2 = mj_id2name(m, mjOBJ_BODY, m->geom_bodyid[c.geom2]);
+      report.first_pair = std::string(b1 ? b1 : "?") + " / " + (b2 ? b2 : "?");
+    }
+  }
+  return report;
+}
+
+}  // namespace kinecal::sim

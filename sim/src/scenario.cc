@@ -1,0 +1,521 @@
+#include "kinecal/sim/scenario.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <sstream>
+
+#include "kinecal/atomic_file.h"
+#include "kinecal/input_error.h"
+
+namespace kinecal::sim {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kDof = 6;
+
+// Reads typed fields from a YAML tree; every failure names file:line and the dotted field path.
+class Reader {
+ public:
+  Reader(std::string file, std::string base_dir)
+      : file_(std::move(file)), base_dir_(std::move(base_dir)) {}
+
+  [[noreturn]] void Fail(const YAML::Node& node, const std::string& field,
+                         const std::string& what) const {
+    const int line = node.IsDefined() ? node.Mark().line + 1 : 0;
+    throw InputError(file_, line, field, field + ": " + what);
+  }
+
+  YAML::Node Child(const YAML::Node& map, const std::string& key, const std::string& path,
+                   bool required) const {
+    if (!map.IsMap()) Fail(map, path, "expected a mapping");
+    const YAML::Node child = map[key];
+    if (required && !child.IsDefined()) Fail(map, Join(path, key), "missing");
+    return child;
+  }
+
+  double Double(const YAML::Node& map, const std::string& key, const std::string& path,
+                double fallback, double lo = -kInf, double hi = kInf) const {
+    const YAML::Node n = Child(map, key, path, false);
+    if (!n.IsDefined()) return fallback;
+    return Scalar(n, Join(path, key), lo, hi);
+  }
+
+  double Scalar(const YAML::Node& n, const std::string& field, double lo, double hi) const {
+    if (!n.IsScalar()) Fail(n, field, "expected a number");
+    double v = 0.0;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      Fail(n, field, "expected a number, got '" + n.Scalar() + "'");
+    }
+    if (!std::isfinite(v) || v < lo || v > hi) {
+      std::ostringstream s;
+      s << "value " << v << " outside [" << lo << ", " << hi << "]";
+      Fail(n, field, s.str());
+    }
+    return v;
+  }
+
+  int Int(const YAML::Node& map, const std::string& key, const std::string& path, int fallback,
+          int lo, int hi) const {
+    const YAML::Node n = Child(map, key, path, false);
+    if (!n.IsDefined()) return fallback;
+    int v = 0;
+    try {
+      v = n.as<int>();
+    } catch (const YAML::Exception&) {
+      Fail(n, Join(path, key), "expected an integer");
+    }
+    if (v < lo || v > hi) {
+      Fail(n, Join(path, key),
+           "value " + std::to_string(v) + " outside [" + std::to_string(lo) + ", " +
+               std::to_string(hi) + "]");
+    }
+    return v;
+  }
+
+  std::string String(const YAML::Node& map, const std::string& key, const std::string& path,
+                     const std::string& fallback, bool required = false) const {
+    const YAML::Node n = Child(map, key, path, required);
+    if (!n.IsDefined()) return fallback;
+    if (!n.IsScalar()) Fail(n, Join(path, key), "expected a string");
+    return n.Scalar();
+  }
+
+  bool Bool(const YAML::Node& map, const std::string& key, const std::string& path,
+            bool fallback) const {
+    const YAML::Node n = Child(map, key, path, false);
+    if (!n.IsDefined()) return fallback;
+    try {
+      return n.as<bool>();
+    } catch (const YAML::Exception&) {
+      Fail(n, Join(path, key), "expected true or false");
+    }
+  }
+
+  std::vector<double> Vector(const YAML::Node& n, const std::string& field, int size,
+                             double scale = 1.0, double lo = -kInf, double hi = kInf) const {
+    if (!n.IsSequence()) Fail(n, field, "expected a list of " + std::to_string(size) + " numbers");
+    if (size > 0 && static_cast<int>(n.size()) != size) {
+      Fail(n, field,
+           "expected " + std::to_string(size) + " numbers, got " + std::to_string(n.size()));
+    }
+    std::vector<double> out;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      out.push_back(scale * Scalar(n[i], field + "[" + std::to_string(i) + "]", lo, hi));
+    }
+    return out;
+  }
+
+  std::vector<double> OptionalVector(const YAML::Node& map, const std::string& key,
+                                     const std::string& path, std::vector<double> fallback,
+                                     double lo, double hi) const {
+    const YAML::Node n = Child(map, key, path, false);
+    if (!n.IsDefined()) return fallback;
+    return Vector(n, Join(path, key), kDof, 1.0, lo, hi);
+  }
+
+  Eigen::Vector3d Vec3(const YAML::Node& n, const std::string& field, double scale) const {
+    const std::vector<double> v = Vector(n, field, 3, scale);
+    return Eigen::Vector3d(v[0], v[1], v[2]);
+  }
+
+  // {translation_m | translation_mm: [x,y,z], rpy_deg | rpy_rad: [rx,ry,rz]} (fixed-axis xyz).
+  Pose ReadPose(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsMap()) Fail(n, field, "expected a pose {translation_m: [..], rpy_deg: [..]}");
+    Eigen::Vector3d t = Eigen::Vector3d::Zero();
+    Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
+    if (n["translation_m"]) t = Vec3(n["translation_m"], field + ".translation_m", 1.0);
+    if (n["translation_mm"]) t = Vec3(n["translation_mm"], field + ".translation_mm", 1e-3);
+    if (n["rpy_deg"]) rpy = Vec3(n["rpy_deg"], field + ".rpy_deg", kDegToRad);
+    if (n["rpy_rad"]) rpy = Vec3(n["rpy_rad"], field + ".rpy_rad", 1.0);
+    for (const auto& kv : n) {
+      const std::string k = kv.first.Scalar();
+      if (k != "translation_m" && k != "translation_mm" && k != "rpy_deg" && k != "rpy_rad") {
+        Fail(kv.first, field + "." + k, "unknown key (use translation_m/_mm, rpy_deg/_rad)");
+      }
+    }
+    return Pose(RotationFromRpy(rpy), t);
+  }
+
+  std::string Path(const YAML::Node& map, const std::string& key, const std::string& path) const {
+    const std::string rel = String(map, key, path, "", true);
+    std::filesystem::path p(rel);
+    if (p.is_relative()) p = std::filesystem::path(base_dir_) / p;
+    p = p.lexically_normal();
+    if (!std::filesystem::exists(p)) {
+      Fail(map[key], Join(path, key), "file '" + p.string() + "' does not exist");
+    }
+    return p.string();
+  }
+
+  void CheckKeys(const YAML::Node& map, const std::string& path,
+                 const std::vector<std::string>& allowed) const {
+    if (!map.IsMap()) Fail(map, path, "expected a mapping");
+    for (const auto& kv : map) {
+      const std::string k = kv.first.Scalar();
+      bool ok = false;
+      for (const auto& a : allowed) ok = ok || a == k;
+      if (!ok) Fail(kv.first, Join(path, k), "unknown key");
+    }
+  }
+
+  static std::string Join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_, base_dir_;
+};
+
+const std::vector<double> kDefaultDamping{10, 10, 5, 2, 2, 2};
+const std::vector<double> kDefaultFrictionloss{8, 8, 5, 2, 2, 2};
+const std::vector<double> kDefaultArmature{0.5, 0.5, 0.3, 0.05, 0.05, 0.05};
+
+DhDeltas ReadDeltas(const Reader& r, const YAML::Node& n, const std::string& path) {
+  r.CheckKeys(n, path, {"delta_theta_rad", "delta_a_m", "delta_d_m", "delta_alpha_rad"});
+  DhDeltas d;
+  d.delta_theta = r.Vector(r.Child(n, "delta_theta_rad", path, true), path + ".delta_theta_rad", kDof);
+  d.delta_a = r.Vector(r.Child(n, "delta_a_m", path, true), path + ".delta_a_m", kDof);
+  d.delta_d = r.Vector(r.Child(n, "delta_d_m", path, true), path + ".delta_d_m", kDof);
+  d.delta_alpha = r.Vector(r.Child(n, "delta_alpha_rad", path, true), path + ".delta_alpha_rad", kDof);
+  return d;
+}
+
+SamplingSpec ReadSampling(const Reader& r, const YAML::Node& n, const std::string& path) {
+  SamplingSpec s;
+  if (!n.IsDefined()) return s;
+  r.CheckKeys(n, path,
+              {"rate_hz", "encoder_noise_rad", "encoder_resolution_rad", "clock_offset_s",
+               "clock_drift_ppm", "latency_s", "latency_jitter_s", "drop_probability"});
+  s.rate_hz = r.Double(n, "rate_hz", path, s.rate_hz, 1.0, 2000.0);
+  s.encoder_noise_rad = r.Double(n, "encoder_noise_rad", path, 0.0, 0.0, 0.1);
+  s.encoder_resolution_rad = r.Double(n, "encoder_resolution_rad", path, 0.0, 0.0, 0.1);
+  s.clock_offset_s = r.Double(n, "clock_offset_s", path, 0.0, -1e6, 1e6);
+  s.clock_drift_ppm = r.Double(n, "clock_drift_ppm", path, 0.0, -1e4, 1e4);
+  s.latency_s = r.Double(n, "latency_s", path, 0.0, 0.0, 1.0);
+  s.latency_jitter_s = r.Double(n, "latency_jitter_s", path, 0.0, 0.0, 1.0);
+  s.drop_probability = r.Double(n, "drop_probability", path, 0.0, 0.0, 0.5);
+  return s;
+}
+
+RobotSpec ReadRobot(const Reader& r, const YAML::Node& n, const std::string& path) {
+  r.CheckKeys(n, path,
+              {"urdf", "base", "q_seed_deg", "deviations", "payload_error_kg", "sampling",
+               "damping", "frictionloss", "armature"});
+  RobotSpec s;
+  s.urdf_path = r.Path(n, "urdf", path);
+  s.T_W_M = r.ReadPose(r.Child(n, "base", path, true), path + ".base");
+  const std::vector<double> seed =
+      r.Vector(r.Child(n, "q_seed_deg", path, true), path + ".q_seed_deg", kDof, kDegToRad);
+  s.q_seed = Eigen::Map<const Eigen::VectorXd>(seed.data(), kDof);
+  const YAML::Node dev = r.Child(n, "deviations", path, false);
+  if (dev.IsDefined()) {
+    const std::string dpath = path + ".deviations";
+    r.CheckKeys(dev, dpath, {"sigma_length_mm", "sigma_angle_mrad", "explicit"});
+    s.deviations.sigma_length_m = 1e-3 * r.Double(dev, "sigma_length_mm", dpath, 0.0, 0.0, 10.0);
+    s.deviations.sigma_angle_rad = 1e-3 * r.Double(dev, "sigma_angle_mrad", dpath, 0.0, 0.0, 10.0);
+    if (dev["explicit"]) s.deviations.explicit_deltas = ReadDeltas(r, dev["explicit"], dpath + ".explicit");
+  }
+  s.payload_error_kg = r.Double(n, "payload_error_kg", path, 0.0, -5.0, 5.0);
+  s.sampling = ReadSampling(r, n["sampling"], path + ".sampling");
+  s.damping = r.OptionalVector(n, "damping", path, kDefaultDamping, 0.0, 1e3);
+  s.frictionloss = r.OptionalVector(n, "frictionloss", path, kDefaultFrictionloss, 0.0, 1e3);
+  s.armature = r.OptionalVector(n, "armature", path, kDefaultArmature, 0.0, 1e2);
+  return s;
+}
+
+CouplerSpec ReadCoupler(const Reader& r, const YAML::Node& n, const std::string& path) {
+  r.CheckKeys(n, path, {"file", "T_E1_E2"});
+  CouplerSpec c;
+  c.file = r.Path(n, "file", path);
+  c.T_E1_E2 = r.ReadPose(r.Child(n, "T_E1_E2", path, true), path + ".T_E1_E2");
+  // The coupler description is data in its own file; errors there name that file.
+  YAML::Node doc;
+  try {
+    doc = YAML::Load(ReadFile(c.file));
+  } catch (const YAML::Exception& e) {
+    throw InputError(c.file, e.mark.line + 1, "", e.msg);
+  }
+  const Reader cr(c.file, "");
+  cr.CheckKeys(doc, "", {"name", "description", "radius_m", "master", "tool"});
+  c.name = cr.String(doc, "name", "", "coupler", true);
+  c.radius_m = cr.Double(doc, "radius_m", "", 0.032, 0.005, 0.2);
+  const char* halves[2] = {"master", "tool"};
+  for (int i = 0; i < 2; ++i) {
+    const YAML::Node h = cr.Child(doc, halves[i], "", true);
+    cr.CheckKeys(h, halves[i], {"mass_kg", "length_m", "part"});
+    c.mass_kg[i] = cr.Double(h, "mass_kg", halves[i], 0.0, 0.001, 10.0);
+    c.half_length_m[i] = cr.Double(h, "length_m", halves[i], 0.0, 0.001, 0.5);
+  }
+  return c;
+}
+
+SessionSpec ReadSession(const Reader& r, const YAML::Node& op, const std::string& key,
+                        const std::string& path, int default_poses) {
+  SessionSpec s{default_poses, {}};
+  const YAML::Node n = op[key];
+  if (!n.IsDefined()) return s;
+  const std::string spath = path + "." + key;
+  if (n.IsScalar()) {
+    s.poses = r.Int(op, key, path, default_poses, 3, 10000);
+    return s;
+  }
+  if (!n.IsSequence()) r.Fail(n, spath, "expected a pose count or a list of poses");
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    s.targets.push_back(r.ReadPose(n[i], spath + "[" + std::to_string(i) + "]"));
+  }
+  s.poses = static_cast<int>(s.targets.size());
+  if (s.poses < 3) r.Fail(n, spath, "needs at least 3 poses");
+  return s;
+}
+
+OperatorSpec ReadOperator(const Reader& r, const YAML::Node& n, const std::string& path) {
+  r.CheckKeys(n, path,
+              {"home", "calibration", "evaluation", "max_rotation_deg", "min_rotation_deg",
+               "max_translation_m", "rotation_axis", "move_s", "hold_s", "dwell_s", "hand",
+               "joint_limit_margin_deg"});
+  OperatorSpec o;
+  o.T_W_E1_home = r.ReadPose(r.Child(n, "home", path, true), path + ".home");
+  o.calibration = ReadSession(r, n, "calibration", path, 37);
+  o.evaluation = ReadSession(r, n, "evaluation", path, 21);
+  o.max_rotation_rad = kDegToRad * r.Double(n, "max_rotation_deg", path, 35.0, 0.0, 90.0);
+  o.min_rotation_rad = kDegToRad * r.Double(n, "min_rotation_deg", path, 8.0, 0.0, 90.0);
+  if (o.min_rotation_rad > o.max_rotation_rad) {
+    r.Fail(n["min_rotation_deg"], path + ".min_rotation_deg", "larger than max_rotation_deg");
+  }
+  o.max_translation_m = r.Double(n, "max_translation_m", path, 0.12, 0.0, 0.5);
+  if (n["rotation_axis"]) {
+    o.single_axis = true;
+    o.rotation_axis_E1 = r.Vec3(n["rotation_axis"], path + ".rotation_axis", 1.0);
+    if (o.rotation_axis_E1.norm() < 1e-9) r.Fail(n["rotation_axis"], path + ".rotation_axis", "zero axis");
+    o.rotation_axis_E1.normalize();
+  }
+  o.move_s = r.Double(n, "move_s", path, o.move_s, 0.05, 60.0);
+  o.hold_s = r.Double(n, "hold_s", path, o.hold_s, 0.0, 60.0);
+  o.dwell_s = r.Double(n, "dwell_s", path, o.dwell_s, 0.05, 60.0);
+  o.joint_limit_margin_rad =
+      kDegToRad * r.Double(n, "joint_limit_margin_deg", path, 8.6, 0.0, 90.0);
+  const YAML::Node hand = n["hand"];
+  if (hand.IsDefined()) {
+    const std::string hpath = path + ".hand";
+    r.CheckKeys(hand, hpath,
+                {"stiffness_n_per_m", "damping_n_s_per_m", "stiffness_nm_per_rad",
+                 "damping_nm_s_per_rad", "max_force_n", "max_torque_nm"});
+    o.stiffness_n_per_m = r.Double(hand, "stiffness_n_per_m", hpath, o.stiffness_n_per_m, 0, 1e6);
+    o.damping_n_s_per_m = r.Double(hand, "damping_n_s_per_m", hpath, o.damping_n_s_per_m, 0, 1e5);
+    o.stiffness_nm_per_rad = r.Double(hand, "stiffness_nm_per_rad", hpath, o.stiffness_nm_per_rad, 0, 1e5);
+    o.damping_nm_s_per_rad = r.Double(hand, "damping_nm_s_per_rad", hpath, o.damping_nm_s_per_rad, 0, 1e4);
+    o.max_force_n = r.Double(hand, "max_force_n", hpath, o.max_force_n, 0, 1e4);
+    o.max_torque_nm = r.Double(hand, "max_torque_nm", hpath, o.max_torque_nm, 0, 1e3);
+  }
+  return o;
+}
+
+PhysicsSpec ReadPhysics(const Reader& r, const YAML::Node& n, const std::string& path) {
+  PhysicsSpec p;
+  if (!n.IsDefined()) return p;
+  r.CheckKeys(n, path,
+              {"timestep_s", "weld_solref", "weld_solimp", "max_closure_error_mm",
+               "max_closure_error_mrad", "gravity_m_s2"});
+  p.timestep_s = r.Double(n, "timestep_s", path, p.timestep_s, 1e-5, 0.01);
+  if (n["weld_solref"]) {
+    const std::vector<double> v = r.Vector(n["weld_solref"], path + ".weld_solref", 2, 1.0, 0.0, 10.0);
+    p.weld_timeconst_s = v[0];
+    p.weld_dampratio = v[1];
+  }
+  if (n["weld_solimp"]) {
+    const std::vector<double> v = r.Vector(n["weld_solimp"], path + ".weld_solimp", 5, 1.0, 0.0, 10.0);
+    for (int i = 0; i < 5; ++i) p.weld_solimp[i] = v[i];
+  }
+  p.max_closure_error_m = 1e-3 * r.Double(n, "max_closure_error_mm", path, 0.1, 1e-6, 100.0);
+  p.max_closure_error_rad = 1e-3 * r.Double(n, "max_closure_error_mrad", path, 1.0, 1e-6, 1000.0);
+  p.gravity_m_s2 = r.Double(n, "gravity_m_s2", path, p.gravity_m_s2, 0.0, 100.0);
+  return p;
+}
+
+}  // namespace
+
+Scenario ParseScenario(const std::string& yaml, const std::string& source_name,
+                       const std::string& base_dir) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    throw InputError(source_name, e.mark.line + 1, "", e.msg);
+  }
+  const Reader r(source_name, base_dir);
+  r.CheckKeys(root, "",
+              {"name", "description", "seed", "robots", "coupler", "operator", "physics",
+               "pipeline", "method"});
+  Scenario s;
+  s.source = source_name;
+  s.name = r.String(root, "name", "", "", true);
+  const YAML::Node seed = root["seed"];
+  if (seed.IsDefined()) {
+    try {
+      s.seed = seed.as<std::uint64_t>();
+    } catch (const YAML::Exception&) {
+      r.Fail(seed, "seed", "expected a non-negative integer");
+    }
+  }
+  const YAML::Node robots = r.Child(root, "robots", "", true);
+  if (!robots.IsSequence() || robots.size() != 2) r.Fail(robots, "robots", "expected a list of 2 robots");
+  for (int i = 0; i < 2; ++i) {
+    s.robots[i] = ReadRobot(r, robots[i], "robots[" + std::to_string(i) + "]");
+  }
+  s.coupler = ReadCoupler(r, r.Child(root, "coupler", "", true), "coupler");
+  s.op = ReadOperator(r, r.Child(root, "operator", "", true), "operator");
+  s.physics = ReadPhysics(r, root["physics"], "physics");
+  if (root["pipeline"]) {
+    YAML::Emitter e;
+    e << root["pipeline"];
+    s.pipeline_yaml = e.c_str();
+  }
+  s.method = r.String(root, "method", "", "");
+  return s;
+}
+
+Scenario LoadScenario(const std::string& path) {
+  const std::string base = std::filesystem::path(path).parent_path().string();
+  return ParseScenario(ReadFile(path), path, base.empty() ? "." : base);
+}
+
+namespace {
+
+void EmitVector(YAML::Emitter& e, const std::vector<double>& v, double scale = 1.0) {
+  e << YAML::Flow << YAML::BeginSeq;
+  for (double x : v) e << x * scale;
+  e << YAML::EndSeq;
+}
+
+void EmitPose(YAML::Emitter& e, const Pose& T) {
+  const Eigen::Vector3d rpy = RpyFromRotation(T.rotation());
+  e << YAML::BeginMap;
+  e << YAML::Key << "translation_m";
+  EmitVector(e, {T.translation().x(), T.translation().y(), T.translation().z()});
+  e << YAML::Key << "rpy_rad";
+  EmitVector(e, {rpy.x(), rpy.y(), rpy.z()});
+  e << YAML::EndMap;
+}
+
+void EmitSession(YAML::Emitter& e, const SessionSpec& s) {
+  if (s.targets.empty()) {
+    e << s.poses;
+    return;
+  }
+  e << YAML::BeginSeq;
+  for (const Pose& T : s.targets) EmitPose(e, T);
+  e << YAML::EndSeq;
+}
+
+}  // namespace
+
+std::string ScenarioToYaml(const Scenario& s, const std::array<DhDeltas, 2>& true_deltas) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);
+  e << YAML::BeginMap;
+  e << YAML::Key << "name" << YAML::Value << s.name;
+  e << YAML::Key << "description" << YAML::Value
+    << ("resolved from " + s.source + " (paths absolute, true deviations explicit)");
+  e << YAML::Key << "seed" << YAML::Value << s.seed;
+  e << YAML::Key << "robots" << YAML::Value << YAML::BeginSeq;
+  for (int i = 0; i < 2; ++i) {
+    const RobotSpec& r = s.robots[i];
+    e << YAML::BeginMap;
+    e << YAML::Key << "urdf" << YAML::Value << r.urdf_path;
+    e << YAML::Key << "base" << YAML::Value;
+    EmitPose(e, r.T_W_M);
+    e << YAML::Key << "q_seed_deg" << YAML::Value;
+    EmitVector(e, std::vector<double>(r.q_seed.data(), r.q_seed.data() + r.q_seed.size()),
+               180.0 / M_PI);
+    if (!true_deltas[i].empty()) {
+      e << YAML::Key << "deviations" << YAML::Value << YAML::BeginMap;
+      e << YAML::Key << "explicit" << YAML::Value << YAML::BeginMap;
+      e << YAML::Key << "delta_theta_rad" << YAML::Value;
+      EmitVector(e, true_deltas[i].delta_theta);
+      e << YAML::Key << "delta_a_m" << YAML::Value;
+      EmitVector(e, true_deltas[i].delta_a);
+      e << YAML::Key << "delta_d_m" << YAML::Value;
+      EmitVector(e, true_deltas[i].delta_d);
+      e << YAML::Key << "delta_alpha_rad" << YAML::Value;
+      EmitVector(e, true_deltas[i].delta_alpha);
+      e << YAML::EndMap << YAML::EndMap;
+    }
+    e << YAML::Key << "payload_error_kg" << YAML::Value << r.payload_error_kg;
+    const SamplingSpec& sp = r.sampling;
+    e << YAML::Key << "sampling" << YAML::Value << YAML::BeginMap;
+    e << YAML::Key << "rate_hz" << YAML::Value << sp.rate_hz;
+    e << YAML::Key << "encoder_noise_rad" << YAML::Value << sp.encoder_noise_rad;
+    e << YAML::Key << "encoder_resolution_rad" << YAML::Value << sp.encoder_resolution_rad;
+    e << YAML::Key << "clock_offset_s" << YAML::Value << sp.clock_offset_s;
+    e << YAML::Key << "clock_drift_ppm" << YAML::Value << sp.clock_drift_ppm;
+    e << YAML::Key << "latency_s" << YAML::Value << sp.latency_s;
+    e << YAML::Key << "latency_jitter_s" << YAML::Value << sp.latency_jitter_s;
+    e << YAML::Key << "drop_probability" << YAML::Value << sp.drop_probability;
+    e << YAML::EndMap;
+    e << YAML::Key << "damping" << YAML::Value;
+    EmitVector(e, r.damping);
+    e << YAML::Key << "frictionloss" << YAML::Value;
+    EmitVector(e, r.frictionloss);
+    e << YAML::Key << "armature" << YAML::Value;
+    EmitVector(e, r.armature);
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+  e << YAML::Key << "coupler" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "file" << YAML::Value << s.coupler.file;
+  e << YAML::Key << "T_E1_E2" << YAML::Value;
+  EmitPose(e, s.coupler.T_E1_E2);
+  e << YAML::EndMap;
+  const OperatorSpec& o = s.op;
+  e << YAML::Key << "operator" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "home" << YAML::Value;
+  EmitPose(e, o.T_W_E1_home);
+  e << YAML::Key << "calibration" << YAML::Value;
+  EmitSession(e, o.calibration);
+  e << YAML::Key << "evaluation" << YAML::Value;
+  EmitSession(e, o.evaluation);
+  e << YAML::Key << "max_rotation_deg" << YAML::Value << o.max_rotation_rad * 180.0 / M_PI;
+  e << YAML::Key << "min_rotation_deg" << YAML::Value << o.min_rotation_rad * 180.0 / M_PI;
+  e << YAML::Key << "max_translation_m" << YAML::Value << o.max_translation_m;
+  if (o.single_axis) {
+    e << YAML::Key << "rotation_axis" << YAML::Value;
+    EmitVector(e, {o.rotation_axis_E1.x(), o.rotation_axis_E1.y(), o.rotation_axis_E1.z()});
+  }
+  e << YAML::Key << "move_s" << YAML::Value << o.move_s;
+  e << YAML::Key << "hold_s" << YAML::Value << o.hold_s;
+  e << YAML::Key << "dwell_s" << YAML::Value << o.dwell_s;
+  e << YAML::Key << "joint_limit_margin_deg" << YAML::Value << o.joint_limit_margin_rad * 180.0 / M_PI;
+  e << YAML::Key << "hand" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "stiffness_n_per_m" << YAML::Value << o.stiffness_n_per_m;
+  e << YAML::Key << "damping_n_s_per_m" << YAML::Value << o.damping_n_s_per_m;
+  e << YAML::Key << "stiffness_nm_per_rad" << YAML::Value << o.stiffness_nm_per_rad;
+  e << YAML::Key << "damping_nm_s_per_rad" << YAML::Value << o.damping_nm_s_per_rad;
+  e << YAML::Key << "max_force_n" << YAML::Value << o.max_force_n;
+  e << YAML::Key << "max_torque_nm" << YAML::Value << o.max_torque_nm;
+  e << YAML::EndMap << YAML::EndMap;
+  const PhysicsSpec& p = s.physics;
+  e << YAML::Key << "physics" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "timestep_s" << YAML::Value << p.timestep_s;
+  e << YAML::Key << "weld_solref" << YAML::Value;
+  EmitVector(e, {p.weld_timeconst_s, p.weld_dampratio});
+  e << YAML::Key << "weld_solimp" << YAML::Value;
+  EmitVector(e, std::vector<double>(p.weld_solimp.begin(), p.weld_solimp.end()));
+  e << YAML::Key << "max_closure_error_mm" << YAML::Value << p.max_closure_error_m * 1e3;
+  e << YAML::Key << "max_closure_error_mrad" << YAML::Value << p.max_closure_error_rad * 1e3;
+  e << YAML::Key << "gravity_m_s2" << YAML::Value << p.gravity_m_s2;
+  e << YAML::EndMap;
+  if (!s.pipeline_yaml.empty()) e << YAML::Key << "pipeline" << YAML::Value << YAML::Load(s.pipeline_yaml);
+  if (!s.method.empty()) e << YAML::Key << "method" << YAML::Value << s.method;
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+}  // namespace kinecal::sim
