@@ -33,8 +33,10 @@ RunFn AddSimulateCommand(CLI::App& app) {
     const nlohmann::json stats = sim::SimStatsJson(result, true);
     std::cout << "simulated " << scenario.name << " (seed " << scenario.seed << "): "
               << stats["simulated_time_s"].get<double>() << " s in "
-              << stats["wall_time_s"].get<double>() << " s wall ("
-              << static_cast<long>(stats["steps_per_s"].get<double>()) << " steps/s); closure "
+              << stats["wall_time_s"].get<double>() << " s wall (planning "
+              << stats["planning_wall_s"].get<double>() << " s, "
+              << static_cast<long>(stats["steps_per_s"].get<double>())
+              << " steps/s while stepping); closure "
               << stats["closure_moving_mm"].get<double>() * 1e3 << " um moving, "
               << stats["closure_rest_mm"].get<double>() * 1e3 << " um at rest -> " << args->out
               << "\n";

@@ -105,6 +105,12 @@ PosePath::PosePath(const Pose& T_start, const Pose& T_end, double duration)
 
 Pose PosePath::At(double t, const Eigen::Vector3d& p_E, Eigen::Vector3d* v_W,
                   Eigen::Vector3d* w_W) const {
+  const Frame f = FrameAt(t, p_E, v_W, w_W);
+  return Pose::FromProjected(f.R, f.p);
+}
+
+Frame PosePath::FrameAt(double t, const Eigen::Vector3d& p_E, Eigen::Vector3d* v_W,
+                        Eigen::Vector3d* w_W) const {
   const double tau = duration_ > 0.0 ? t / duration_ : 1.0;
   const double s = MinJerk(tau);
   const double s_dot = duration_ > 0.0 ? MinJerkRate(tau) / duration_ : 0.0;
@@ -112,19 +118,19 @@ Pose PosePath::At(double t, const Eigen::Vector3d& p_E, Eigen::Vector3d* v_W,
   // R(s) = R0 Exp(s phi): body rate s_dot phi, world rate R(s) s_dot phi = R0 s_dot phi.
   *w_W = T_start_.rotation() * (s_dot * phi_);
   *v_W = s_dot * dp_ + w_W->cross(R * p_E);
-  return Pose::FromProjected(R, T_start_.translation() + s * dp_);
+  return Frame{R, T_start_.translation() + s * dp_};
 }
 
-HandWrench ComputeHandWrench(const OperatorSpec& op, const Pose& T_W_E1_des,
+HandWrench ComputeHandWrench(const OperatorSpec& op, const Frame& desired,
                              const Eigen::Vector3d& v_des, const Eigen::Vector3d& w_des,
-                             const Pose& T_W_E1, const Eigen::Vector3d& v, const Eigen::Vector3d& w,
+                             const Frame& now, const Eigen::Vector3d& v, const Eigen::Vector3d& w,
                              const Eigen::Vector3d& grip_E1) {
   HandWrench h;
-  const Eigen::Vector3d p_des = T_W_E1_des * grip_E1;
-  const Eigen::Vector3d p = T_W_E1 * grip_E1;
+  const Eigen::Vector3d p_des = desired.R * grip_E1 + desired.p;
+  const Eigen::Vector3d p = now.R * grip_E1 + now.p;
   h.force_W = Clamp(op.stiffness_n_per_m * (p_des - p) + op.damping_n_s_per_m * (v_des - v),
                     op.max_force_n, &h.saturated);
-  const Eigen::Vector3d e_R = LogSO3(T_W_E1_des.rotation() * T_W_E1.rotation().transpose());
+  const Eigen::Vector3d e_R = LogSO3(desired.R * now.R.transpose());
   h.torque_W = Clamp(op.stiffness_nm_per_rad * e_R + op.damping_nm_s_per_rad * (w_des - w),
                      op.max_torque_nm, &h.saturated);
   return h;

@@ -95,7 +95,10 @@ nlohmann::json SimStatsJson(const SimulationResult& r, bool with_wall_time) {
                       {"evaluation", SessionStatsJson(r.evaluation)}};
   if (with_wall_time) {
     j["wall_time_s"] = r.wall_time_s;
-    j["steps_per_s"] = r.wall_time_s > 0 ? static_cast<double>(r.steps) / r.wall_time_s : 0.0;
+    j["planning_wall_s"] = r.planning_wall_s;
+    j["stepping_wall_s"] = r.stepping_wall_s;
+    j["steps_per_s"] =
+        r.stepping_wall_s > 0 ? static_cast<double>(r.steps) / r.stepping_wall_s : 0.0;
   }
   return j;
 }

@@ -110,6 +110,12 @@ Pose PairSimulator::T_W_E(int robot) const {
   return BodyPoseFromMj(impl_->d.get(), impl_->flange_body[robot]);
 }
 
+void PairSimulator::FlangeFrame(int robot, Eigen::Matrix3d* R_W_E, Eigen::Vector3d* p_W_E) const {
+  const int b = impl_->flange_body[robot];
+  *R_W_E = MatFromMj(impl_->d->xmat + 9 * b);
+  *p_W_E = VecFromMj(impl_->d->xpos + 3 * b);
+}
+
 void PairSimulator::FlangeVelocity(const Eigen::Vector3d& p_W, Eigen::Vector3d* v_W,
                                    Eigen::Vector3d* w_W) const {
   const Impl& s = *impl_;
@@ -173,9 +179,15 @@ StepStatus PairSimulator::Step() {
 }
 
 ClosureError PairSimulator::Closure() const {
-  const Pose T_E1_E2_now = T_W_E(0).inverse() * T_W_E(1);
-  const PoseError e = PoseDistance(impl_->T_E1_E2, T_E1_E2_now);
-  return {e.translation_m, e.rotation_rad};
+  Eigen::Matrix3d R_W_E1, R_W_E2;
+  Eigen::Vector3d p_W_E1, p_W_E2;
+  FlangeFrame(0, &R_W_E1, &p_W_E1);
+  FlangeFrame(1, &R_W_E2, &p_W_E2);
+  const Pose& T_E1_E2 = impl_->T_E1_E2;
+  // inverse(T_E1_E2) * inverse(T_W_E1) * T_W_E2, in plain matrices.
+  const Eigen::Matrix3d R_err = T_E1_E2.rotation().transpose() * R_W_E1.transpose() * R_W_E2;
+  const Eigen::Vector3d p_E1_E2 = R_W_E1.transpose() * (p_W_E2 - p_W_E1);
+  return {(p_E1_E2 - T_E1_E2.translation()).norm(), RotationAngle(R_err)};
 }
 
 Eigen::VectorXd PairSimulator::GravityBias(int robot, const Eigen::VectorXd& q1,

@@ -356,6 +356,7 @@ Scenario ParseScenario(const std::string& yaml, const std::string& source_name,
                "pipeline", "method"});
   Scenario s;
   s.source = source_name;
+  s.text = yaml;
   s.name = r.String(root, "name", "", "", true);
   const YAML::Node seed = root["seed"];
   if (seed.IsDefined()) {
@@ -405,19 +406,53 @@ void EmitPose(YAML::Emitter& e, const Pose& T) {
   e << YAML::EndMap;
 }
 
-void EmitSession(YAML::Emitter& e, const SessionSpec& s) {
+bool SameBits(const Pose& a, const Pose& b) {
+  return a.rotation() == b.rotation() && a.translation() == b.translation();
+}
+
+// Writes T as it was written in the source (`original`) when that still reads back to exactly T;
+// angles re-derived from a matrix would not round-trip bit for bit.
+void EmitPoseFrom(YAML::Emitter& e, const Pose& T, const YAML::Node& original) {
+  if (original.IsDefined() && original.IsMap()) {
+    try {
+      if (SameBits(Reader("", "").ReadPose(original, ""), T)) {
+        e << YAML::Flow << original;
+        return;
+      }
+    } catch (const InputError&) {
+    }
+  }
+  EmitPose(e, T);
+}
+
+void EmitSession(YAML::Emitter& e, const SessionSpec& s, const YAML::Node& original) {
   if (s.targets.empty()) {
     e << s.poses;
     return;
   }
   e << YAML::BeginSeq;
-  for (const Pose& T : s.targets) EmitPose(e, T);
+  for (std::size_t i = 0; i < s.targets.size(); ++i) {
+    EmitPoseFrom(e, s.targets[i],
+                 original.IsSequence() && i < original.size() ? original[i] : YAML::Node());
+  }
   e << YAML::EndSeq;
+}
+
+YAML::Node At(const YAML::Node& n, const std::string& key) {
+  return n.IsMap() ? n[key] : YAML::Node();
+}
+YAML::Node At(const YAML::Node& n, std::size_t i) {
+  return n.IsSequence() && i < n.size() ? n[i] : YAML::Node();
 }
 
 }  // namespace
 
 std::string ScenarioToYaml(const Scenario& s, const std::array<DhDeltas, 2>& true_deltas) {
+  YAML::Node src;
+  try {
+    src = YAML::Load(s.text);
+  } catch (const YAML::Exception&) {
+  }
   YAML::Emitter e;
   e.SetDoublePrecision(17);
   e << YAML::BeginMap;
@@ -431,7 +466,7 @@ std::string ScenarioToYaml(const Scenario& s, const std::array<DhDeltas, 2>& tru
     e << YAML::BeginMap;
     e << YAML::Key << "urdf" << YAML::Value << r.urdf_path;
     e << YAML::Key << "base" << YAML::Value;
-    EmitPose(e, r.T_W_M);
+    EmitPoseFrom(e, r.T_W_M, At(At(At(src, "robots"), i), "base"));
     e << YAML::Key << "q_seed_deg" << YAML::Value;
     EmitVector(e, std::vector<double>(r.q_seed.data(), r.q_seed.data() + r.q_seed.size()),
                180.0 / M_PI);
@@ -472,16 +507,17 @@ std::string ScenarioToYaml(const Scenario& s, const std::array<DhDeltas, 2>& tru
   e << YAML::Key << "coupler" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "file" << YAML::Value << s.coupler.file;
   e << YAML::Key << "T_E1_E2" << YAML::Value;
-  EmitPose(e, s.coupler.T_E1_E2);
+  EmitPoseFrom(e, s.coupler.T_E1_E2, At(At(src, "coupler"), "T_E1_E2"));
   e << YAML::EndMap;
   const OperatorSpec& o = s.op;
   e << YAML::Key << "operator" << YAML::Value << YAML::BeginMap;
+  const YAML::Node src_op = At(src, "operator");
   e << YAML::Key << "home" << YAML::Value;
-  EmitPose(e, o.T_W_E1_home);
+  EmitPoseFrom(e, o.T_W_E1_home, At(src_op, "home"));
   e << YAML::Key << "calibration" << YAML::Value;
-  EmitSession(e, o.calibration);
+  EmitSession(e, o.calibration, At(src_op, "calibration"));
   e << YAML::Key << "evaluation" << YAML::Value;
-  EmitSession(e, o.evaluation);
+  EmitSession(e, o.evaluation, At(src_op, "evaluation"));
   e << YAML::Key << "max_rotation_deg" << YAML::Value << o.max_rotation_rad * 180.0 / M_PI;
   e << YAML::Key << "min_rotation_deg" << YAML::Value << o.min_rotation_rad * 180.0 / M_PI;
   e << YAML::Key << "max_translation_m" << YAML::Value << o.max_translation_m;

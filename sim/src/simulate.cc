@@ -171,12 +171,12 @@ bool RunSession(Cell& cell, const Scenario& s, const std::vector<PlannedTarget>&
     const double t_move = sim.time();
     for (long k = 0; k < move_steps; ++k) {
       Eigen::Vector3d v_des, w_des, v, w;
-      const Pose T_des = path.At(sim.time() - t_move, cell.grip_E1, &v_des, &w_des);
-      const Pose T = sim.T_W_E(0);
-      const Eigen::Vector3d p_grip = T * cell.grip_E1;
+      const Frame desired = path.FrameAt(sim.time() - t_move, cell.grip_E1, &v_des, &w_des);
+      Frame now;
+      sim.FlangeFrame(0, &now.R, &now.p);
+      const Eigen::Vector3d p_grip = now.R * cell.grip_E1 + now.p;
       sim.FlangeVelocity(p_grip, &v, &w);
-      const HandWrench h =
-          ComputeHandWrench(op, T_des, v_des, w_des, T, v, w, cell.grip_E1);
+      const HandWrench h = ComputeHandWrench(op, desired, v_des, w_des, now, v, w, cell.grip_E1);
       out->max_hand_force_n = std::max(out->max_hand_force_n, h.force_W.norm());
       sim.SetHandWrench(h.force_W, h.torque_W, p_grip);
       if (!advance(true, false)) return false;
@@ -222,7 +222,10 @@ SimulationResult Simulate(const Scenario& scenario, const SimulateOptions& optio
                        {&scenario.op.evaluation, "evaluation", &result.evaluation}};
   for (const Job& job : jobs) {
     Rng rng(scenario.seed, std::string("targets/") + job.name);
+    const auto plan_start = std::chrono::steady_clock::now();
     const PlanResult plan = PlanSession(planning, scenario.op, *job.spec, cell.home, rng);
+    const auto run_start = std::chrono::steady_clock::now();
+    result.planning_wall_s += std::chrono::duration<double>(run_start - plan_start).count();
     if (!plan.ok) {
       result.status = SimStatus::kPlanningFailed;
       result.message = std::string(job.name) + " session: " + plan.message;
@@ -234,6 +237,8 @@ SimulationResult Simulate(const Scenario& scenario, const SimulateOptions& optio
       result.message = message;
       return result;
     }
+    result.stepping_wall_s +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count();
     result.steps += job.out->steps;
   }
   result.wall_time_s =

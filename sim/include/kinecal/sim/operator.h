@@ -19,6 +19,13 @@ namespace kinecal::sim {
 double MinJerk(double tau);
 double MinJerkRate(double tau);
 
+/// A rigid frame as plain rotation and origin, for the per-step hot path (Pose re-orthonormalises
+/// on construction, which costs an SVD).
+struct Frame {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+};
+
 /// A straight (geodesic) minimum-jerk path between two poses over `duration` seconds.
 class PosePath {
  public:
@@ -26,6 +33,9 @@ class PosePath {
   /// Pose at time t (clamped to [0, duration]), with the linear velocity of the point p_E fixed
   /// in the moving frame and the angular velocity (world axes).
   Pose At(double t, const Eigen::Vector3d& p_E, Eigen::Vector3d* v_W, Eigen::Vector3d* w_W) const;
+  /// The same as a Frame.
+  Frame FrameAt(double t, const Eigen::Vector3d& p_E, Eigen::Vector3d* v_W,
+                Eigen::Vector3d* w_W) const;
   double duration() const { return duration_; }
 
  private:
@@ -41,9 +51,11 @@ struct HandWrench {
   Eigen::Vector3d torque_W = Eigen::Vector3d::Zero();
   bool saturated = false;
 };
-HandWrench ComputeHandWrench(const OperatorSpec& op, const Pose& T_W_E1_des,
+/// Wrench pulling the grip point grip_E1 (in E1) from `now` towards `desired`; v, w are the grip
+/// point's linear and the coupler's angular velocity (world), v_des, w_des the path's.
+HandWrench ComputeHandWrench(const OperatorSpec& op, const Frame& desired,
                              const Eigen::Vector3d& v_des, const Eigen::Vector3d& w_des,
-                             const Pose& T_W_E1, const Eigen::Vector3d& v, const Eigen::Vector3d& w,
+                             const Frame& now, const Eigen::Vector3d& v, const Eigen::Vector3d& w,
                              const Eigen::Vector3d& grip_E1);
 
 /// A target with the joint values both arms reach it with (from IK on the true models).

@@ -48,6 +48,8 @@ class PairSimulator {
   Eigen::VectorXd qvel(int robot) const;
   /// Flange pose T_W_E of robot 0 or 1 from the last forward pass.
   Pose T_W_E(int robot) const;
+  /// The same as rotation R_W_E and origin p_W_E, without re-orthonormalising (the hot path).
+  void FlangeFrame(int robot, Eigen::Matrix3d* R_W_E, Eigen::Vector3d* p_W_E) const;
   /// Linear velocity of the point p_W fixed to flange 1, and angular velocity of flange 1 (world).
   void FlangeVelocity(const Eigen::Vector3d& p_W, Eigen::Vector3d* v_W, Eigen::Vector3d* w_W) const;
 

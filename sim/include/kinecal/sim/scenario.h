@@ -77,9 +77,9 @@ struct OperatorSpec {
   double move_s = 1.2;              ///< min-jerk move duration
   double hold_s = 0.2;              ///< hand keeps holding at the target before letting go
   double dwell_s = 0.8;             ///< released, at rest
-  double stiffness_n_per_m = 3000, damping_n_s_per_m = 150;
-  double stiffness_nm_per_rad = 150, damping_nm_s_per_rad = 6;
-  double max_force_n = 80, max_torque_nm = 15;
+  double stiffness_n_per_m = 6000, damping_n_s_per_m = 300;
+  double stiffness_nm_per_rad = 400, damping_nm_s_per_rad = 15;
+  double max_force_n = 120, max_torque_nm = 25;
   double joint_limit_margin_rad = 0.15;  ///< targets keep this far from joint limits
 };
 
@@ -103,6 +103,8 @@ struct Scenario {
   PhysicsSpec physics;
   std::string pipeline_yaml;        ///< the `pipeline:` section as YAML text ("" if absent)
   std::string method;               ///< the `method:` field ("" if absent)
+  std::string text;                 ///< the YAML text it was parsed from (poses in the resolved
+                                    ///< copy keep their written form, so they parse bit-exactly)
 };
 
 /// Reads a scenario file. Relative paths inside it are relative to the file's directory. Throws

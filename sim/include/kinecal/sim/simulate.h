@@ -75,6 +75,8 @@ struct SimulationResult {
   Pose T_E1_E2;                       ///< truth: the coupler
   SessionResult calibration, evaluation;
   double wall_time_s = 0.0;           ///< excluded from every file (not reproducible)
+  double planning_wall_s = 0.0;       ///< of which planning the operator's targets
+  double stepping_wall_s = 0.0;       ///< of which running the sessions
   long steps = 0;
   std::string mjcf;
 };

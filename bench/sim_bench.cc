@@ -1,0 +1,93 @@
+// Simulator speed: the harness (controllers, operator, sampling, checks around mj_step) against a
+// bare mj_step loop on the same model, side by side; and the paper scenario end to end.
+//   build/bench/sim_bench [--benchmark_filter=...]
+// Floors (issue 4): harness >= 0.85x bare steps/s; paper scenario end to end < 5 s on one core.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+
+#include "kinecal/sim/simulate.h"
+#include "mj_convert.h"
+
+namespace kinecal::sim {
+namespace {
+
+std::string ScenarioPath(const std::string& name) {
+  return std::string(KINECAL_SOURCE_DIR) + "/scenarios/" + name + ".yaml";
+}
+
+double Seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+// mj_step alone on the cell's model: contacts off as in the harness, gravity held by a constant
+// qfrc_applied = qfrc_bias at the home pose, no operator, sampling or checks.
+long BareSteps(const Cell& cell, long steps) {
+  MjModelPtr m = LoadMjcfFromString(cell.mjcf, "bare");
+  m->opt.disableflags |= mjDSBL_CONTACT;
+  MjDataPtr d(mj_makeData(m.get()));
+  for (int i = 0; i < 6; ++i) {
+    d->qpos[i] = cell.home.q1[i];
+    d->qpos[6 + i] = cell.home.q2[i];
+  }
+  mj_forward(m.get(), d.get());
+  for (int i = 0; i < m->nv; ++i) d->qfrc_applied[i] = d->qfrc_bias[i];
+  for (long k = 0; k < steps; ++k) mj_step(m.get(), d.get());
+  benchmark::DoNotOptimize(d->qpos[0]);
+  return steps;
+}
+
+// Both loops in the same iteration, so machine load affects them alike.
+void BM_HarnessVsBare(benchmark::State& state) {
+  Scenario s = LoadScenario(ScenarioPath("paper_ur10_pair"));
+  s.op.calibration.poses = 8;
+  Cell cell = BuildCell(s);
+  Rng rng(s.seed, "targets/calibration");
+  const PlanResult plan = PlanSession(MakePlanningCell(cell, s), s.op, s.op.calibration, cell.home, rng);
+  if (!plan.ok) {
+    state.SkipWithError(plan.message.c_str());
+    return;
+  }
+  SimulateOptions options;
+  double bare_s = 0, harness_s = 0;
+  long bare_steps = 0, harness_steps = 0;
+  for (auto _ : state) {
+    SessionResult out;
+    std::string message;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!RunSession(cell, s, plan.targets, "calibration", options, &out, &message)) {
+      state.SkipWithError(message.c_str());
+      return;
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    bare_steps += BareSteps(cell, out.steps);
+    const auto t2 = std::chrono::steady_clock::now();
+    harness_steps += out.steps;
+    harness_s += Seconds(t0, t1);
+    bare_s += Seconds(t1, t2);
+  }
+  state.counters["harness_steps_per_s"] = harness_steps / harness_s;
+  state.counters["bare_steps_per_s"] = bare_steps / bare_s;
+  state.counters["ratio"] = (harness_steps / harness_s) / (bare_steps / bare_s);
+}
+BENCHMARK(BM_HarnessVsBare)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The paper scenario: plan and simulate both sessions (37 + 21 poses).
+void BM_PaperScenarioSimulate(benchmark::State& state) {
+  const Scenario s = LoadScenario(ScenarioPath("paper_ur10_pair"));
+  for (auto _ : state) {
+    const SimulationResult r = Simulate(s);
+    if (r.status != SimStatus::kOk) {
+      state.SkipWithError(r.message.c_str());
+      return;
+    }
+    state.counters["sim_time_s"] = r.calibration.sim_time_s + r.evaluation.sim_time_s;
+    state.counters["steps_per_s"] = r.steps / r.stepping_wall_s;
+  }
+}
+BENCHMARK(BM_PaperScenarioSimulate)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+}  // namespace kinecal::sim
+
+BENCHMARK_MAIN();

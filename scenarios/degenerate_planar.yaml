@@ -1,0 +1,47 @@
+# Degenerate script: the operator only turns the coupler about one axis (flange 1's x axis at
+# home, which is vertical), so every relative rotation shares that axis and T_M1_M2 is not
+# determined. kinecal run must exit 3 and say why. Otherwise the paper scenario.
+name: degenerate_planar
+seed: 3
+robots:
+  - urdf: ../models/ur10/ur10.urdf
+    base: {translation_m: [0, 0, 0], rpy_deg: [0, 0, 0]}
+    q_seed_deg: [164, -87, 104, -18, 74, -90]
+    deviations: {sigma_length_mm: 0.3, sigma_angle_mrad: 0.3}
+    sampling:
+      rate_hz: 125
+      encoder_noise_rad: 2.0e-5
+      encoder_resolution_rad: 1.2e-6
+      clock_offset_s: 0.0013
+      clock_drift_ppm: 20
+      latency_s: 0.005
+      latency_jitter_s: 0.001
+      drop_probability: 0.001
+  - urdf: ../models/ur10/ur10.urdf
+    base: {translation_m: [1.4, 0, 0], rpy_deg: [0, 0, 180]}
+    q_seed_deg: [164, -87, 104, -18, 74, 90]
+    deviations: {sigma_length_mm: 0.3, sigma_angle_mrad: 0.3}
+    sampling:
+      rate_hz: 125
+      encoder_noise_rad: 2.0e-5
+      encoder_resolution_rad: 1.2e-6
+      clock_offset_s: 0.0051
+      clock_drift_ppm: -15
+      latency_s: 0.005
+      latency_jitter_s: 0.001
+      drop_probability: 0.001
+coupler:
+  file: ../models/couplers/destaco_tp30.yaml
+  # Gaspar et al. 2018, Table 1 (mean): translation in mm, fixed-axis xyz angles in degrees.
+  T_E1_E2: {translation_mm: [-0.94, -0.92, 25.82], rpy_deg: [-179.95, -0.15, -1.10]}
+operator:
+  home: {translation_m: [0.7, 0, 0.5], rpy_deg: [0, 90, 0]}
+  calibration: 37
+  evaluation: 21
+  rotation_axis: [1, 0, 0]
+  max_rotation_deg: 35
+  min_rotation_deg: 10
+  max_translation_m: 0.12
+  move_s: 1.2
+  hold_s: 0.2
+  dwell_s: 0.8

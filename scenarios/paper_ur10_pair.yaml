@@ -1,0 +1,49 @@
+# The experiment of Gaspar et al. 2018: two UR-10 (CB3) arms facing each other 1.4 m apart, joined
+# by a Destaco TP-30 tool changer pair whose true pose is the paper's Table 1 mean. An operator
+# guides the coupled pair through 37 calibration and 21 evaluation poses in freedrive.
+# Error sources of a real cell: per-robot DH deviations of the size factory calibration corrects
+# (../shared/notes/simulation.md: 0.3 mm / 0.3 mrad per parameter explains Table 1's spread),
+# encoder noise, 125 Hz controllers on unsynchronised clocks, RTDE latency with jitter, rare drops.
+name: paper_ur10_pair
+seed: 2018
+robots:
+  - urdf: ../models/ur10/ur10.urdf
+    base: {translation_m: [0, 0, 0], rpy_deg: [0, 0, 0]}
+    q_seed_deg: [164, -87, 104, -18, 74, -90]
+    deviations: {sigma_length_mm: 0.3, sigma_angle_mrad: 0.3}
+    sampling:
+      rate_hz: 125
+      encoder_noise_rad: 2.0e-5
+      encoder_resolution_rad: 1.2e-6
+      clock_offset_s: 0.0013
+      clock_drift_ppm: 20
+      latency_s: 0.005
+      latency_jitter_s: 0.001
+      drop_probability: 0.001
+  - urdf: ../models/ur10/ur10.urdf
+    base: {translation_m: [1.4, 0, 0], rpy_deg: [0, 0, 180]}
+    q_seed_deg: [164, -87, 104, -18, 74, 90]
+    deviations: {sigma_length_mm: 0.3, sigma_angle_mrad: 0.3}
+    sampling:
+      rate_hz: 125
+      encoder_noise_rad: 2.0e-5
+      encoder_resolution_rad: 1.2e-6
+      clock_offset_s: 0.0051
+      clock_drift_ppm: -15
+      latency_s: 0.005
+      latency_jitter_s: 0.001
+      drop_probability: 0.001
+coupler:
+  file: ../models/couplers/destaco_tp30.yaml
+  # Gaspar et al. 2018, Table 1 (mean): translation in mm, fixed-axis xyz angles in degrees.
+  T_E1_E2: {translation_mm: [-0.94, -0.92, 25.82], rpy_deg: [-179.95, -0.15, -1.10]}
+operator:
+  home: {translation_m: [0.7, 0, 0.5], rpy_deg: [0, 90, 0]}
+  calibration: 37
+  evaluation: 21
+  max_rotation_deg: 35
+  min_rotation_deg: 10
+  max_translation_m: 0.12
+  move_s: 1.2
+  hold_s: 0.2
+  dwell_s: 0.8

@@ -1,0 +1,89 @@
+#include "kinecal/sim/pair_simulator.h"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "kinecal/sim/simulate.h"
+#include "sim_testing.h"
+
+namespace kinecal::sim {
+namespace {
+
+constexpr int kControlEvery = 8;  // 125 Hz controllers at dt = 1 ms
+
+// Runs the released pair (no hand) with both controllers compensating gravity at 125 Hz.
+// Returns the largest flange-1 displacement from the start [m]; fails the test on any warning.
+double RunReleased(Cell& cell, int steps, ClosureError* worst_closure) {
+  PairSimulator& sim = *cell.sim;
+  const Eigen::Vector3d p0 = sim.T_W_E(0).translation();
+  double max_disp = 0.0;
+  for (int k = 0; k < steps; ++k) {
+    if (k % kControlEvery == 0) {
+      for (int r = 0; r < 2; ++r) sim.SetJointTorques(r, cell.controllers[r]->Torque(sim.q(r)));
+    }
+    const StepStatus st = sim.Step();
+    EXPECT_TRUE(st.ok) << st.message;
+    if (!st.ok) break;
+    max_disp = std::max(max_disp, (sim.T_W_E(0).translation() - p0).norm());
+    const ClosureError c = sim.Closure();
+    worst_closure->translation_m = std::max(worst_closure->translation_m, c.translation_m);
+    worst_closure->rotation_rad = std::max(worst_closure->rotation_rad, c.rotation_rad);
+  }
+  return max_disp;
+}
+
+// Freedrive with friction: a released pair stays where it was left, even though each controller
+// compensates gravity with its nominal model of a deviating arm.
+TEST(PairSimulator, ReleasedPairStaysPutFor10s) {
+  const Scenario s = testing::ShortScenario("paper_ur10_pair");
+  Cell cell = BuildCell(s);
+  ClosureError closure;
+  const double disp = RunReleased(cell, 10000, &closure);
+  EXPECT_LT(disp, 1e-4) << "released pair moved " << disp * 1e3 << " mm in 10 s";
+  EXPECT_LT(closure.translation_m, 1e-6);
+  EXPECT_LT(closure.rotation_rad, 1e-5);
+  RecordProperty("drift_um", std::to_string(disp * 1e6));
+  RecordProperty("closure_rest_um", std::to_string(closure.translation_m * 1e6));
+}
+
+// Without friction and with the payload configured 2 kg light, the released pair sags: the
+// friction above is what holds it, not a lucky balance.
+TEST(PairSimulator, WrongPayloadWithoutFrictionSags) {
+  Scenario s = testing::ShortScenario("ideal");
+  for (RobotSpec& r : s.robots) {
+    std::fill(r.frictionloss.begin(), r.frictionloss.end(), 0.0);
+    r.payload_error_kg = -2.0;
+  }
+  Cell cell = BuildCell(s);
+  ClosureError closure;
+  const double disp = RunReleased(cell, 1000, &closure);
+  EXPECT_GT(disp, 1e-3);
+}
+
+TEST(PairSimulator, NonFiniteTorqueStopsWithAMessage) {
+  const Scenario s = testing::ShortScenario("ideal");
+  Cell cell = BuildCell(s);
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(6);
+  tau[1] = std::numeric_limits<double>::quiet_NaN();
+  cell.sim->SetJointTorques(0, tau);
+  const StepStatus st = cell.sim->Step();
+  EXPECT_FALSE(st.ok);
+  EXPECT_NE(st.message.find("t = 0"), std::string::npos) << st.message;
+}
+
+TEST(PairSimulator, CollisionQueryFindsFoldedArm) {
+  const Scenario s = testing::ShortScenario("ideal");
+  Cell cell = BuildCell(s);
+  EXPECT_EQ(cell.sim->Collisions(cell.home.q1, cell.home.q2).contacts, 0);
+  Eigen::VectorXd folded = cell.home.q1;
+  folded[2] = 3.0;  // elbow folded back onto the upper arm
+  const CollisionReport c = cell.sim->Collisions(folded, cell.home.q2);
+  EXPECT_GT(c.contacts, 0);
+  EXPECT_FALSE(c.first_pair.empty());
+  // The query leaves the simulation state alone.
+  EXPECT_LT((cell.sim->q(0) - cell.home.q1).norm(), 1e-15);
+}
+
+}  // namespace
+}  // namespace kinecal::sim

@@ -1,0 +1,113 @@
+#include "kinecal/sim/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "kinecal/atomic_file.h"
+#include "kinecal/input_error.h"
+#include "sim_testing.h"
+
+namespace kinecal::sim {
+namespace {
+
+using kinecal::testing::PoseNear;
+using kinecal::testing::SourcePath;
+
+// Every shipped scenario must load (style rule 16: data and code cannot drift).
+TEST(Scenario, EveryShippedFileLoads) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(SourcePath("scenarios"))) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const Scenario s = LoadScenario(entry.path().string());
+    EXPECT_FALSE(s.name.empty());
+    EXPECT_EQ(s.robots[0].q_seed.size(), 6);
+    EXPECT_GE(s.op.calibration.poses, 3);
+    ++count;
+  }
+  EXPECT_GE(count, 7);
+}
+
+TEST(Scenario, PaperScenarioHasTable1Coupler) {
+  const Scenario s = LoadScenario(testing::ScenarioPath("paper_ur10_pair"));
+  EXPECT_EQ(s.op.calibration.poses, 37);
+  EXPECT_EQ(s.op.evaluation.poses, 21);
+  EXPECT_NEAR(s.coupler.T_E1_E2.translation().z(), 0.02582, 1e-12);
+  const Eigen::Vector3d rpy_deg = RpyFromRotation(s.coupler.T_E1_E2.rotation()) * 180.0 / M_PI;
+  EXPECT_NEAR(rpy_deg.x(), -179.95, 1e-9);
+  EXPECT_NEAR(rpy_deg.y(), -0.15, 1e-9);
+  EXPECT_NEAR(rpy_deg.z(), -1.10, 1e-9);
+  EXPECT_DOUBLE_EQ(s.robots[0].sampling.rate_hz, 125.0);
+  EXPECT_NEAR((s.robots[1].T_W_M.translation() - s.robots[0].T_W_M.translation()).norm(), 1.4,
+              1e-12);
+}
+
+std::string Replace(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// A bad entry is reported with file:line and the dotted field name.
+TEST(Scenario, BadEntriesNameFileLineAndField) {
+  const std::string path = testing::ScenarioPath("ideal");
+  const std::string text = ReadFile(path);
+  const std::string dir = SourcePath("scenarios");
+  struct Case {
+    std::string from, to, field;
+  };
+  const Case cases[] = {
+      {"q_seed_deg: [164, -87, 104, -18, 74, -90]", "q_seed_deg: [164, -87]", "robots[0].q_seed_deg"},
+      {"rate_hz: 125}", "rate_hz: fast}", "robots[0].sampling.rate_hz"},
+      {"calibration: 37", "calibrations: 37", "operator.calibrations"},
+      {"max_rotation_deg: 35", "max_rotation_deg: 400", "operator.max_rotation_deg"},
+      {"file: ../models/couplers/destaco_tp30.yaml", "file: nowhere.yaml", "coupler.file"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.field);
+    try {
+      ParseScenario(Replace(text, c.from, c.to), "bad.yaml", dir);
+      ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "bad.yaml");
+      EXPECT_GT(e.line(), 0);
+      EXPECT_EQ(e.field(), c.field);
+      EXPECT_EQ(std::string(e.what()).rfind("bad.yaml:", 0), 0u) << e.what();
+    }
+  }
+  EXPECT_THROW(ParseScenario("name: [unclosed", "bad.yaml", dir), InputError);
+  EXPECT_THROW(LoadScenario("/nonexistent/scenario.yaml"), InputError);
+}
+
+// The resolved scenario reads back to the same run.
+TEST(Scenario, ResolvedYamlRoundTrips) {
+  const Scenario s = LoadScenario(testing::ScenarioPath("paper_ur10_pair"));
+  DhDeltas d;
+  d.delta_theta = {1e-4, 0, 0, 0, 0, 2e-4};
+  d.delta_a = {0, 3e-4, 0, 0, 0, 0};
+  d.delta_d = {0, 0, -1e-4, 0, 0, 0};
+  d.delta_alpha = {0, 0, 0, 5e-5, 0, 0};
+  const std::string yaml = ScenarioToYaml(s, {d, d});
+  const Scenario r = ParseScenario(yaml, "resolved.yaml", "/");
+  EXPECT_EQ(r.seed, s.seed);
+  EXPECT_EQ(r.name, s.name);
+  EXPECT_TRUE(PoseNear(r.coupler.T_E1_E2, s.coupler.T_E1_E2, 1e-15, 1e-15));
+  EXPECT_TRUE(PoseNear(r.robots[1].T_W_M, s.robots[1].T_W_M, 1e-15, 1e-15));
+  EXPECT_TRUE(PoseNear(r.op.T_W_E1_home, s.op.T_W_E1_home, 1e-15, 1e-15));
+  EXPECT_EQ(r.robots[0].deviations.explicit_deltas.delta_a, d.delta_a);
+  EXPECT_EQ(r.robots[1].deviations.explicit_deltas.delta_theta, d.delta_theta);
+  EXPECT_EQ(r.robots[0].sampling.latency_s, s.robots[0].sampling.latency_s);
+  EXPECT_EQ(r.robots[1].sampling.clock_drift_ppm, s.robots[1].sampling.clock_drift_ppm);
+  EXPECT_EQ(r.op.calibration.poses, 37);
+  EXPECT_EQ(r.physics.weld_solimp, s.physics.weld_solimp);
+  // Poses keep their written form, so they read back bit for bit.
+  EXPECT_EQ(r.coupler.T_E1_E2.rotation(), s.coupler.T_E1_E2.rotation());
+  EXPECT_EQ(r.robots[1].T_W_M.rotation(), s.robots[1].T_W_M.rotation());
+  const std::string again = ScenarioToYaml(r, {d, d});
+  EXPECT_EQ(again.substr(again.find("\nseed")), yaml.substr(yaml.find("\nseed")));
+}
+
+}  // namespace
+}  // namespace kinecal::sim

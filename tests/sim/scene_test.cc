@@ -1,0 +1,66 @@
+#include "kinecal/sim/scene.h"
+
+#include <gtest/gtest.h>
+
+#include "kinecal/sim/pair_simulator.h"
+#include "kinecal/sim/random.h"
+#include "kinecal/sim/sim_error.h"
+#include "kinecal/sim/simulate.h"
+#include "sim_testing.h"
+
+namespace kinecal::sim {
+namespace {
+
+using kinecal::testing::PoseNear;
+
+// The generated scene reproduces core's FK of the TRUE robots (with DH deviations) exactly: the
+// bodies are built from the same joint origins.
+TEST(Scene, MujocoFlangesMatchCoreFkOfTrueModels) {
+  const Scenario s = testing::ShortScenario("kinematic_errors");
+  Cell cell = BuildCell(s);
+  ASSERT_FALSE(cell.true_deltas[0].empty());
+  Rng rng(1, "scene_test");
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::VectorXd q1 = testing::RandomJoints(rng, 3.0);
+    const Eigen::VectorXd q2 = testing::RandomJoints(rng, 3.0);
+    cell.sim->Reset(q1, q2);
+    EXPECT_TRUE(PoseNear(cell.sim->T_W_E(0), s.robots[0].T_W_M * cell.truth[0].Fk(q1), 1e-12, 1e-12));
+    EXPECT_TRUE(PoseNear(cell.sim->T_W_E(1), s.robots[1].T_W_M * cell.truth[1].Fk(q2), 1e-12, 1e-12));
+    // ... and differs from the nominal FK by the deviations (sub-mm, but not zero).
+    const PoseError e = PoseDistance(cell.sim->T_W_E(0), s.robots[0].T_W_M * cell.nominal[0].Fk(q1));
+    EXPECT_GT(e.translation_m, 1e-5);
+    EXPECT_LT(e.translation_m, 2e-2);
+  }
+}
+
+// The weld's explicit relpose is T_E1_E2: at the home configuration (IK-closed) the closure error
+// is zero, not the pose at qpos0.
+TEST(Scene, WeldTargetIsTheScenarioCoupler) {
+  const Scenario s = testing::ShortScenario("paper_ur10_pair");
+  Cell cell = BuildCell(s);
+  const ClosureError c = cell.sim->Closure();
+  EXPECT_LT(c.translation_m, 1e-11);
+  EXPECT_LT(c.rotation_rad, 1e-11);
+  const std::string& mjcf = cell.mjcf;
+  EXPECT_NE(mjcf.find("relpose=\""), std::string::npos);
+  EXPECT_NE(mjcf.find("body1=\"r1_tool0\" body2=\"r2_tool0\""), std::string::npos);
+  EXPECT_NE(mjcf.find("name=\"r2_wrist_3_joint\""), std::string::npos);
+}
+
+TEST(Scene, ControllerModelLoads) {
+  const Scenario s = testing::ShortScenario("ideal");
+  const RobotModel model = RobotModel::FromUrdfFile(s.robots[0].urdf_path);
+  SceneRobot r{"r1_", model, s.robots[0].urdf_path, Pose(), s.robots[0].damping,
+               s.robots[0].frictionloss, s.robots[0].armature, 0.2, 0.0129, 0.032};
+  const std::string mjcf = BuildControllerMjcf(r, Eigen::Vector3d(0, 0, -9.81));
+  EXPECT_NE(mjcf.find("gravity=\"0 0 -9.8100000000000005\""), std::string::npos);
+  EXPECT_EQ(mjcf.find("weld"), std::string::npos);
+}
+
+TEST(Scene, MujocoRejectionIsATypedError) {
+  EXPECT_THROW(PairSimulator("<mujoco><worldbody><body name=\"x\"><geom type=\"nonsense\"/></body></worldbody></mujoco>", Pose()),
+               SimError);
+}
+
+}  // namespace
+}  // namespace kinecal::sim

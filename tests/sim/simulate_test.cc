@@ -1,0 +1,137 @@
+#include "kinecal/sim/simulate.h"
+
+#include <gtest/gtest.h>
+
+#include "kinecal/sim/ik.h"
+#include "kinecal/sim/outputs.h"
+#include "sim_testing.h"
+
+namespace kinecal::sim {
+namespace {
+
+// Floors of the issue: closure error below 5 um while guiding and below 1 um at rest.
+constexpr double kMaxClosureMoving_m = 5e-6;
+constexpr double kMaxClosureRest_m = 1e-6;
+
+class ShortRun : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    scenario_ = new Scenario(testing::ShortScenario("paper_ur10_pair", 6, 4));
+    result_ = new SimulationResult(Simulate(*scenario_));
+  }
+  static void TearDownTestSuite() {
+    delete result_;
+    delete scenario_;
+  }
+  static Scenario* scenario_;
+  static SimulationResult* result_;
+};
+Scenario* ShortRun::scenario_ = nullptr;
+SimulationResult* ShortRun::result_ = nullptr;
+
+TEST_F(ShortRun, CompletesWithClosureWithinFloors) {
+  ASSERT_EQ(result_->status, SimStatus::kOk) << result_->message;
+  for (const SessionResult* s : {&result_->calibration, &result_->evaluation}) {
+    SCOPED_TRACE(s->name);
+    EXPECT_LT(s->max_closure_moving_m, kMaxClosureMoving_m);
+    EXPECT_LT(s->max_closure_rest_m, kMaxClosureRest_m);
+    EXPECT_GT(s->max_closure_moving_m, 0.0);
+    RecordProperty(s->name + "_closure_moving_um", std::to_string(s->max_closure_moving_m * 1e6));
+    RecordProperty(s->name + "_closure_rest_um", std::to_string(s->max_closure_rest_m * 1e6));
+  }
+}
+
+TEST_F(ShortRun, EveryTargetGivesAStationaryInterval) {
+  ASSERT_EQ(result_->status, SimStatus::kOk) << result_->message;
+  EXPECT_EQ(result_->calibration.stationary.size(), 6u);
+  EXPECT_EQ(result_->evaluation.stationary.size(), 4u);
+  for (const StationaryInterval& i : result_->calibration.stationary) {
+    EXPECT_GT(i.end_s - i.start_s, 0.25) << "target " << i.target;
+  }
+}
+
+// The operator reaches each target: at the end of its dwell the coupler is near the target. The
+// hand is compliant and the joints have friction, so "near" is millimetres and a few degrees.
+constexpr double kReachTolerance_m = 1e-2;
+constexpr double kReachTolerance_rad = 0.05;
+TEST_F(ShortRun, OperatorReachesTargets) {
+  ASSERT_EQ(result_->status, SimStatus::kOk) << result_->message;
+  const SessionResult& s = result_->calibration;
+  const Cell cell = BuildCell(*scenario_);
+  for (const StationaryInterval& i : s.stationary) {
+    // The last trajectory sample of the interval.
+    const TrajectorySample* last = nullptr;
+    for (const TrajectorySample& x : s.trajectory) {
+      if (x.t <= i.end_s + 1e-9) last = &x;
+    }
+    ASSERT_NE(last, nullptr);
+    const Pose T_W_E1 = scenario_->robots[0].T_W_M * cell.truth[0].Fk(last->q1);
+    const PoseError e = PoseDistance(T_W_E1, s.targets[i.target].T_W_E1);
+    EXPECT_LT(e.translation_m, kReachTolerance_m) << "target " << i.target;
+    EXPECT_LT(e.rotation_rad, kReachTolerance_rad) << "target " << i.target;
+  }
+}
+
+TEST_F(ShortRun, JointLimitsHeld) {
+  ASSERT_EQ(result_->status, SimStatus::kOk) << result_->message;
+  const Cell cell = BuildCell(*scenario_);
+  for (const SessionResult* s : {&result_->calibration, &result_->evaluation}) {
+    for (const TrajectorySample& x : s->trajectory) {
+      ASSERT_TRUE(WithinLimits(cell.truth[0], x.q1, 0.0)) << "t = " << x.t;
+      ASSERT_TRUE(WithinLimits(cell.truth[1], x.q2, 0.0)) << "t = " << x.t;
+    }
+  }
+}
+
+TEST_F(ShortRun, LogsHaveTheConfiguredRateAndLatency) {
+  ASSERT_EQ(result_->status, SimStatus::kOk) << result_->message;
+  for (int r = 0; r < 2; ++r) {
+    const std::vector<Packet>& p = result_->calibration.packets[r];
+    ASSERT_GT(p.size(), 100u);
+    const double rate = (p.size() - 1) / (p.back().sample_time_s - p.front().sample_time_s);
+    EXPECT_NEAR(rate, 125.0, 0.5);
+    double mean_delay = 0;
+    for (const Packet& x : p) mean_delay += x.arrival_s - x.sample_time_s;
+    EXPECT_NEAR(mean_delay / p.size(), scenario_->robots[r].sampling.latency_s, 3e-4);
+  }
+}
+
+// Same scenario and seed: identical logs; another seed: different ones.
+TEST_F(ShortRun, Deterministic) {
+  ASSERT_EQ(result_->status, SimStatus::kOk) << result_->message;
+  const SimulationResult again = Simulate(*scenario_);
+  ASSERT_EQ(again.status, SimStatus::kOk);
+  for (int r = 0; r < 2; ++r) {
+    EXPECT_EQ(RtdeCsv(again.calibration.packets[r]), RtdeCsv(result_->calibration.packets[r]));
+    EXPECT_EQ(RtdeCsv(again.evaluation.packets[r]), RtdeCsv(result_->evaluation.packets[r]));
+  }
+  EXPECT_EQ(TruthJson(again).dump(), TruthJson(*result_).dump());
+  Scenario other = *scenario_;
+  other.seed += 1;
+  const SimulationResult different = Simulate(other);
+  EXPECT_NE(RtdeCsv(different.calibration.packets[0]), RtdeCsv(result_->calibration.packets[0]));
+}
+
+TEST(Simulate, ClosureBeyondTheBoundIsDivergence) {
+  Scenario s = testing::ShortScenario("ideal", 3, 3);
+  s.physics.max_closure_error_m = 1e-9;
+  const SimulationResult r = Simulate(s);
+  EXPECT_EQ(r.status, SimStatus::kDiverged);
+  EXPECT_NE(r.message.find("closure error"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("t = "), std::string::npos) << r.message;
+}
+
+TEST(Simulate, DeviationsAreDrawnFromTheSeed) {
+  const Scenario s = testing::ShortScenario("paper_ur10_pair");
+  const DhDeltas a = TrueDeltas(s, 0, 6), b = TrueDeltas(s, 0, 6), c = TrueDeltas(s, 1, 6);
+  EXPECT_EQ(a.delta_a, b.delta_a);
+  EXPECT_NE(a.delta_a, c.delta_a);
+  double sum2 = 0;
+  for (double x : a.delta_d) sum2 += x * x;
+  EXPECT_LT(std::sqrt(sum2 / 6), 1e-3);
+  EXPECT_GT(std::sqrt(sum2 / 6), 3e-5);
+  EXPECT_TRUE(TrueDeltas(testing::ShortScenario("ideal"), 0, 6).empty());
+}
+
+}  // namespace
+}  // namespace kinecal::sim
