@@ -5,6 +5,9 @@ add_library(kinecal_core
   src/robot_model.cc
   src/atomic_file.cc
   src/input_error.cc
+  src/solver.cc
+  src/pose_pairs_io.cc
+  src/result_json.cc
 )
 add_library(kinecal::core ALIAS kinecal_core)
 target_include_directories(kinecal_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -2,7 +2,7 @@ include(GoogleTest)
 
 # A small shared testing library: pose matchers and seeded synthetic data.
 add_library(kinecal_testing INTERFACE)
-target_include_directories(kinecal_testing INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(kinecal_testing INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/testing)
 target_link_libraries(kinecal_testing INTERFACE kinecal::core GTest::gtest GTest::gtest_main)
 target_compile_definitions(kinecal_testing INTERFACE
   KINECAL_SOURCE_DIR="${KINECAL_SOURCE_DIR}"

@@ -169,6 +169,50 @@ std::vector<Pose> RobotModel::FkAll(const Eigen::VectorXd& q) const {
   return out;
 }
 
+Eigen::MatrixXd RobotModel::Jacobian(const Eigen::VectorXd& q) const {
+  const std::vector<Pose> frames = FkAll(q);
+  const Eigen::Vector3d p_tip = frames.back().translation();
+  Eigen::MatrixXd J(6, dof());
+  for (int i = 0; i < dof(); ++i) {
+    const Eigen::Vector3d z = frames[i].rotation() * joints_[i].axis;
+    if (joints_[i].type == JointInfo::Type::kPrismatic) {
+      J.col(i) << z, Eigen::Vector3d::Zero();
+    } else {
+      J.col(i) << z.cross(p_tip - frames[i].translation()), z;
+    }
+  }
+  return J;
+}
+
+IkResult SolveIk(const RobotModel& model, const Pose& T_root_tip, const Eigen::VectorXd& q_seed,
+                 int max_iterations) {
+  constexpr double kTolerance = 1e-10;
+  constexpr double kDamping = 1e-6;
+  constexpr double kMaxStep = 0.3;  // [rad] per iteration, keeps the iteration in one branch
+  IkResult r;
+  r.q = q_seed;
+  for (r.iterations = 0; r.iterations <= max_iterations; ++r.iterations) {
+    const Pose T = model.Fk(r.q);
+    Vector6d e;
+    e.head<3>() = T_root_tip.translation() - T.translation();
+    e.tail<3>() = LogSO3(T_root_tip.rotation() * T.rotation().transpose());
+    r.position_error_m = e.head<3>().norm();
+    r.rotation_error_rad = e.tail<3>().norm();
+    if (r.position_error_m < kTolerance && r.rotation_error_rad < kTolerance) {
+      r.converged = true;
+      return r;
+    }
+    if (r.iterations == max_iterations) break;
+    const Eigen::MatrixXd J = model.Jacobian(r.q);
+    const Eigen::MatrixXd JJt = J * J.transpose() + kDamping * Eigen::MatrixXd::Identity(6, 6);
+    Eigen::VectorXd dq = J.transpose() * JJt.ldlt().solve(e);
+    const double n = dq.cwiseAbs().maxCoeff();
+    if (n > kMaxStep) dq *= kMaxStep / n;
+    r.q += dq;
+  }
+  return r;
+}
+
 DhDeltas ReadUrCalibration(const std::string& path) {
   std::istringstream in(ReadFile(path));
   DhDeltas deltas;

@@ -65,12 +65,27 @@ class RobotModel {
   Pose Fk(const Eigen::VectorXd& q) const;
   /// The pose of every moving joint's child link in the root frame, and the tip last.
   std::vector<Pose> FkAll(const Eigen::VectorXd& q) const;
+  /// Geometric Jacobian (6 x dof) of the tip in the root frame: rows [v; omega], v the velocity
+  /// of the tip origin.
+  Eigen::MatrixXd Jacobian(const Eigen::VectorXd& q) const;
 
  private:
   std::string name_, source_, root_link_, tip_link_;
   std::vector<JointInfo> joints_;
   Pose T_last_tip_;  // fixed offset from the last moving joint's child link to the tip
 };
+
+struct IkResult {
+  bool converged = false;
+  Eigen::VectorXd q;
+  double position_error_m = 0, rotation_error_rad = 0;
+  int iterations = 0;
+};
+/// Numerical inverse kinematics (damped least squares from q_seed) for the tip pose
+/// T_root_tip. Converged when position and rotation errors are below 1e-10 m / 1e-10 rad.
+/// Joint limits are not enforced; check the returned q.
+IkResult SolveIk(const RobotModel& model, const Pose& T_root_tip, const Eigen::VectorXd& q_seed,
+                 int max_iterations = 200);
 
 /// Standard DH chain T_0_n = prod_i Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i) (for tests and tools).
 Pose DhChain(const std::vector<double>& theta, const std::vector<double>& d,

@@ -30,7 +30,7 @@ enum class Method {
   kDaniilidis,       ///< Daniilidis 1999 (dual quaternion SVD), all i<j motions
   kShah,             ///< Shah 2013, AX=YB on absolute poses (Kronecker SVD)
   kLi,               ///< Li, Wang & Wu 2010, AX=YB on absolute poses (joint linear LSQ)
-  kRefined,          ///< Shah initialisation + Gauss-Newton on SE(3) over absolute poses
+  kRefined,          ///< Shah initialisation + Levenberg-Marquardt on SE(3) over absolute poses
 };
 
 /// All methods, in a fixed order (for parameterised tests and the benchmark).
@@ -50,7 +50,7 @@ struct SolveOptions {
   double min_axis_spread = 1e-3;
   /// Largest relative rotation between samples must exceed this [rad] (too little rotation).
   double min_rotation_rad = 1e-3;
-  /// kRefined: Gauss-Newton iterations and convergence threshold on the step norm.
+  /// kRefined: Levenberg-Marquardt iterations and convergence threshold on the step norm.
   int max_iterations = 50;
   double step_tolerance = 1e-12;
 };

@@ -1,0 +1,45 @@
+// kinecal solve PAIRS.csv --method NAME [--out result.json]
+#include <iostream>
+#include <memory>
+
+#include "commands.h"
+#include "kinecal/atomic_file.h"
+#include "kinecal/input_error.h"
+#include "kinecal/pose_pairs_io.h"
+#include "kinecal/result_json.h"
+
+namespace kinecal::cli {
+
+RunFn AddSolveCommand(CLI::App& app) {
+  struct Args {
+    std::string pairs, method = MethodName(DefaultMethod()), out;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand(
+      "solve", "Solve T_M1_M2 and T_E1_E2 from pose pairs (T_M1_E1, T_M2_E2) in a CSV file");
+  sub->add_option("pairs", args->pairs,
+                  "CSV with columns x1,y1,z1,qx1,qy1,qz1,qw1 (T_M1_E1) and x2..qw2 (T_M2_E2), m")
+      ->required();
+  std::string names;
+  for (Method m : AllMethods()) names += (names.empty() ? "" : ", ") + MethodName(m);
+  sub->add_option("--method", args->method, "one of: " + names)->capture_default_str();
+  sub->add_option("--out", args->out, "write the result as JSON to this file");
+  return [args]() {
+    Method method;
+    if (!ParseMethod(args->method, &method)) {
+      throw InputError("--method", 0, "", "unknown method '" + args->method + "'");
+    }
+    const std::vector<PosePair> pairs = ReadPosePairsCsv(args->pairs);
+    const SolveResult result = Solve(pairs, method);
+    std::cout << "read " << pairs.size() << " pose pairs from " << args->pairs << "\n"
+              << DescribeSolveResult(result);
+    if (!args->out.empty()) WriteFileAtomic(args->out, SolveResultToJson(result).dump(2) + "\n");
+    if (result.status == SolveStatus::kDegenerate) {
+      std::cerr << "kinecal solve: degenerate data: " << result.message << "\n";
+      return static_cast<int>(kExitDegenerate);
+    }
+    return result.ok() ? static_cast<int>(kExitOk) : static_cast<int>(kExitFailure);
+  };
+}
+
+}  // namespace kinecal::cli

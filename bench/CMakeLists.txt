@@ -1,0 +1,1 @@
+# solver and tool benchmarks

@@ -1,0 +1,147 @@
+#include "kinecal/pose_pairs_io.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "kinecal/atomic_file.h"
+#include "kinecal/input_error.h"
+
+namespace kinecal {
+
+std::vector<std::string> SplitCsvLine(const std::string& line) {
+  std::vector<std::string> out;
+  const bool comma = line.find(',') != std::string::npos;
+  auto trim = [](std::string s) {
+    const auto b = s.find_first_not_of(" \t\r");
+    const auto e = s.find_last_not_of(" \t\r");
+    return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+  };
+  if (comma) {
+    std::string field;
+    std::stringstream ss(line);
+    while (std::getline(ss, field, ',')) out.push_back(trim(field));
+    if (!line.empty() && line.back() == ',') out.push_back("");
+  } else {
+    std::stringstream ss(line);
+    std::string field;
+    while (ss >> field) out.push_back(field);
+  }
+  return out;
+}
+
+bool ParseFiniteDouble(const std::string& field, double* value) {
+  if (field.empty()) return false;
+  const char* begin = field.data();
+  const char* end = begin + field.size();
+  if (*begin == '+') ++begin;
+  const auto res = std::from_chars(begin, end, *value);
+  return res.ec == std::errc() && res.ptr == end && std::isfinite(*value);
+}
+
+std::vector<PosePair> ParsePosePairsCsv(const std::string& text, const std::string& source_name) {
+  static const std::vector<std::string> kQuatColumns = {
+      "x1", "y1", "z1", "qx1", "qy1", "qz1", "qw1", "x2", "y2", "z2", "qx2", "qy2", "qz2", "qw2"};
+  static const std::vector<std::string> kMatrixColumns = [] {
+    std::vector<std::string> c;
+    for (const char* m : {"A", "B"}) {
+      for (int r = 0; r < 4; ++r) {
+        for (int k = 0; k < 4; ++k) c.push_back(std::string(m) + "_" + std::to_string(r) + std::to_string(k));
+      }
+    }
+    return c;
+  }();
+  bool matrix_form = false;
+  std::istringstream in(text);
+  std::string line;
+  int lineno = 0;
+  std::vector<int> index;
+  size_t header_size = 0;
+  bool have_header = false;
+  std::vector<PosePair> pairs;
+  while (std::getline(in, line)) {
+    ++lineno;
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const std::vector<std::string> fields = SplitCsvLine(line);
+    if (!have_header) {
+      std::map<std::string, int> pos;
+      for (size_t i = 0; i < fields.size(); ++i) pos[fields[i]] = static_cast<int>(i);
+      matrix_form = pos.count("A_00") && !pos.count("x1");
+      const std::vector<std::string>& wanted = matrix_form ? kMatrixColumns : kQuatColumns;
+      for (const std::string& name : wanted) {
+        const auto it = pos.find(name);
+        if (it == pos.end()) {
+          throw InputError(source_name, lineno, name,
+                           "missing column in the header row (need x1,y1,z1,qx1,qy1,qz1,qw1,"
+                           "x2,y2,z2,qx2,qy2,qz2,qw2, or A_00..A_33,B_00..B_33)");
+        }
+        index.push_back(it->second);
+      }
+      header_size = fields.size();
+      have_header = true;
+      continue;
+    }
+    if (fields.size() < header_size) {
+      throw InputError(source_name, lineno, "",
+                       "short row: " + std::to_string(fields.size()) + " fields, header has " +
+                           std::to_string(header_size));
+    }
+    const std::vector<std::string>& names = matrix_form ? kMatrixColumns : kQuatColumns;
+    std::vector<double> v(names.size());
+    for (size_t k = 0; k < names.size(); ++k) {
+      if (!ParseFiniteDouble(fields[index[k]], &v[k])) {
+        throw InputError(source_name, lineno, names[k],
+                         "not a finite number: '" + fields[index[k]] + "'");
+      }
+    }
+    if (matrix_form) {
+      auto pose = [&](int o, const char* field) {
+        const Eigen::Matrix4d M = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(&v[o]);
+        try {
+          return Pose::FromMatrix(M);
+        } catch (const std::invalid_argument& e) {
+          throw InputError(source_name, lineno, field, e.what());
+        }
+      };
+      pairs.push_back({pose(0, "A"), pose(16, "B")});
+      continue;
+    }
+    auto pose = [&](int o, const char* field) {
+      const Eigen::Quaterniond q(v[o + 6], v[o + 3], v[o + 4], v[o + 5]);
+      const double n = q.norm();
+      if (std::abs(n - 1.0) > 1e-3) {
+        std::ostringstream msg;
+        msg << "quaternion norm is " << n << ", not 1";
+        throw InputError(source_name, lineno, field, msg.str());
+      }
+      return Pose::FromQuaternion(q.normalized(), Eigen::Vector3d(v[o], v[o + 1], v[o + 2]));
+    };
+    pairs.push_back({pose(0, "qx1..qw1"), pose(7, "qx2..qw2")});
+  }
+  if (!have_header) throw InputError(source_name, 0, "", "empty file: no header row");
+  return pairs;
+}
+
+std::vector<PosePair> ReadPosePairsCsv(const std::string& path) {
+  return ParsePosePairsCsv(ReadFile(path), path);
+}
+
+std::string FormatPosePairsCsv(const std::vector<PosePair>& pairs) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "x1,y1,z1,qx1,qy1,qz1,qw1,x2,y2,z2,qx2,qy2,qz2,qw2\n";
+  for (const auto& p : pairs) {
+    for (const Pose* T : {&p.T_M1_E1, &p.T_M2_E2}) {
+      const Eigen::Quaterniond q = T->quaternion();
+      const Eigen::Vector3d& t = T->translation();
+      out << t.x() << ',' << t.y() << ',' << t.z() << ',' << q.x() << ',' << q.y() << ','
+          << q.z() << ',' << q.w() << (T == &p.T_M1_E1 ? "," : "\n");
+    }
+  }
+  return out.str();
+}
+
+}  // namespace kinecal

@@ -1,0 +1,789 @@
+#include "kinecal/solver.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace kinecal {
+namespace {
+
+using Matrix9d = Eigen::Matrix<double, 9, 9>;
+using Vector9d = Eigen::Matrix<double, 9, 1>;
+using Matrix4d = Eigen::Matrix4d;
+using Vector4d = Eigen::Vector4d;
+
+/// Relative motions with A X = X B, X = T_M1_M2:
+/// A = T_M1_E1[j] inverse(T_M1_E1[i]), B = T_M2_E2[j] inverse(T_M2_E2[i]).
+struct Motion {
+  Pose A, B;
+};
+
+/// Relative-to-first (Gašpar et al. Eqs. 5-7) or all i<j motion pairs.
+std::vector<Motion> MakeMotions(const std::vector<PosePair>& pairs, bool all_pairs) {
+  std::vector<Motion> motions;
+  const size_t n = pairs.size();
+  const size_t first_limit = all_pairs ? n : 1;
+  for (size_t i = 0; i < first_limit; ++i) {
+    const Pose inv1 = pairs[i].T_M1_E1.inverse();
+    const Pose inv2 = pairs[i].T_M2_E2.inverse();
+    for (size_t j = i + 1; j < n; ++j) {
+      motions.push_back({pairs[j].T_M1_E1 * inv1, pairs[j].T_M2_E2 * inv2});
+    }
+  }
+  return motions;
+}
+
+/// Condition threshold for the 3x3 / 6x6 normal equations of the translation solves.
+constexpr double kMinNormalEigenRatio = 1e-12;
+/// Motions rotating less than this pi-distance are used in the first pass of methods whose
+/// rotation-vector or quaternion sign is ambiguous near pi [rad].
+constexpr double kUnambiguousMaxAngle = 150.0 * M_PI / 180.0;
+
+/// Least-squares p_X from (I - R_A) p_X = p_A - R_X p_B (Gašpar et al. Eq. 11).
+bool SolveTranslationAxxb(const std::vector<Motion>& motions, const Eigen::Matrix3d& R_X,
+                          Eigen::Vector3d* p_X, std::string* why) {
+  Eigen::Matrix3d CtC = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d CtD = Eigen::Vector3d::Zero();
+  for (const auto& m : motions) {
+    const Eigen::Matrix3d C = Eigen::Matrix3d::Identity() - m.A.rotation();
+    const Eigen::Vector3d D = m.A.translation() - R_X * m.B.translation();
+    CtC += C.transpose() * C;
+    CtD += C.transpose() * D;
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(CtC);
+  if (es.eigenvalues()(0) <= kMinNormalEigenRatio * std::max(es.eigenvalues()(2), 1e-300)) {
+    *why = "translation of T_M1_M2 is unobservable: C^T C is singular (rotation axes do not "
+           "span enough directions)";
+    return false;
+  }
+  *p_X = CtC.ldlt().solve(CtD);
+  return true;
+}
+
+/// Recovers Y = T_E1_E2 given X by averaging Y_n = inverse(T_M1_E1[n]) X T_M2_E2[n]
+/// (chordal mean of rotations, arithmetic mean of translations).
+Pose RecoverY(const std::vector<PosePair>& pairs, const Pose& X) {
+  std::vector<Eigen::Matrix3d> Rs;
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  for (const auto& p : pairs) {
+    const Pose Y = p.T_M1_E1.inverse() * X * p.T_M2_E2;
+    Rs.push_back(Y.rotation());
+    t += Y.translation();
+  }
+  return Pose(ChordalMean(Rs), t / static_cast<double>(pairs.size()));
+}
+
+/// Least-squares translations of AX=YB with fixed rotations:
+/// R_A t_X - t_Y = R_Y t_B - t_A, with A = T_M1_E1, X = T_E1_E2, Y = T_M1_M2, B = T_M2_E2.
+bool SolveTranslationAxyb(const std::vector<PosePair>& pairs, const Eigen::Matrix3d& R_X,
+                          const Eigen::Matrix3d& R_Y, Pose* X, Pose* Y, std::string* why) {
+  Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+  Vector6d g = Vector6d::Zero();
+  for (const auto& p : pairs) {
+    Eigen::Matrix<double, 3, 6> J;
+    J << p.T_M1_E1.rotation(), -Eigen::Matrix3d::Identity();
+    const Eigen::Vector3d r = R_Y * p.T_M2_E2.translation() - p.T_M1_E1.translation();
+    H += J.transpose() * J;
+    g += J.transpose() * r;
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> es(H);
+  if (es.eigenvalues()(0) <= kMinNormalEigenRatio * std::max(es.eigenvalues()(5), 1e-300)) {
+    *why = "translations are unobservable: the normal matrix is singular (too little rotation)";
+    return false;
+  }
+  const Vector6d t = H.ldlt().solve(g);
+  *X = Pose(R_X, t.head<3>());
+  *Y = Pose(R_Y, t.tail<3>());
+  return true;
+}
+
+/// Column-major reshape of a 9-vector into a rotation: scale so det = +1, then project.
+bool RotationFromVec9(const Vector9d& v, Eigen::Matrix3d* R) {
+  Eigen::Matrix3d M = Eigen::Map<const Eigen::Matrix3d>(v.data());
+  const double det = M.determinant();
+  if (!std::isfinite(det) || std::abs(det) < 1e-300) return false;
+  M *= (det > 0 ? 1.0 : -1.0) / std::cbrt(std::abs(det));
+  *R = ProjectToSO3(M);
+  return true;
+}
+
+// ---- quaternion helpers (Hamilton, stored as (w, x, y, z) in a Vector4d) ---------------------
+Vector4d QuatVec(const Eigen::Matrix3d& R) {
+  Eigen::Quaterniond q(R);
+  q.normalize();
+  if (q.w() < 0) q.coeffs() *= -1.0;
+  return Vector4d(q.w(), q.x(), q.y(), q.z());
+}
+/// Matrix of left multiplication: p * q = L(p) q.
+Matrix4d QuatL(const Vector4d& p) {
+  Matrix4d L;
+  L << p(0), -p(1), -p(2), -p(3),  //
+      p(1), p(0), -p(3), p(2),     //
+      p(2), p(3), p(0), -p(1),     //
+      p(3), -p(2), p(1), p(0);
+  return L;
+}
+/// Matrix of right multiplication: p * q = R(q) p.
+Matrix4d QuatR(const Vector4d& q) {
+  Matrix4d R;
+  R << q(0), -q(1), -q(2), -q(3),  //
+      q(1), q(0), q(3), -q(2),     //
+      q(2), -q(3), q(0), q(1),     //
+      q(3), q(2), -q(1), q(0);
+  return R;
+}
+Eigen::Matrix3d QuatToRotation(const Vector4d& q) {
+  return Eigen::Quaterniond(q(0), q(1), q(2), q(3)).normalized().toRotationMatrix();
+}
+
+/// Per-motion sign of B's quaternion relative to A's: +1 or -1 so that q_A ~ q_X q_B q_X^-1
+/// (first guess: both with w >= 0, which is right away from pi; refined from an estimate).
+std::vector<double> AlignSigns(const std::vector<Motion>& motions, const Eigen::Matrix3d* R_X) {
+  std::vector<double> signs(motions.size(), 1.0);
+  if (!R_X) return signs;
+  for (size_t k = 0; k < motions.size(); ++k) {
+    // q_X q_B q_X^-1 = (w_B, R_X v_B): compare it with q_A.
+    const Vector4d qa = QuatVec(motions[k].A.rotation());
+    const Vector4d qb = QuatVec(motions[k].B.rotation());
+    const Eigen::Vector3d v_img = *R_X * qb.tail<3>();
+    const Vector4d qb_img(qb(0), v_img.x(), v_img.y(), v_img.z());
+    signs[k] = qa.dot(qb_img) >= 0.0 ? 1.0 : -1.0;
+  }
+  return signs;
+}
+
+/// Selects motions rotating less than kUnambiguousMaxAngle (their rotation-vector and quaternion
+/// signs are unambiguous).
+std::vector<Motion> UnambiguousMotions(const std::vector<Motion>& motions) {
+  std::vector<Motion> out;
+  for (const auto& m : motions) {
+    if (RotationAngle(m.A.rotation()) < kUnambiguousMaxAngle) out.push_back(m);
+  }
+  return out;
+}
+
+/// A rotation estimate of X used only to resolve the near-pi sign ambiguity of AX=XB methods when
+/// the motions below kUnambiguousMaxAngle are too few or too poorly spread to give one; computed
+/// by Shah's method on the absolute poses, which has no such ambiguity (may be null).
+
+/// First-pass rotation for sign resolution: `solve` on the unambiguous motions if that works,
+/// else the reference estimate.
+template <typename SolveFn>
+bool SignReferenceRotation(const std::vector<Motion>& motions, SolveFn solve,
+                           const Eigen::Matrix3d* sign_reference, Eigen::Matrix3d* R_X,
+                           std::string* why) {
+  const std::vector<Motion> first = UnambiguousMotions(motions);
+  if (first.size() >= 2 && solve(first, R_X, why)) return true;
+  if (sign_reference) {
+    *R_X = *sign_reference;
+    return true;
+  }
+  return solve(motions, R_X, why);
+}
+
+bool Shah(const std::vector<PosePair>& pairs, Pose* T_E1_E2, Pose* T_M1_M2, std::string* why);
+
+// ---- AX=XB rotation solvers --------------------------------------------------------------------
+
+/// Park & Martin 1994: R_X = (M^T M)^(-1/2) M^T with M = sum beta_j alpha_j^T. (Gašpar et al.
+/// print Eq. 10 as (M^T M)^(-1/2) M; with their M the transpose is what makes alpha = R_X beta.)
+bool ParkMartinRotation(const std::vector<Motion>& motions, const std::vector<double>& signs,
+                        Eigen::Matrix3d* R_X, std::string* why) {
+  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+  for (size_t k = 0; k < motions.size(); ++k) {
+    const Eigen::Vector3d alpha = LogSO3(motions[k].A.rotation());
+    const Eigen::Vector3d beta = signs[k] * LogSO3(motions[k].B.rotation());
+    M += beta * alpha.transpose();
+  }
+  const Eigen::Matrix3d MtM = M.transpose() * M;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(MtM);
+  const Eigen::Vector3d ev = es.eigenvalues();
+  if (ev(0) <= 1e-14 * std::max(ev(2), 1e-300)) {
+    *why = "M^T M is singular: the rotation axes do not span three directions";
+    return false;
+  }
+  const Eigen::Matrix3d inv_sqrt =
+      es.eigenvectors() * ev.cwiseSqrt().cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
+  const Eigen::Matrix3d R = inv_sqrt * M.transpose();
+  if (R.determinant() < 0) {
+    *why = "(M^T M)^(-1/2) M^T has det -1: the rotation data are inconsistent";
+    return false;
+  }
+  *R_X = ProjectToSO3(R);  // removes round-off only
+  return true;
+}
+
+/// For near-pi motions the sign of log(R) is ambiguous: flip beta so that alpha . (R_X beta) >= 0.
+std::vector<double> RotationVectorSigns(const std::vector<Motion>& motions,
+                                        const Eigen::Matrix3d& R_X) {
+  std::vector<double> signs(motions.size(), 1.0);
+  for (size_t k = 0; k < motions.size(); ++k) {
+    const Eigen::Vector3d alpha = LogSO3(motions[k].A.rotation());
+    const Eigen::Vector3d beta = LogSO3(motions[k].B.rotation());
+    if (alpha.dot(R_X * beta) < 0) signs[k] = -1.0;
+  }
+  return signs;
+}
+
+bool ParkMartin(const std::vector<Motion>& motions, const Eigen::Matrix3d* sign_reference,
+                Eigen::Matrix3d* R_X, std::string* why) {
+  auto unsigned_solve = [](const std::vector<Motion>& m, Eigen::Matrix3d* R, std::string* w) {
+    return ParkMartinRotation(m, std::vector<double>(m.size(), 1.0), R, w);
+  };
+  if (!SignReferenceRotation(motions, unsigned_solve, sign_reference, R_X, why)) return false;
+  return ParkMartinRotation(motions, RotationVectorSigns(motions, *R_X), R_X, why);
+}
+
+/// Tsai & Lenz 1989 with modified Rodrigues vectors P = 2 sin(theta/2) n:
+/// skew(P_A + P_B) P'_X = P_B - P_A, P'_X = tan(theta_X / 2) n_X. P'_X diverges when X rotates by
+/// pi (robots facing each other!), so X is solved as X' = X R0 for the R0 in {I, Rx(pi), Ry(pi),
+/// Rz(pi)} that keeps |P'_X| smallest: A X' = X' B' with B' = R0^T B R0.
+bool TsaiLenzSigned(const std::vector<Motion>& motions, const std::vector<double>& signs,
+                    Eigen::Matrix3d* R_X, std::string* why) {
+  const Eigen::Matrix3d candidates[4] = {
+      Eigen::Matrix3d::Identity(),
+      Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix(),
+      Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix(),
+      Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix()};
+  auto modified_rodrigues = [](const Eigen::Matrix3d& R) {
+    const Eigen::Vector3d w = LogSO3(R);
+    const double theta = w.norm();
+    if (theta < kSmallAngle) return Eigen::Vector3d(w);  // 2 sin(theta/2) ~ theta
+    return Eigen::Vector3d(2.0 * std::sin(0.5 * theta) / theta * w);
+  };
+  double best_norm = std::numeric_limits<double>::infinity();
+  bool any = false;
+  for (const auto& R0 : candidates) {
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    for (size_t k = 0; k < motions.size(); ++k) {
+      const Motion& m = motions[k];
+      const Eigen::Vector3d P_A = modified_rodrigues(m.A.rotation());
+      const Eigen::Vector3d P_B =
+          signs[k] * modified_rodrigues(R0.transpose() * m.B.rotation() * R0);
+      const Eigen::Matrix3d S = Hat(P_A + P_B);
+      H += S.transpose() * S;
+      g += S.transpose() * (P_B - P_A);
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(H);
+    if (es.eigenvalues()(0) <= 1e-14 * std::max(es.eigenvalues()(2), 1e-300)) continue;
+    const Eigen::Vector3d Pp = H.ldlt().solve(g);
+    if (!Pp.allFinite() || Pp.norm() >= best_norm) continue;
+    best_norm = Pp.norm();
+    const double theta = 2.0 * std::atan(Pp.norm());
+    const Eigen::Matrix3d R_Xp =
+        Pp.norm() < kSmallAngle ? ExpSO3(2.0 * Pp)
+                                : Eigen::AngleAxisd(theta, Pp.normalized()).toRotationMatrix();
+    *R_X = R_Xp * R0.transpose();
+    any = true;
+  }
+  if (!any) *why = "Tsai-Lenz system is singular for every pre-rotation";
+  return any;
+}
+
+bool TsaiLenz(const std::vector<Motion>& motions, const Eigen::Matrix3d* sign_reference,
+              Eigen::Matrix3d* R_X, std::string* why) {
+  auto unsigned_solve = [](const std::vector<Motion>& m, Eigen::Matrix3d* R, std::string* w) {
+    return TsaiLenzSigned(m, std::vector<double>(m.size(), 1.0), R, w);
+  };
+  if (!SignReferenceRotation(motions, unsigned_solve, sign_reference, R_X, why)) return false;
+  return TsaiLenzSigned(motions, RotationVectorSigns(motions, *R_X), R_X, why);
+}
+
+/// Horaud & Dornaika 1995 (linear form): q_A q_X = q_X q_B, i.e. (L(q_A) - R(q_B)) q_X = 0;
+/// q_X is the eigenvector of the smallest eigenvalue of sum (L - R)^T (L - R).
+bool HoraudRotationSigned(const std::vector<Motion>& motions, const std::vector<double>& signs,
+                          Eigen::Matrix3d* R_X, std::string* why) {
+  Matrix4d S = Matrix4d::Zero();
+  for (size_t k = 0; k < motions.size(); ++k) {
+    const Matrix4d D = QuatL(QuatVec(motions[k].A.rotation())) -
+                       QuatR(signs[k] * QuatVec(motions[k].B.rotation()));
+    S += D.transpose() * D;
+  }
+  Eigen::SelfAdjointEigenSolver<Matrix4d> es(S);
+  if (es.eigenvalues()(1) <= 1e-14 * std::max(es.eigenvalues()(3), 1e-300)) {
+    *why = "quaternion system has a null space of dimension > 1 (rotation about one axis)";
+    return false;
+  }
+  *R_X = QuatToRotation(es.eigenvectors().col(0));
+  return true;
+}
+
+bool Horaud(const std::vector<Motion>& motions, const Eigen::Matrix3d* sign_reference,
+            Eigen::Matrix3d* R_X, std::string* why) {
+  auto unsigned_solve = [](const std::vector<Motion>& m, Eigen::Matrix3d* R, std::string* w) {
+    return HoraudRotationSigned(m, AlignSigns(m, nullptr), R, w);
+  };
+  if (!SignReferenceRotation(motions, unsigned_solve, sign_reference, R_X, why)) return false;
+  return HoraudRotationSigned(motions, AlignSigns(motions, R_X), R_X, why);
+}
+
+/// Andreff et al. 2001 (rotation part): (I (x) R_A - R_B^T (x) I) vec(R_X) = 0, column-major vec;
+/// vec(R_X) is the null vector of the stacked system, rescaled to det +1 and projected.
+bool Andreff(const std::vector<Motion>& motions, Eigen::Matrix3d* R_X, std::string* why) {
+  Matrix9d S = Matrix9d::Zero();
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  for (const auto& m : motions) {
+    Matrix9d K;
+    const Eigen::Matrix3d& R_A = m.A.rotation();
+    const Eigen::Matrix3d R_Bt = m.B.rotation().transpose();
+    for (int c = 0; c < 3; ++c) {
+      for (int r = 0; r < 3; ++r) {
+        K.block<3, 3>(3 * r, 3 * c) = I(r, c) * R_A - R_Bt(r, c) * I;
+      }
+    }
+    S += K.transpose() * K;
+  }
+  Eigen::SelfAdjointEigenSolver<Matrix9d> es(S);
+  if (es.eigenvalues()(1) <= 1e-14 * std::max(es.eigenvalues()(8), 1e-300)) {
+    *why = "Kronecker system has a null space of dimension > 1 (rotation about one axis)";
+    return false;
+  }
+  if (!RotationFromVec9(es.eigenvectors().col(0), R_X)) {
+    *why = "Kronecker null vector is not a rotation";
+    return false;
+  }
+  return true;
+}
+
+/// Daniilidis 1999: unit dual quaternions a = (q_A, q'_A), q' = 1/2 t q. Each motion gives six
+/// rows of T (6 x 8) acting on (q_X, q'_X); the solution lies in the span of the two right
+/// singular vectors of the smallest singular values, fixed by |q| = 1 and q . q' = 0.
+bool DaniilidisSigned(const std::vector<Motion>& motions, const std::vector<double>& signs,
+                      Pose* X, std::string* why) {
+  Eigen::Matrix<double, 8, 8> S = Eigen::Matrix<double, 8, 8>::Zero();
+  for (size_t k = 0; k < motions.size(); ++k) {
+    const Vector4d qa = QuatVec(motions[k].A.rotation());
+    const Vector4d qb = signs[k] * QuatVec(motions[k].B.rotation());
+    auto dual = [](const Vector4d& q, const Eigen::Vector3d& t) {
+      return Vector4d(0.5 * QuatL(Vector4d(0, t.x(), t.y(), t.z())) * q);
+    };
+    const Vector4d da = dual(qa, motions[k].A.translation());
+    const Vector4d db = dual(qb, motions[k].B.translation());
+    Eigen::Matrix<double, 6, 8> T = Eigen::Matrix<double, 6, 8>::Zero();
+    const Eigen::Vector3d av = qa.tail<3>(), bv = qb.tail<3>();
+    const Eigen::Vector3d dav = da.tail<3>(), dbv = db.tail<3>();
+    T.block<3, 1>(0, 0) = av - bv;
+    T.block<3, 3>(0, 1) = Hat(av + bv);
+    T.block<3, 1>(3, 0) = dav - dbv;
+    T.block<3, 3>(3, 1) = Hat(dav + dbv);
+    T.block<3, 1>(3, 4) = av - bv;
+    T.block<3, 3>(3, 5) = Hat(av + bv);
+    S += T.transpose() * T;
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 8, 8>> es(S);
+  if (es.eigenvalues()(2) <= 1e-14 * std::max(es.eigenvalues()(7), 1e-300)) {
+    *why = "dual-quaternion system has a null space of dimension > 2 (rotation about one axis)";
+    return false;
+  }
+  const Vector4d u1 = es.eigenvectors().col(0).head<4>(), v1 = es.eigenvectors().col(0).tail<4>();
+  const Vector4d u2 = es.eigenvectors().col(1).head<4>(), v2 = es.eigenvectors().col(1).tail<4>();
+  // lambda1 v_1 + lambda2 v_2 with q . q' = 0:  s^2 u1.v1 + s (u1.v2 + u2.v1) + u2.v2 = 0,
+  // s = lambda1 / lambda2 (or its inverse when u1.v1 vanishes).
+  const double a = u1.dot(v1), b = u1.dot(v2) + u2.dot(v1), c = u2.dot(v2);
+  Vector4d q, qd;
+  auto finish = [&](const Vector4d& uu1, const Vector4d& vv1, const Vector4d& uu2,
+                    const Vector4d& vv2, double aa, double bb, double cc) {
+    double disc = bb * bb - 4 * aa * cc;
+    if (disc < 0) disc = 0;  // noise can push a double root slightly negative
+    const double sq = std::sqrt(disc);
+    double best = -1;
+    for (double s : {(-bb + sq) / (2 * aa), (-bb - sq) / (2 * aa)}) {
+      const double val = s * s * uu1.dot(uu1) + 2 * s * uu1.dot(uu2) + uu2.dot(uu2);
+      if (val > best) {
+        best = val;
+        const double l2 = 1.0 / std::sqrt(val);
+        const double l1 = s * l2;
+        q = l1 * uu1 + l2 * uu2;
+        qd = l1 * vv1 + l2 * vv2;
+      }
+    }
+  };
+  if (std::abs(a) > 1e-12) {
+    finish(u1, v1, u2, v2, a, b, c);
+  } else if (std::abs(c) > 1e-12) {
+    finish(u2, v2, u1, v1, c, b, a);
+  } else {
+    // a = c = 0: q . q' = 0 forces lambda1 lambda2 b = 0; take the vector with larger |u|.
+    const bool first = u1.norm() >= u2.norm();
+    q = first ? u1 : u2;
+    qd = first ? v1 : v2;
+    const double n = q.norm();
+    q /= n;
+    qd /= n;
+  }
+  if (!q.allFinite() || !qd.allFinite()) {
+    *why = "dual-quaternion constraint has no real solution";
+    return false;
+  }
+  // t = 2 q' q^*
+  const Vector4d qconj(q(0), -q(1), -q(2), -q(3));
+  const Vector4d t = 2.0 * QuatL(qd) * qconj;
+  *X = Pose(QuatToRotation(q), t.tail<3>());
+  return true;
+}
+
+bool Daniilidis(const std::vector<Motion>& motions, const Eigen::Matrix3d* sign_reference,
+                Pose* X, std::string* why) {
+  auto unsigned_solve = [](const std::vector<Motion>& m, Eigen::Matrix3d* R, std::string* w) {
+    Pose P;
+    if (!DaniilidisSigned(m, AlignSigns(m, nullptr), &P, w)) return false;
+    *R = P.rotation();
+    return true;
+  };
+  Eigen::Matrix3d R;
+  if (!SignReferenceRotation(motions, unsigned_solve, sign_reference, &R, why)) return false;
+  return DaniilidisSigned(motions, AlignSigns(motions, &R), X, why);
+}
+
+// ---- AX=YB solvers on absolute poses -----------------------------------------------------------
+// Here A = T_M1_E1, X = T_E1_E2, Y = T_M1_M2, B = T_M2_E2: A X = Y B.
+
+/// Shah 2013: K = sum R_B (x) R_A; vec(R_X) and vec(R_Y) are its top right / left singular
+/// vectors (column-major vec).
+bool Shah(const std::vector<PosePair>& pairs, Pose* T_E1_E2, Pose* T_M1_M2, std::string* why) {
+  Matrix9d K = Matrix9d::Zero();
+  for (const auto& p : pairs) {
+    const Eigen::Matrix3d& R_A = p.T_M1_E1.rotation();
+    const Eigen::Matrix3d& R_B = p.T_M2_E2.rotation();
+    for (int c = 0; c < 3; ++c) {
+      for (int r = 0; r < 3; ++r) K.block<3, 3>(3 * r, 3 * c) += R_B(r, c) * R_A;
+    }
+  }
+  Eigen::JacobiSVD<Matrix9d> svd(K, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const auto& sv = svd.singularValues();
+  if (sv(1) >= (1.0 - 1e-9) * sv(0)) {
+    *why = "Kronecker matrix has a repeated top singular value (rotation about one axis)";
+    return false;
+  }
+  Eigen::Matrix3d R_X, R_Y;
+  Vector9d x = svd.matrixV().col(0), y = svd.matrixU().col(0);
+  if (Eigen::Map<const Eigen::Matrix3d>(x.data()).determinant() < 0) {
+    x = -x;
+    y = -y;
+  }
+  if (!RotationFromVec9(x, &R_X) || !RotationFromVec9(y, &R_Y)) {
+    *why = "Kronecker singular vectors are not rotations";
+    return false;
+  }
+  return SolveTranslationAxyb(pairs, R_X, R_Y, T_E1_E2, T_M1_M2, why);
+}
+
+/// Li, Wang & Wu 2010: one linear least-squares problem in z = [vec R_X; vec R_Y; t_X; t_Y]:
+///   (I (x) R_A) vec R_X - (R_B^T (x) I) vec R_Y = 0,
+///   R_A t_X - t_Y - (t_B^T (x) I) vec R_Y = -t_A;
+/// rotations are then projected onto SO(3) and translations re-solved with them fixed.
+bool Li(const std::vector<PosePair>& pairs, Pose* T_E1_E2, Pose* T_M1_M2, std::string* why) {
+  using Matrix24d = Eigen::Matrix<double, 24, 24>;
+  using Vector24d = Eigen::Matrix<double, 24, 1>;
+  Matrix24d H = Matrix24d::Zero();
+  Vector24d g = Vector24d::Zero();
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  for (const auto& p : pairs) {
+    const Eigen::Matrix3d& R_A = p.T_M1_E1.rotation();
+    const Eigen::Matrix3d R_Bt = p.T_M2_E2.rotation().transpose();
+    const Eigen::Vector3d& t_A = p.T_M1_E1.translation();
+    const Eigen::Vector3d& t_B = p.T_M2_E2.translation();
+    Eigen::Matrix<double, 12, 24> J = Eigen::Matrix<double, 12, 24>::Zero();
+    Eigen::Matrix<double, 12, 1> r = Eigen::Matrix<double, 12, 1>::Zero();
+    for (int c = 0; c < 3; ++c) {
+      for (int rr = 0; rr < 3; ++rr) {
+        J.block<3, 3>(3 * rr, 3 * c) = I(rr, c) * R_A;
+        J.block<3, 3>(3 * rr, 9 + 3 * c) = -R_Bt(rr, c) * I;
+      }
+      J.block<3, 3>(9, 9 + 3 * c) = -t_B(c) * I;
+    }
+    J.block<3, 3>(9, 18) = R_A;
+    J.block<3, 3>(9, 21) = -I;
+    r.tail<3>() = -t_A;
+    H += J.transpose() * J;
+    g += J.transpose() * r;
+  }
+  Eigen::SelfAdjointEigenSolver<Matrix24d> es(H);
+  if (es.eigenvalues()(0) <= 1e-13 * std::max(es.eigenvalues()(23), 1e-300)) {
+    *why = "joint linear system is singular (rotation about one axis or too little rotation)";
+    return false;
+  }
+  const Vector24d z = H.ldlt().solve(g);
+  Eigen::Matrix3d R_X, R_Y;
+  if (!RotationFromVec9(z.segment<9>(0), &R_X) || !RotationFromVec9(z.segment<9>(9), &R_Y)) {
+    *why = "linear solution is not close to a pair of rotations";
+    return false;
+  }
+  return SolveTranslationAxyb(pairs, R_X, R_Y, T_E1_E2, T_M1_M2, why);
+}
+
+/// Closure residual of one sample for X = T_M1_M2, Y = T_E1_E2: [translation; rotation vector] of
+/// inverse(T_M1_E1 Y) (X T_M2_E2), translation scaled by 1 / kRefineLength.
+constexpr double kRefineLength = 1.0;  // [m]: 1 rad of rotation weighs like 1 m of translation
+Vector6d ClosureResidual(const PosePair& p, const Pose& X, const Pose& Y) {
+  const Pose E = (p.T_M1_E1 * Y).inverse() * (X * p.T_M2_E2);
+  Vector6d r;
+  r.head<3>() = E.translation() / kRefineLength;
+  r.tail<3>() = LogSO3(E.rotation());
+  return r;
+}
+
+/// Levenberg-Marquardt on SE(3) x SE(3) with right perturbations X Exp(dx), Y Exp(dy); the
+/// Jacobian is taken by central differences (12 parameters, cheap).
+SolveStatus Refine(const std::vector<PosePair>& pairs, const SolveOptions& options, Pose* X,
+                   Pose* Y, int* iterations) {
+  constexpr double kStep = 1e-7;
+  constexpr double kInitialDamping = 1e-6;
+  const int n = static_cast<int>(pairs.size());
+  auto residual = [&](const Pose& x, const Pose& y) {
+    Eigen::VectorXd r(6 * n);
+    for (int i = 0; i < n; ++i) r.segment<6>(6 * i) = ClosureResidual(pairs[i], x, y);
+    return r;
+  };
+  Eigen::VectorXd r = residual(*X, *Y);
+  double cost = r.squaredNorm();
+  double lambda = kInitialDamping;
+  for (int it = 0; it < options.max_iterations; ++it) {
+    *iterations = it + 1;
+    Eigen::MatrixXd J(6 * n, 12);
+    for (int k = 0; k < 12; ++k) {
+      Vector6d d = Vector6d::Zero();
+      d(k % 6) = kStep;
+      const Pose Xp = k < 6 ? *X * ExpSE3(d) : *X, Xm = k < 6 ? *X * ExpSE3(-d) : *X;
+      const Pose Yp = k >= 6 ? *Y * ExpSE3(d) : *Y, Ym = k >= 6 ? *Y * ExpSE3(-d) : *Y;
+      J.col(k) = (residual(Xp, Yp) - residual(Xm, Ym)) / (2 * kStep);
+    }
+    const Eigen::Matrix<double, 12, 12> H = J.transpose() * J;
+    const Eigen::Matrix<double, 12, 1> g = J.transpose() * r;
+    bool improved = false;
+    for (int tries = 0; tries < 20 && !improved; ++tries) {
+      Eigen::Matrix<double, 12, 12> Hd = H;
+      Hd.diagonal() *= (1.0 + lambda);
+      const Eigen::Matrix<double, 12, 1> step = -Hd.ldlt().solve(g);
+      if (!step.allFinite()) return SolveStatus::kDegenerate;
+      const Pose Xn = *X * ExpSE3(step.head<6>()), Yn = *Y * ExpSE3(step.tail<6>());
+      const Eigen::VectorXd rn = residual(Xn, Yn);
+      const double cost_new = rn.squaredNorm();
+      if (cost_new <= cost) {
+        improved = true;
+        *X = Xn;
+        *Y = Yn;
+        const double decrease = cost - cost_new;
+        r = rn;
+        cost = cost_new;
+        lambda = std::max(lambda / 10.0, 1e-12);
+        if (step.norm() < options.step_tolerance || decrease <= 1e-16 * std::max(cost, 1e-300)) {
+          return SolveStatus::kOk;
+        }
+      } else {
+        lambda *= 10.0;
+      }
+    }
+    if (!improved) return SolveStatus::kOk;  // no descent direction left: at a minimum
+  }
+  return SolveStatus::kNotConverged;
+}
+
+}  // namespace
+
+const std::vector<Method>& AllMethods() {
+  static const std::vector<Method> kAll = {
+      Method::kParkMartin, Method::kParkMartinPairs, Method::kTsaiLenz, Method::kHoraud,
+      Method::kAndreff,    Method::kDaniilidis,      Method::kShah,     Method::kLi,
+      Method::kRefined};
+  return kAll;
+}
+
+std::string MethodName(Method m) {
+  switch (m) {
+    case Method::kParkMartin: return "park-martin";
+    case Method::kParkMartinPairs: return "park-martin-pairs";
+    case Method::kTsaiLenz: return "tsai-lenz";
+    case Method::kHoraud: return "horaud";
+    case Method::kAndreff: return "andreff";
+    case Method::kDaniilidis: return "daniilidis";
+    case Method::kShah: return "shah";
+    case Method::kLi: return "li";
+    case Method::kRefined: return "refined";
+  }
+  return "unknown";
+}
+
+bool ParseMethod(const std::string& name, Method* m) {
+  for (Method candidate : AllMethods()) {
+    if (MethodName(candidate) == name) {
+      *m = candidate;
+      return true;
+    }
+  }
+  return false;
+}
+
+Method DefaultMethod() { return Method::kRefined; }
+
+std::string StatusName(SolveStatus s) {
+  switch (s) {
+    case SolveStatus::kOk: return "ok";
+    case SolveStatus::kDegenerate: return "degenerate";
+    case SolveStatus::kNotConverged: return "not-converged";
+  }
+  return "unknown";
+}
+
+Residuals ComputeResiduals(const std::vector<PosePair>& pairs, const Pose& T_M1_M2,
+                           const Pose& T_E1_E2) {
+  Residuals res;
+  double sum_r2 = 0, sum_t2 = 0;
+  for (const auto& p : pairs) {
+    const Pose E = (p.T_M1_E1 * T_E1_E2).inverse() * (T_M1_M2 * p.T_M2_E2);
+    SampleResidual s{RotationAngle(E.rotation()) * 180.0 / M_PI, E.translation().norm() * 1e3};
+    res.samples.push_back(s);
+    sum_r2 += s.rotation_deg * s.rotation_deg;
+    sum_t2 += s.translation_mm * s.translation_mm;
+    res.rotation_max_deg = std::max(res.rotation_max_deg, s.rotation_deg);
+    res.translation_max_mm = std::max(res.translation_max_mm, s.translation_mm);
+  }
+  if (!pairs.empty()) {
+    res.rotation_rms_deg = std::sqrt(sum_r2 / pairs.size());
+    res.translation_rms_mm = std::sqrt(sum_t2 / pairs.size());
+  }
+  return res;
+}
+
+std::string DegeneracyReason(const std::vector<PosePair>& pairs, const SolveOptions& options) {
+  std::ostringstream why;
+  if (static_cast<int>(pairs.size()) < options.min_samples) {
+    why << "too few samples: " << pairs.size() << " given, at least " << options.min_samples
+        << " with rotations about different axes are needed";
+    return why.str();
+  }
+  // Angle-weighted scatter of the rotation axes of robot 1's flange motions relative to sample 0
+  // and between all samples (sign-free: alpha alpha^T).
+  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+  double max_angle = 0;
+  for (const auto& m : MakeMotions(pairs, /*all_pairs=*/true)) {
+    const Eigen::Vector3d alpha = LogSO3(m.A.rotation());
+    S += alpha * alpha.transpose();
+    max_angle = std::max(max_angle, alpha.norm());
+  }
+  if (max_angle < options.min_rotation_rad) {
+    why << "too little rotation: the largest rotation between samples is "
+        << max_angle * 180.0 / M_PI << " deg (need at least "
+        << options.min_rotation_rad * 180.0 / M_PI
+        << " deg); rotate the coupled flanges about several axes";
+    return why.str();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(S);
+  const Eigen::Vector3d ev = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();  // ascending
+  if (ev(1) < options.min_axis_spread * ev(2)) {
+    const Eigen::Vector3d axis = es.eigenvectors().col(2);
+    why << "all rotations are about one axis (" << axis.x() << ", " << axis.y() << ", "
+        << axis.z() << " in robot 1's base frame; spread " << ev(1) / ev(2)
+        << "): T_M1_M2 is unobservable along it; rotate about more than one axis";
+    return why.str();
+  }
+  if (ev(0) < options.min_axis_spread * ev(2)) {
+    const Eigen::Vector3d normal = es.eigenvectors().col(0);
+    why << "rotation axes span only a plane (normal " << normal.x() << ", " << normal.y() << ", "
+        << normal.z() << "; spread " << ev(0) / ev(2)
+        << "); rotate about a third, out-of-plane axis as well";
+    return why.str();
+  }
+  return "";
+}
+
+SolveResult Solve(const std::vector<PosePair>& pairs, Method method, const SolveOptions& options) {
+  SolveResult result;
+  result.method = method;
+  const std::string reason = DegeneracyReason(pairs, options);
+  if (!reason.empty()) {
+    result.status = SolveStatus::kDegenerate;
+    result.message = reason;
+    return result;
+  }
+  std::string why;
+  bool ok = false;
+  Pose X, Y;  // X = T_M1_M2, Y = T_E1_E2
+  switch (method) {
+    case Method::kParkMartin:
+    case Method::kParkMartinPairs:
+    case Method::kTsaiLenz:
+    case Method::kHoraud:
+    case Method::kAndreff:
+    case Method::kDaniilidis: {
+      const bool all_pairs = method != Method::kParkMartin;
+      const std::vector<Motion> motions = MakeMotions(pairs, all_pairs);
+      Pose shah_X, shah_Y;
+      std::string shah_why;
+      Eigen::Matrix3d reference_storage;
+      const Eigen::Matrix3d* sign_reference = nullptr;
+      if (Shah(pairs, &shah_Y, &shah_X, &shah_why)) {
+        reference_storage = shah_X.rotation();
+        sign_reference = &reference_storage;
+      }
+      result.motions_used = static_cast<int>(motions.size());
+      Eigen::Matrix3d R_X;
+      Eigen::Vector3d p_X;
+      if (method == Method::kDaniilidis) {
+        ok = Daniilidis(motions, sign_reference, &X, &why);
+      } else {
+        if (method == Method::kTsaiLenz) ok = TsaiLenz(motions, sign_reference, &R_X, &why);
+        else if (method == Method::kHoraud) ok = Horaud(motions, sign_reference, &R_X, &why);
+        else if (method == Method::kAndreff) ok = Andreff(motions, &R_X, &why);
+        else ok = ParkMartin(motions, sign_reference, &R_X, &why);
+        if (ok) ok = SolveTranslationAxxb(motions, R_X, &p_X, &why);
+        if (ok) X = Pose(R_X, p_X);
+      }
+      if (ok) Y = RecoverY(pairs, X);
+      break;
+    }
+    case Method::kShah:
+      result.motions_used = static_cast<int>(pairs.size());
+      ok = Shah(pairs, &Y, &X, &why);
+      break;
+    case Method::kLi:
+      result.motions_used = static_cast<int>(pairs.size());
+      ok = Li(pairs, &Y, &X, &why);
+      break;
+    case Method::kRefined: {
+      result.motions_used = static_cast<int>(pairs.size());
+      ok = Shah(pairs, &Y, &X, &why);
+      if (!ok) break;
+      int iterations = 0;
+      const SolveStatus s = Refine(pairs, options, &X, &Y, &iterations);
+      if (s == SolveStatus::kDegenerate) {
+        ok = false;
+        why = "Levenberg-Marquardt normal matrix is singular";
+        break;
+      }
+      if (s == SolveStatus::kNotConverged) {
+        result.status = s;
+        result.message = "Levenberg-Marquardt did not converge in " +
+                         std::to_string(options.max_iterations) + " iterations";
+        result.T_M1_M2 = X;
+        result.T_E1_E2 = Y;
+        result.residuals = ComputeResiduals(pairs, X, Y);
+        return result;
+      }
+      why = "converged in " + std::to_string(iterations) + " Levenberg-Marquardt iterations";
+      break;
+    }
+  }
+  if (!ok) {
+    result.status = SolveStatus::kDegenerate;
+    result.message = MethodName(method) + ": " + why;
+    return result;
+  }
+  if (!X.rotation().allFinite() || !X.translation().allFinite() || !Y.translation().allFinite()) {
+    result.status = SolveStatus::kDegenerate;
+    result.message = MethodName(method) + ": solution is not finite";
+    return result;
+  }
+  result.status = SolveStatus::kOk;
+  result.message = MethodName(method) + ": ok" + (why.empty() ? "" : " (" + why + ")");
+  result.T_M1_M2 = X;
+  result.T_E1_E2 = Y;
+  result.residuals = ComputeResiduals(pairs, X, Y);
+  return result;
+}
+
+}  // namespace kinecal

@@ -1,0 +1,98 @@
+// End-to-end tests of `kinecal solve` and `kinecal fk`: exit codes, outputs, messages.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include "kinecal/pose_pairs_io.h"
+#include "kinecal_testing.h"
+#include "synthetic_cell.h"
+
+namespace kinecal {
+namespace {
+
+struct RunResult {
+  int exit_code;
+  std::string output;  // stdout and stderr
+};
+
+RunResult RunCli(const std::string& args) {
+  const std::string cmd = std::string(KINECAL_CLI) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string Tmp(const std::string& name) { return ::testing::TempDir() + "/" + name; }
+
+bool Exists(const std::string& path) { return std::ifstream(path).good(); }
+
+TEST(CliSolveTest, SolvesSyntheticPairsAndWritesJson) {
+  const RobotModel model = RobotModel::FromUrdfFile(testing::SourcePath("models/ur10/ur10.urdf"));
+  const auto samples = testing::MakeCoupledSamples(model, model, testing::TrueT_M1_M2(),
+                                                   testing::TrueT_E1_E2(), 12, 5);
+  const std::string csv = Tmp("pairs.csv"), out = Tmp("result.json");
+  std::ofstream(csv) << FormatPosePairsCsv(testing::PairsFromSamples(model, model, samples, 0, 1));
+  std::remove(out.c_str());
+  const RunResult r = RunCli("solve " + csv + " --method park-martin --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("<origin xyz="), std::string::npos);
+  std::ifstream in(out);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["method"], "park-martin");
+  EXPECT_EQ(j["status"], "ok");
+  Eigen::Matrix4d M;
+  for (int i = 0; i < 4; ++i) for (int k = 0; k < 4; ++k) M(i, k) = j["T_M1_M2"][i][k];
+  EXPECT_TRUE(testing::PoseNear(Pose::FromMatrix(M), testing::TrueT_M1_M2(), 1e-9, 1e-9));
+  EXPECT_TRUE(j["residuals"].contains("translation_rms_mm"));
+}
+
+TEST(CliSolveTest, BadInputExitsTwoWithFileLineAndNoOutput) {
+  const std::string csv = Tmp("bad.csv"), out = Tmp("bad.json");
+  std::ofstream(csv) << "x1,y1,z1,qx1,qy1,qz1,qw1,x2,y2,z2,qx2,qy2,qz2,qw2\n0,0,0,0,0,0,1,0,0,0,0,0,0,x\n";
+  std::remove(out.c_str());
+  const RunResult r = RunCli("solve " + csv + " --out " + out);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(csv + ":2:"), std::string::npos) << r.output;
+  EXPECT_FALSE(Exists(out));
+  EXPECT_EQ(RunCli("solve /no/such/file.csv").exit_code, 2);
+  EXPECT_EQ(RunCli("solve " + csv + " --method nope").exit_code, 2);
+}
+
+TEST(CliSolveTest, DegenerateDataExitsThreeWithReason) {
+  const std::string csv = Tmp("planar.csv");
+  std::vector<PosePair> pairs;
+  for (int i = 0; i < 6; ++i) {
+    const Pose T(Eigen::AngleAxisd(0.3 * i, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
+                 Eigen::Vector3d(0.5, 0.1 * i, 0.2));
+    pairs.push_back({T, testing::TrueT_M1_M2().inverse() * T * testing::TrueT_E1_E2()});
+  }
+  std::ofstream(csv) << FormatPosePairsCsv(pairs);
+  const RunResult r = RunCli("solve " + csv);
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("one axis"), std::string::npos) << r.output;
+}
+
+TEST(CliFkTest, JsonPoseMatchesLibrary) {
+  const RunResult r =
+      RunCli("fk --urdf " + testing::SourcePath("models/ur10/ur10.urdf") + " --joints 0.1,-1,1,0.2,0.3,0.4 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(r.output);
+  const RobotModel model = RobotModel::FromUrdfFile(testing::SourcePath("models/ur10/ur10.urdf"));
+  Eigen::VectorXd q(6);
+  q << 0.1, -1, 1, 0.2, 0.3, 0.4;
+  const Eigen::Matrix4d expect = model.Fk(q).matrix();
+  for (int i = 0; i < 4; ++i) for (int k = 0; k < 4; ++k) EXPECT_NEAR(j["pose"][i][k].get<double>(), expect(i, k), 1e-12);
+  EXPECT_EQ(RunCli("fk --urdf " + testing::SourcePath("models/ur10/ur10.urdf") + " --joints 1,2").exit_code, 2);
+  EXPECT_EQ(RunCli("fk --urdf /none.urdf --joints 1,2,3,4,5,6").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace kinecal

@@ -1,0 +1,181 @@
+#include "kinecal/robot_model.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "kinecal/input_error.h"
+#include "kinecal/pose_pairs_io.h"
+#include "kinecal_testing.h"
+
+namespace kinecal {
+namespace {
+
+using testing::PoseNear;
+using testing::SharedPath;
+using testing::SourcePath;
+
+const std::vector<double> kUr10D = {0.1273, 0, 0, 0.163941, 0.1157, 0.0922};
+const std::vector<double> kUr10A = {0, -0.612, -0.5723, 0, 0, 0};
+const std::vector<double> kUrAlpha = {M_PI / 2, 0, 0, M_PI / 2, -M_PI / 2, 0};
+const std::vector<double> kUr5eD = {0.1625, 0, 0, 0.1333, 0.0997, 0.0996};
+const std::vector<double> kUr5eA = {0, -0.425, -0.3922, 0, 0, 0};
+
+TEST(RobotModelTest, Ur10FkEqualsStandardDhChain) {
+  const RobotModel model = RobotModel::FromUrdfFile(SourcePath("models/ur10/ur10.urdf"));
+  ASSERT_EQ(model.dof(), 6);
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> u(-M_PI, M_PI);
+  for (int k = 0; k < 200; ++k) {
+    std::vector<double> q(6);
+    Eigen::VectorXd qv(6);
+    for (int i = 0; i < 6; ++i) qv[i] = q[i] = u(rng);
+    EXPECT_TRUE(PoseNear(model.Fk(qv), DhChain(q, kUr10D, kUr10A, kUrAlpha), 1e-9, 1e-9));
+  }
+}
+
+TEST(RobotModelTest, Ur5eFkEqualsStandardDhChain) {
+  const RobotModel model = RobotModel::FromUrdfFile(SourcePath("models/ur5e/ur5e.urdf"));
+  std::mt19937_64 rng(43);
+  std::uniform_real_distribution<double> u(-M_PI, M_PI);
+  for (int k = 0; k < 100; ++k) {
+    std::vector<double> q(6);
+    Eigen::VectorXd qv(6);
+    for (int i = 0; i < 6; ++i) qv[i] = q[i] = u(rng);
+    EXPECT_TRUE(PoseNear(model.Fk(qv), DhChain(q, kUr5eD, kUr5eA, kUrAlpha), 1e-9, 1e-9));
+  }
+}
+
+TEST(RobotModelTest, Ur10LimitsFromUrdf) {
+  const RobotModel model = RobotModel::FromUrdfFile(SourcePath("models/ur10/ur10.urdf"));
+  EXPECT_NEAR(model.joints()[2].upper, M_PI, 1e-9);  // elbow +-pi
+  EXPECT_NEAR(model.joints()[0].velocity, 120 * M_PI / 180, 1e-9);
+  EXPECT_NEAR(model.joints()[5].velocity, 180 * M_PI / 180, 1e-9);
+  EXPECT_NEAR(model.joints()[0].effort, 330, 1e-9);
+  EXPECT_NEAR(model.joints()[3].effort, 56, 1e-9);
+}
+
+TEST(RobotModelTest, DhDeltasMatchPerturbedDhChain) {
+  const RobotModel model = RobotModel::FromUrdfFile(SourcePath("models/ur10/ur10.urdf"));
+  std::mt19937_64 rng(44);
+  std::normal_distribution<double> n(0, 1e-3);
+  DhDeltas d;
+  for (int i = 0; i < 6; ++i) {
+    d.delta_theta.push_back(n(rng));
+    d.delta_a.push_back(n(rng));
+    d.delta_d.push_back(n(rng));
+    d.delta_alpha.push_back(n(rng));
+  }
+  const RobotModel perturbed = model.WithDhDeltas(d);
+  std::uniform_real_distribution<double> u(-M_PI, M_PI);
+  for (int k = 0; k < 50; ++k) {
+    std::vector<double> th(6), dd(6), aa(6), al(6);
+    Eigen::VectorXd q(6);
+    for (int i = 0; i < 6; ++i) {
+      q[i] = u(rng);
+      th[i] = q[i] + d.delta_theta[i];
+      dd[i] = kUr10D[i] + d.delta_d[i];
+      aa[i] = kUr10A[i] + d.delta_a[i];
+      al[i] = kUrAlpha[i] + d.delta_alpha[i];
+    }
+    EXPECT_TRUE(PoseNear(perturbed.Fk(q), DhChain(th, dd, aa, al), 1e-9, 1e-9));
+  }
+}
+
+TEST(RobotModelTest, JacobianMatchesFiniteDifferencesAndIkConverges) {
+  const RobotModel model = RobotModel::FromUrdfFile(SourcePath("models/ur10/ur10.urdf"));
+  Eigen::VectorXd q(6);
+  q << 0.3, -1.2, 1.4, -1.5, -1.4, 0.5;
+  const Eigen::MatrixXd J = model.Jacobian(q);
+  constexpr double h = 1e-6;
+  for (int i = 0; i < 6; ++i) {
+    Eigen::VectorXd qp = q, qm = q;
+    qp[i] += h;
+    qm[i] -= h;
+    const Pose Tp = model.Fk(qp), Tm = model.Fk(qm);
+    const Eigen::Vector3d v = (Tp.translation() - Tm.translation()) / (2 * h);
+    const Eigen::Vector3d w = LogSO3(Tp.rotation() * Tm.rotation().transpose()) / (2 * h);
+    EXPECT_NEAR((J.col(i).head<3>() - v).norm(), 0, 1e-7);
+    EXPECT_NEAR((J.col(i).tail<3>() - w).norm(), 0, 1e-7);
+  }
+  Eigen::VectorXd seed = q;
+  seed.array() += 0.1;
+  const IkResult ik = SolveIk(model, model.Fk(q), seed);
+  ASSERT_TRUE(ik.converged);
+  EXPECT_TRUE(PoseNear(model.Fk(ik.q), model.Fk(q), 1e-9, 1e-9));
+}
+
+struct Ur5eSample {
+  Eigen::VectorXd q;
+  Pose T_base_tool0;
+};
+
+std::vector<Ur5eSample> ReadUr5eSamples() {
+  std::ifstream in(SharedPath("datasets/ur5e_fk_calibrated_18/joint-eef-data.csv"));
+  EXPECT_TRUE(in.good()) << "dataset missing";
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<Ur5eSample> out;
+  while (std::getline(in, line)) {
+    const auto f = SplitCsvLine(line);
+    if (f.size() < 12) continue;
+    double v[12];
+    for (int i = 0; i < 12; ++i) EXPECT_TRUE(ParseFiniteDouble(f[i], &v[i]));
+    Ur5eSample s;
+    s.q.resize(6);
+    for (int i = 0; i < 6; ++i) s.q[i] = v[i] * M_PI / 180.0;
+    const Eigen::Vector3d rv(v[9], v[10], v[11]);  // UR rotation vector
+    s.T_base_tool0 = Pose(ExpSO3(rv), Eigen::Vector3d(v[6], v[7], v[8]) * 1e-3);
+    out.push_back(s);
+  }
+  return out;
+}
+
+TEST(RobotModelTest, RealUr5eNominalAndCalibratedFk) {
+  const RobotModel nominal = RobotModel::FromUrdfFile(SourcePath("models/ur5e/ur5e.urdf"));
+  const RobotModel calibrated = nominal.WithDhDeltas(
+      ReadUrCalibration(SharedPath("datasets/ur5e_fk_calibrated_18/calibration.conf")));
+  const auto samples = ReadUr5eSamples();
+  ASSERT_EQ(samples.size(), 18u);
+  double max_nom_mm = 0, max_nom_deg = 0, max_cal_mm = 0, max_cal_deg = 0;
+  for (const auto& s : samples) {
+    const PoseError en = PoseDistance(nominal.Fk(s.q), s.T_base_tool0);
+    const PoseError ec = PoseDistance(calibrated.Fk(s.q), s.T_base_tool0);
+    max_nom_mm = std::max(max_nom_mm, en.translation_m * 1e3);
+    max_nom_deg = std::max(max_nom_deg, en.rotation_rad * 180 / M_PI);
+    max_cal_mm = std::max(max_cal_mm, ec.translation_m * 1e3);
+    max_cal_deg = std::max(max_cal_deg, ec.rotation_rad * 180 / M_PI);
+  }
+  EXPECT_LT(max_nom_mm, 2.0);
+  EXPECT_LT(max_nom_deg, 0.6);
+  EXPECT_LT(max_cal_mm, 0.1);
+  EXPECT_LT(max_cal_deg, 0.05);
+  // The calibration must matter: nominal is clearly worse.
+  EXPECT_GT(max_nom_mm, 5 * max_cal_mm);
+  std::cout << "UR5e max error nominal " << max_nom_mm << " mm / " << max_nom_deg
+            << " deg; calibrated " << max_cal_mm << " mm / " << max_cal_deg << " deg\n";
+}
+
+TEST(RobotModelTest, BadInputsNameTheFile) {
+  EXPECT_THROW(RobotModel::FromUrdfFile("/nonexistent.urdf"), InputError);
+  EXPECT_THROW(RobotModel::FromUrdfString("<robot>", "broken.urdf"), InputError);
+  try {
+    RobotModel::FromUrdfFile(SourcePath("models/ur10/ur10.urdf"), "base", "no_such_link");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_link"), std::string::npos);
+  }
+  const std::string bad = ::testing::TempDir() + "/bad_calibration.conf";
+  std::ofstream(bad) << "[mounting]\ndelta_theta = [0, 0, 0, 0, 0, 0]\ndelta_a = [0, x, 0, 0, 0, 0]\n";
+  try {
+    ReadUrCalibration(bad);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_EQ(e.field(), "delta_a");
+  }
+}
+
+}  // namespace
+}  // namespace kinecal

@@ -1,0 +1,239 @@
+#include "kinecal/solver.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+
+#include "kinecal/pose_pairs_io.h"
+#include "kinecal_testing.h"
+#include "synthetic_cell.h"
+
+namespace kinecal {
+namespace {
+
+using testing::PoseNear;
+
+constexpr double kDeg = M_PI / 180.0;
+
+class SolverTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    model_ = new RobotModel(RobotModel::FromUrdfFile(testing::SourcePath("models/ur10/ur10.urdf")));
+    samples_ = new std::vector<testing::CoupledSample>(testing::MakeCoupledSamples(
+        *model_, *model_, testing::TrueT_M1_M2(), testing::TrueT_E1_E2(), 37, /*seed=*/2018));
+  }
+  static void TearDownTestSuite() {
+    delete model_;
+    delete samples_;
+  }
+  static RobotModel* model_;
+  static std::vector<testing::CoupledSample>* samples_;
+};
+RobotModel* SolverTest::model_ = nullptr;
+std::vector<testing::CoupledSample>* SolverTest::samples_ = nullptr;
+
+class SolverMethodTest : public SolverTest, public ::testing::WithParamInterface<Method> {};
+
+TEST_P(SolverMethodTest, NoiseFreeRecovery) {
+  const auto pairs = testing::PairsFromSamples(*model_, *model_, *samples_, 0.0, 1);
+  const SolveResult r = Solve(pairs, GetParam());
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_TRUE(PoseNear(r.T_M1_M2, testing::TrueT_M1_M2(), 1e-9, 1e-9)) << MethodName(GetParam());
+  EXPECT_TRUE(PoseNear(r.T_E1_E2, testing::TrueT_E1_E2(), 1e-9, 1e-9)) << MethodName(GetParam());
+  EXPECT_LT(r.residuals.translation_max_mm, 1e-6);
+  EXPECT_EQ(r.residuals.samples.size(), pairs.size());
+}
+
+// Tolerances under sigma = 1e-4 rad joint noise on both robots (37 samples), per method:
+// {rotation deg, translation mm} of T_M1_M2, chosen at ~2x the error seen over 10 seeds.
+const std::map<Method, std::pair<double, double>> kNoiseTolerance = {
+    {Method::kParkMartin, {0.05, 1.2}}, {Method::kParkMartinPairs, {0.015, 0.5}},
+    {Method::kTsaiLenz, {0.015, 0.5}},  {Method::kHoraud, {0.015, 0.5}},
+    {Method::kAndreff, {0.015, 0.5}},   {Method::kDaniilidis, {0.05, 2.0}},
+    {Method::kShah, {0.015, 0.5}},      {Method::kLi, {0.015, 0.5}},
+    {Method::kRefined, {0.015, 0.5}}};
+
+TEST_P(SolverMethodTest, JointNoiseWithinPerMethodTolerance) {
+  const auto [rot_tol_deg, trans_tol_mm] = kNoiseTolerance.at(GetParam());
+  for (uint64_t seed = 1; seed <= 10; ++seed) {
+    const auto pairs = testing::PairsFromSamples(*model_, *model_, *samples_, 1e-4, seed);
+    const SolveResult r = Solve(pairs, GetParam());
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_TRUE(PoseNear(r.T_M1_M2, testing::TrueT_M1_M2(), rot_tol_deg * kDeg, trans_tol_mm * 1e-3))
+        << MethodName(GetParam()) << " seed " << seed;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllMethods, SolverMethodTest, ::testing::ValuesIn(AllMethods()),
+                         [](const auto& param_info) {
+                           std::string n = MethodName(param_info.param);
+                           for (char& c : n) if (c == '-') c = '_';
+                           return n;
+                         });
+
+/// Mean over seeds of a combined error (mm + mm-equivalent of rotation at 1 m).
+double MeanError(const RobotModel& model, const std::vector<testing::CoupledSample>& samples,
+                 Method method, int seeds) {
+  double sum = 0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const auto pairs = testing::PairsFromSamples(model, model, samples, 1e-4, 100 + seed);
+    const SolveResult r = Solve(pairs, method);
+    EXPECT_TRUE(r.ok());
+    const PoseError e = PoseDistance(r.T_M1_M2, testing::TrueT_M1_M2());
+    sum += e.translation_m * 1e3 + e.rotation_rad * 1e3;
+  }
+  return sum / seeds;
+}
+
+TEST_F(SolverTest, AllPairsAndAxybAtLeastAsAccurateAsPaperFormulation) {
+  constexpr int kSeeds = 20;
+  const double paper = MeanError(*model_, *samples_, Method::kParkMartin, kSeeds);
+  for (Method m : {Method::kParkMartinPairs, Method::kShah, Method::kLi, Method::kRefined}) {
+    const double e = MeanError(*model_, *samples_, m, kSeeds);
+    std::cout << MethodName(m) << " mean error " << e << " vs park-martin " << paper << "\n";
+    EXPECT_LE(e, paper) << MethodName(m);
+  }
+}
+
+TEST_F(SolverTest, DefaultMethodIsTheMostAccurate) {
+  constexpr int kSeeds = 20;
+  const double best = MeanError(*model_, *samples_, DefaultMethod(), kSeeds);
+  for (Method m : AllMethods()) {
+    EXPECT_LE(best, MeanError(*model_, *samples_, m, kSeeds) * (1 + 1e-9)) << MethodName(m);
+  }
+}
+
+TEST_F(SolverTest, ZeroRotationAndNearPiMotionsAreHandled) {
+  // Samples related by pure translations, exact half turns, and one generic set.
+  const Pose X = testing::TrueT_M1_M2(), Y = testing::TrueT_E1_E2();
+  std::vector<PosePair> pairs;
+  std::mt19937_64 rng(9);
+  const Pose base = testing::RandomPose(rng, 0.5);
+  const std::vector<Pose> moves = {
+      Pose::Identity(),
+      Pose::Translation(Eigen::Vector3d(0.1, 0, 0)),  // zero rotation
+      Pose::Rotation(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix()),
+      Pose::Rotation(Eigen::AngleAxisd(M_PI - 1e-7, Eigen::Vector3d(0, 1, 1).normalized()).toRotationMatrix()),
+      Pose(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix(), Eigen::Vector3d(0, 0.2, 0)),
+      Pose(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix(), Eigen::Vector3d(0.1, 0.1, 0))};
+  for (const Pose& m : moves) {
+    const Pose T_M1_E1 = base * m;
+    pairs.push_back({T_M1_E1, X.inverse() * T_M1_E1 * Y});
+  }
+  for (Method method : AllMethods()) {
+    const SolveResult r = Solve(pairs, method);
+    ASSERT_TRUE(r.ok()) << MethodName(method) << ": " << r.message;
+    EXPECT_TRUE(PoseNear(r.T_M1_M2, X, 1e-7, 1e-7)) << MethodName(method);
+    EXPECT_TRUE(PoseNear(r.T_E1_E2, Y, 1e-7, 1e-7)) << MethodName(method);
+  }
+}
+
+std::vector<PosePair> PairsAboutOneAxis(int n, double noise) {
+  const Pose X = testing::TrueT_M1_M2(), Y = testing::TrueT_E1_E2();
+  std::mt19937_64 rng(17);
+  std::normal_distribution<double> g(0, 1);
+  std::vector<PosePair> pairs;
+  const Eigen::Vector3d axis = Eigen::Vector3d(0.3, -0.2, 1).normalized();
+  for (int i = 0; i < n; ++i) {
+    const Pose T_M1_E1(Eigen::AngleAxisd(0.2 * i, axis).toRotationMatrix(),
+                       Eigen::Vector3d(0.5 + 0.01 * i, 0.02 * i, 0.3));
+    const Eigen::Vector3d dn(g(rng), g(rng), g(rng));
+    pairs.push_back({T_M1_E1 * Pose::Rotation(ExpSO3(noise * dn)), X.inverse() * T_M1_E1 * Y});
+  }
+  return pairs;
+}
+
+TEST_F(SolverTest, DegenerateDataIsReportedNotGuessed) {
+  for (Method m : AllMethods()) {
+    const SolveResult one_axis = Solve(PairsAboutOneAxis(10, 0.0), m);
+    EXPECT_EQ(one_axis.status, SolveStatus::kDegenerate) << MethodName(m);
+    EXPECT_NE(one_axis.message.find("one axis"), std::string::npos) << one_axis.message;
+    const SolveResult noisy_axis = Solve(PairsAboutOneAxis(10, 1e-6), m);
+    EXPECT_EQ(noisy_axis.status, SolveStatus::kDegenerate) << MethodName(m);
+
+    const auto pairs = testing::PairsFromSamples(*model_, *model_, *samples_, 0.0, 1);
+    const SolveResult too_few = Solve({pairs[0], pairs[1]}, m);
+    EXPECT_EQ(too_few.status, SolveStatus::kDegenerate);
+    EXPECT_NE(too_few.message.find("too few samples"), std::string::npos);
+
+    const SolveResult none = Solve({}, m);
+    EXPECT_EQ(none.status, SolveStatus::kDegenerate);
+
+    std::vector<PosePair> translations;
+    for (int i = 0; i < 5; ++i) {
+      const Pose T = Pose::Translation(Eigen::Vector3d(0.1 * i, 0.05 * i * i, 0.3));
+      translations.push_back({T, testing::TrueT_M1_M2().inverse() * T * testing::TrueT_E1_E2()});
+    }
+    const SolveResult no_rotation = Solve(translations, m);
+    EXPECT_EQ(no_rotation.status, SolveStatus::kDegenerate);
+    EXPECT_NE(no_rotation.message.find("too little rotation"), std::string::npos);
+  }
+}
+
+/// Reads the shared datasets' matrix CSV (A_00..A_33, B_00..B_33).
+std::vector<PosePair> ReadDataset(const std::string& rel) {
+  const std::string path = testing::SharedPath(rel);
+  const std::vector<PosePair> pairs = ReadPosePairsCsv(path);
+  EXPECT_FALSE(pairs.empty()) << path;
+  return pairs;
+}
+
+TEST(SolverRealDataTest, MoveItEyeToHandEveryMethodMatchesPublishedAnswer) {
+  // pose1 = base_T_flange = T_M1_E1, pose2 = cam_T_target = T_M2_E2; T_M1_M2 = base_T_cam.
+  const auto pairs = ReadDataset("datasets/moveit_eye_to_hand_50/pairs_normalized.csv");
+  ASSERT_EQ(pairs.size(), 50u);
+  const Pose published(RotationFromRpy(Eigen::Vector3d::Zero()) *
+                           (Eigen::AngleAxisd(0.230, Eigen::Vector3d::UnitX()) *
+                            Eigen::AngleAxisd(-2.540, Eigen::Vector3d::UnitY()) *
+                            Eigen::AngleAxisd(1.950, Eigen::Vector3d::UnitZ()))
+                               .toRotationMatrix(),
+                       Eigen::Vector3d(0.659, -0.249, 0.830));
+  for (Method m : AllMethods()) {
+    const SolveResult r = Solve(pairs, m);
+    ASSERT_TRUE(r.ok()) << MethodName(m) << ": " << r.message;
+    const PoseError e = PoseDistance(r.T_M1_M2, published);
+    std::cout << MethodName(m) << ": " << e.rotation_rad / kDeg << " deg, "
+              << e.translation_m * 1e3 << " mm from published; rms " << r.residuals.rotation_rms_deg
+              << " deg " << r.residuals.translation_rms_mm << " mm\n";
+    EXPECT_TRUE(PoseNear(r.T_M1_M2, published, 0.5 * kDeg, 3e-3)) << MethodName(m);
+  }
+}
+
+TEST(SolverRealDataTest, CamodocalOutliersAreTheLargestResiduals) {
+  const auto pairs = ReadDataset("datasets/camodocal_ur_artag_42/pairs_normalized.csv");
+  ASSERT_EQ(pairs.size(), 42u);
+  std::vector<PosePair> inliers;
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    if (i != 36 && i != 21) inliers.push_back(pairs[i]);
+  }
+  for (Method m : {Method::kParkMartinPairs, Method::kShah, Method::kLi, Method::kRefined,
+                   Method::kAndreff, Method::kHoraud, Method::kTsaiLenz, Method::kDaniilidis}) {
+    const SolveResult all = Solve(pairs, m);
+    ASSERT_TRUE(all.ok()) << all.message;
+    size_t worst = 0;
+    for (size_t i = 0; i < pairs.size(); ++i) {
+      if (all.residuals.samples[i].rotation_deg > all.residuals.samples[worst].rotation_deg) worst = i;
+    }
+    EXPECT_EQ(worst, 36u) << MethodName(m);
+    const SolveResult in = Solve(inliers, m);
+    ASSERT_TRUE(in.ok()) << in.message;
+    std::cout << MethodName(m) << " inliers rms " << in.residuals.rotation_rms_deg << " deg "
+              << in.residuals.translation_rms_mm << " mm\n";
+    EXPECT_LT(in.residuals.rotation_rms_deg, 2.5) << MethodName(m);
+    EXPECT_LT(in.residuals.translation_rms_mm, 8.0) << MethodName(m);
+  }
+}
+
+TEST(SolverNamesTest, RoundTrip) {
+  for (Method m : AllMethods()) {
+    Method parsed;
+    ASSERT_TRUE(ParseMethod(MethodName(m), &parsed));
+    EXPECT_EQ(parsed, m);
+  }
+  Method unused;
+  EXPECT_FALSE(ParseMethod("opencv", &unused));
+}
+
+}  // namespace
+}  // namespace kinecal
