@@ -1,3 +1,4 @@
+# solver and tool benchmarks
 # Benchmarks (Google Benchmark).
 if(KINECAL_BUILD_SIM)
   add_executable(sim_bench sim_bench.cc)

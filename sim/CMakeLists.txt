@@ -6,7 +6,7 @@ add_library(kinecal_sim
   src/urdf_links.cc
   src/scenario.cc
   src/scene.cc
-  src/ik.cc
+  src/reach.cc
   src/pair_simulator.cc
   src/gravity_controller.cc
   src/operator.cc

@@ -5,7 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "kinecal/sim/ik.h"
+#include "kinecal/sim/reach.h"
 #include "kinecal/sim/scene.h"
 
 namespace kinecal::sim {

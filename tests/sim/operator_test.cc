@@ -4,7 +4,7 @@
 
 #include <Eigen/SVD>
 
-#include "kinecal/sim/ik.h"
+#include "kinecal/sim/reach.h"
 #include "kinecal/sim/simulate.h"
 #include "sim_testing.h"
 

@@ -39,8 +39,9 @@ TEST(Scene, WeldTargetIsTheScenarioCoupler) {
   const Scenario s = testing::ShortScenario("paper_ur10_pair");
   Cell cell = BuildCell(s);
   const ClosureError c = cell.sim->Closure();
-  EXPECT_LT(c.translation_m, 1e-11);
-  EXPECT_LT(c.rotation_rad, 1e-11);
+  // Core's IK converges to 1e-10 m / 1e-10 rad.
+  EXPECT_LT(c.translation_m, 3e-10);
+  EXPECT_LT(c.rotation_rad, 3e-10);
   const std::string& mjcf = cell.mjcf;
   EXPECT_NE(mjcf.find("relpose=\""), std::string::npos);
   EXPECT_NE(mjcf.find("body1=\"r1_tool0\" body2=\"r2_tool0\""), std::string::npos);

@@ -5,7 +5,7 @@
 
 #include "kinecal/sim/random.h"
 #include "kinecal/sim/scenario.h"
-#include "testing/kinecal_testing.h"
+#include "kinecal_testing.h"
 
 namespace kinecal::sim::testing {
 
