@@ -27,7 +27,8 @@ RunFn AddSimulateCommand(CLI::App& app) {
     const sim::SimulationResult result = sim::Simulate(scenario);
     if (result.status != sim::SimStatus::kOk) {
       std::cerr << "kinecal simulate: " << args->scenario << ": " << result.message << "\n";
-      return int{result.status == sim::SimStatus::kDiverged ? kExitDiverged : kExitFailure};
+      // A script the arms cannot follow is a problem of the scenario; divergence of the physics.
+      return int{result.status == sim::SimStatus::kDiverged ? kExitDiverged : kExitBadInput};
     }
     sim::WriteSimulationOutputs(result, args->out);
     const nlohmann::json stats = sim::SimStatsJson(result, true);

@@ -5,6 +5,7 @@
 
 #include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
+#include "kinecal/result_json.h"
 
 namespace kinecal::sim {
 namespace {
@@ -67,13 +68,6 @@ std::string TrajectoryCsv(const SessionResult& s) {
 }
 
 }  // namespace
-
-nlohmann::json PoseToJson(const Pose& T) {
-  const Eigen::Matrix4d M = T.matrix();
-  nlohmann::json rows = nlohmann::json::array();
-  for (int i = 0; i < 4; ++i) rows.push_back({M(i, 0), M(i, 1), M(i, 2), M(i, 3)});
-  return rows;
-}
 
 nlohmann::json SimStatsJson(const SimulationResult& r, bool with_wall_time) {
   const SessionResult* sessions[2] = {&r.calibration, &r.evaluation};

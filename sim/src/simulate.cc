@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "kinecal/input_error.h"
 #include "kinecal/sim/reach.h"
 #include "kinecal/sim/scene.h"
 
@@ -84,8 +85,8 @@ Cell BuildCell(const Scenario& s) {
   cell.home.T_W_E1 = s.op.T_W_E1_home;
   if (!SolvePair(planning, s.op.T_W_E1_home, s.robots[0].q_seed, s.robots[1].q_seed, &cell.home.q1,
                  &cell.home.q2)) {
-    throw std::runtime_error(s.source + ": operator.home is not reachable by both robots from "
-                             "their q_seed_deg");
+    throw InputError(s.source, 0, "operator.home",
+                     "operator.home is not reachable by both robots from their q_seed_deg");
   }
   cell.sim->Reset(cell.home.q1, cell.home.q2);
   return cell;

@@ -16,8 +16,6 @@
 
 namespace kinecal::sim {
 
-/// A pose as a nested 4x4 row-major list (m).
-nlohmann::json PoseToJson(const Pose& T);
 /// The truth.json document.
 nlohmann::json TruthJson(const SimulationResult& result);
 /// Simulation statistics (closure errors, times, steps); with wall-time fields when asked.

@@ -33,8 +33,8 @@ struct Cell {
 /// The planning view of a built cell (true models, bases, coupler, collision queries).
 PlanningCell MakePlanningCell(const Cell& cell, const Scenario& scenario);
 
-/// Builds the cell. Throws InputError (bad models), SimError (MuJoCo refused the scene) or
-/// std::runtime_error naming the robot when the home pose cannot be reached.
+/// Builds the cell. Throws InputError (bad models, or operator.home not reachable from the
+/// seeds) or SimError (MuJoCo refused the scene).
 Cell BuildCell(const Scenario& scenario);
 
 /// The DH deviations of robot i (0 or 1): explicit, or drawn from the seed.
