@@ -1,1 +1,20 @@
-# solver and tool benchmarks
+# Google Benchmark programs. Run e.g. build/bench/solver_bench --benchmark_repetitions=5.
+add_executable(solver_bench solver_bench.cc)
+target_link_libraries(solver_bench PRIVATE kinecal::core benchmark::benchmark kinecal_warnings)
+target_include_directories(solver_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/testing)
+target_compile_definitions(solver_bench PRIVATE
+  KINECAL_SOURCE_DIR="${KINECAL_SOURCE_DIR}" KINECAL_SHARED_DIR="${KINECAL_SHARED_DIR}")
+# The test helpers include gtest headers; the benchmark only uses the data generators.
+target_link_libraries(solver_bench PRIVATE GTest::gtest)
+
+# Optional side-by-side run of OpenCV's calibrateHandEye / calibrateRobotWorldHandEye on the
+# same data (OpenCV is used by this benchmark only: scripts/install-deps --bench).
+option(KINECAL_BENCH_OPENCV "Compare against OpenCV in solver_bench if OpenCV is installed" ON)
+if(KINECAL_BENCH_OPENCV)
+  find_package(OpenCV QUIET COMPONENTS core calib3d)
+  if(OpenCV_FOUND)
+    target_compile_definitions(solver_bench PRIVATE KINECAL_BENCH_WITH_OPENCV=1)
+    target_link_libraries(solver_bench PRIVATE ${OpenCV_LIBS})
+    target_include_directories(solver_bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  endif()
+endif()

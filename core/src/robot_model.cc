@@ -26,7 +26,7 @@ Pose TransX(double a) { return Pose::Translation(Eigen::Vector3d(a, 0, 0)); }
 
 Pose JointMotion(const JointInfo& j, double q) {
   if (j.type == JointInfo::Type::kPrismatic) return Pose::Translation(j.axis * q);
-  return Pose::Rotation(Eigen::AngleAxisd(q, j.axis).toRotationMatrix());
+  return Pose::AngleAxis(q, j.axis);
 }
 
 }  // namespace

@@ -107,6 +107,11 @@ Pose Pose::FromProjected(const Eigen::Matrix3d& M, const Eigen::Vector3d& t) {
   return Pose(ProjectToSO3(M), t, kTrusted);
 }
 
+Pose Pose::AngleAxis(double angle, const Eigen::Vector3d& axis) {
+  return Pose(Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix(),
+              Eigen::Vector3d::Zero(), kTrusted);
+}
+
 Pose Pose::RotX(double angle) {
   return Pose(Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitX()).toRotationMatrix(),
               Eigen::Vector3d::Zero(), kTrusted);

@@ -19,18 +19,23 @@ using Vector4d = Eigen::Vector4d;
 /// A = T_M1_E1[j] inverse(T_M1_E1[i]), B = T_M2_E2[j] inverse(T_M2_E2[i]).
 struct Motion {
   Pose A, B;
+  Eigen::Vector3d alpha, beta;  ///< log(R_A), log(R_B) (Gašpar et al. Eq. 9), computed once
 };
 
 /// Relative-to-first (Gašpar et al. Eqs. 5-7) or all i<j motion pairs.
 std::vector<Motion> MakeMotions(const std::vector<PosePair>& pairs, bool all_pairs) {
   std::vector<Motion> motions;
   const size_t n = pairs.size();
+  motions.reserve(all_pairs ? n * (n - 1) / 2 : (n > 0 ? n - 1 : 0));
   const size_t first_limit = all_pairs ? n : 1;
   for (size_t i = 0; i < first_limit; ++i) {
     const Pose inv1 = pairs[i].T_M1_E1.inverse();
     const Pose inv2 = pairs[i].T_M2_E2.inverse();
     for (size_t j = i + 1; j < n; ++j) {
-      motions.push_back({pairs[j].T_M1_E1 * inv1, pairs[j].T_M2_E2 * inv2});
+      Motion m{pairs[j].T_M1_E1 * inv1, pairs[j].T_M2_E2 * inv2, {}, {}};
+      m.alpha = LogSO3(m.A.rotation());
+      m.beta = LogSO3(m.B.rotation());
+      motions.push_back(m);
     }
   }
   return motions;
@@ -155,12 +160,15 @@ std::vector<double> AlignSigns(const std::vector<Motion>& motions, const Eigen::
   return signs;
 }
 
+bool Shah(const std::vector<PosePair>& pairs, Pose* T_E1_E2, Pose* T_M1_M2, std::string* why);
+
 /// Selects motions rotating less than kUnambiguousMaxAngle (their rotation-vector and quaternion
 /// signs are unambiguous).
 std::vector<Motion> UnambiguousMotions(const std::vector<Motion>& motions) {
   std::vector<Motion> out;
+  out.reserve(motions.size());
   for (const auto& m : motions) {
-    if (RotationAngle(m.A.rotation()) < kUnambiguousMaxAngle) out.push_back(m);
+    if (m.alpha.norm() < kUnambiguousMaxAngle) out.push_back(m);
   }
   return out;
 }
@@ -173,18 +181,18 @@ std::vector<Motion> UnambiguousMotions(const std::vector<Motion>& motions) {
 /// else the reference estimate.
 template <typename SolveFn>
 bool SignReferenceRotation(const std::vector<Motion>& motions, SolveFn solve,
-                           const Eigen::Matrix3d* sign_reference, Eigen::Matrix3d* R_X,
+                           const std::vector<PosePair>& pairs, Eigen::Matrix3d* R_X,
                            std::string* why) {
   const std::vector<Motion> first = UnambiguousMotions(motions);
   if (first.size() >= 2 && solve(first, R_X, why)) return true;
-  if (sign_reference) {
-    *R_X = *sign_reference;
+  Pose shah_X, shah_Y;
+  std::string shah_why;
+  if (Shah(pairs, &shah_Y, &shah_X, &shah_why)) {
+    *R_X = shah_X.rotation();
     return true;
   }
   return solve(motions, R_X, why);
 }
-
-bool Shah(const std::vector<PosePair>& pairs, Pose* T_E1_E2, Pose* T_M1_M2, std::string* why);
 
 // ---- AX=XB rotation solvers --------------------------------------------------------------------
 
@@ -194,9 +202,7 @@ bool ParkMartinRotation(const std::vector<Motion>& motions, const std::vector<do
                         Eigen::Matrix3d* R_X, std::string* why) {
   Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
   for (size_t k = 0; k < motions.size(); ++k) {
-    const Eigen::Vector3d alpha = LogSO3(motions[k].A.rotation());
-    const Eigen::Vector3d beta = signs[k] * LogSO3(motions[k].B.rotation());
-    M += beta * alpha.transpose();
+    M += (signs[k] * motions[k].beta) * motions[k].alpha.transpose();
   }
   const Eigen::Matrix3d MtM = M.transpose() * M;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(MtM);
@@ -221,19 +227,17 @@ std::vector<double> RotationVectorSigns(const std::vector<Motion>& motions,
                                         const Eigen::Matrix3d& R_X) {
   std::vector<double> signs(motions.size(), 1.0);
   for (size_t k = 0; k < motions.size(); ++k) {
-    const Eigen::Vector3d alpha = LogSO3(motions[k].A.rotation());
-    const Eigen::Vector3d beta = LogSO3(motions[k].B.rotation());
-    if (alpha.dot(R_X * beta) < 0) signs[k] = -1.0;
+    if (motions[k].alpha.dot(R_X * motions[k].beta) < 0) signs[k] = -1.0;
   }
   return signs;
 }
 
-bool ParkMartin(const std::vector<Motion>& motions, const Eigen::Matrix3d* sign_reference,
+bool ParkMartin(const std::vector<Motion>& motions, const std::vector<PosePair>& pairs,
                 Eigen::Matrix3d* R_X, std::string* why) {
   auto unsigned_solve = [](const std::vector<Motion>& m, Eigen::Matrix3d* R, std::string* w) {
     return ParkMartinRotation(m, std::vector<double>(m.size(), 1.0), R, w);
   };
-  if (!SignReferenceRotation(motions, unsigned_solve, sign_reference, R_X, why)) return false;
+  if (!SignReferenceRotation(motions, unsigned_solve, pairs, R_X, why)) return false;
   return ParkMartinRotation(motions, RotationVectorSigns(motions, *R_X), R_X, why);
 }
 
@@ -248,8 +252,7 @@ bool TsaiLenzSigned(const std::vector<Motion>& motions, const std::vector<double
       Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix(),
       Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix(),
       Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix()};
-  auto modified_rodrigues = [](const Eigen::Matrix3d& R) {
-    const Eigen::Vector3d w = LogSO3(R);
+  auto modified_rodrigues = [](const Eigen::Vector3d& w) {
     const double theta = w.norm();
     if (theta < kSmallAngle) return Eigen::Vector3d(w);  // 2 sin(theta/2) ~ theta
     return Eigen::Vector3d(2.0 * std::sin(0.5 * theta) / theta * w);
@@ -261,9 +264,10 @@ bool TsaiLenzSigned(const std::vector<Motion>& motions, const std::vector<double
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
     for (size_t k = 0; k < motions.size(); ++k) {
       const Motion& m = motions[k];
-      const Eigen::Vector3d P_A = modified_rodrigues(m.A.rotation());
-      const Eigen::Vector3d P_B =
-          signs[k] * modified_rodrigues(R0.transpose() * m.B.rotation() * R0);
+      const Eigen::Vector3d P_A = modified_rodrigues(m.alpha);
+      // The Rodrigues vector of B' = R0^T B R0 is R0^T P_B; conjugating the vector (rather than
+      // taking the log of B') keeps the sign chosen for B near pi.
+      const Eigen::Vector3d P_B = R0.transpose() * (signs[k] * modified_rodrigues(m.beta));
       const Eigen::Matrix3d S = Hat(P_A + P_B);
       H += S.transpose() * S;
       g += S.transpose() * (P_B - P_A);
@@ -284,12 +288,12 @@ bool TsaiLenzSigned(const std::vector<Motion>& motions, const std::vector<double
   return any;
 }
 
-bool TsaiLenz(const std::vector<Motion>& motions, const Eigen::Matrix3d* sign_reference,
+bool TsaiLenz(const std::vector<Motion>& motions, const std::vector<PosePair>& pairs,
               Eigen::Matrix3d* R_X, std::string* why) {
   auto unsigned_solve = [](const std::vector<Motion>& m, Eigen::Matrix3d* R, std::string* w) {
     return TsaiLenzSigned(m, std::vector<double>(m.size(), 1.0), R, w);
   };
-  if (!SignReferenceRotation(motions, unsigned_solve, sign_reference, R_X, why)) return false;
+  if (!SignReferenceRotation(motions, unsigned_solve, pairs, R_X, why)) return false;
   return TsaiLenzSigned(motions, RotationVectorSigns(motions, *R_X), R_X, why);
 }
 
@@ -312,12 +316,12 @@ bool HoraudRotationSigned(const std::vector<Motion>& motions, const std::vector<
   return true;
 }
 
-bool Horaud(const std::vector<Motion>& motions, const Eigen::Matrix3d* sign_reference,
+bool Horaud(const std::vector<Motion>& motions, const std::vector<PosePair>& pairs,
             Eigen::Matrix3d* R_X, std::string* why) {
   auto unsigned_solve = [](const std::vector<Motion>& m, Eigen::Matrix3d* R, std::string* w) {
     return HoraudRotationSigned(m, AlignSigns(m, nullptr), R, w);
   };
-  if (!SignReferenceRotation(motions, unsigned_solve, sign_reference, R_X, why)) return false;
+  if (!SignReferenceRotation(motions, unsigned_solve, pairs, R_X, why)) return false;
   return HoraudRotationSigned(motions, AlignSigns(motions, R_X), R_X, why);
 }
 
@@ -426,7 +430,7 @@ bool DaniilidisSigned(const std::vector<Motion>& motions, const std::vector<doub
   return true;
 }
 
-bool Daniilidis(const std::vector<Motion>& motions, const Eigen::Matrix3d* sign_reference,
+bool Daniilidis(const std::vector<Motion>& motions, const std::vector<PosePair>& pairs,
                 Pose* X, std::string* why) {
   auto unsigned_solve = [](const std::vector<Motion>& m, Eigen::Matrix3d* R, std::string* w) {
     Pose P;
@@ -435,7 +439,7 @@ bool Daniilidis(const std::vector<Motion>& motions, const Eigen::Matrix3d* sign_
     return true;
   };
   Eigen::Matrix3d R;
-  if (!SignReferenceRotation(motions, unsigned_solve, sign_reference, &R, why)) return false;
+  if (!SignReferenceRotation(motions, unsigned_solve, pairs, &R, why)) return false;
   return DaniilidisSigned(motions, AlignSigns(motions, &R), X, why);
 }
 
@@ -453,14 +457,18 @@ bool Shah(const std::vector<PosePair>& pairs, Pose* T_E1_E2, Pose* T_M1_M2, std:
       for (int r = 0; r < 3; ++r) K.block<3, 3>(3 * r, 3 * c) += R_B(r, c) * R_A;
     }
   }
-  Eigen::JacobiSVD<Matrix9d> svd(K, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const auto& sv = svd.singularValues();
-  if (sv(1) >= (1.0 - 1e-9) * sv(0)) {
+  // Top right singular vector of K from the eigenvectors of K^T K (cheaper than a 9x9 SVD);
+  // the left one is K v / |K v|.
+  Eigen::SelfAdjointEigenSolver<Matrix9d> es(K.transpose() * K);
+  const auto& ev = es.eigenvalues();  // ascending: ev(8) = sigma_1^2
+  if (ev(7) >= (1.0 - 1e-9) * ev(8)) {
     *why = "Kronecker matrix has a repeated top singular value (rotation about one axis)";
     return false;
   }
   Eigen::Matrix3d R_X, R_Y;
-  Vector9d x = svd.matrixV().col(0), y = svd.matrixU().col(0);
+  Vector9d x = es.eigenvectors().col(8);
+  Vector9d y = K * x;
+  y.normalize();
   if (Eigen::Map<const Eigen::Matrix3d>(x.data()).determinant() < 0) {
     x = -x;
     y = -y;
@@ -657,10 +665,11 @@ std::string DegeneracyReason(const std::vector<PosePair>& pairs, const SolveOpti
     return why.str();
   }
   // Angle-weighted scatter of the rotation axes of robot 1's flange motions relative to sample 0
-  // and between all samples (sign-free: alpha alpha^T).
+  // (sign-free: alpha alpha^T). If these are all about one axis, so is every motion between any
+  // two samples, so the N-1 motions from sample 0 decide degeneracy for all methods.
   Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
   double max_angle = 0;
-  for (const auto& m : MakeMotions(pairs, /*all_pairs=*/true)) {
+  for (const auto& m : MakeMotions(pairs, /*all_pairs=*/false)) {
     const Eigen::Vector3d alpha = LogSO3(m.A.rotation());
     S += alpha * alpha.transpose();
     max_angle = std::max(max_angle, alpha.norm());
@@ -712,24 +721,16 @@ SolveResult Solve(const std::vector<PosePair>& pairs, Method method, const Solve
     case Method::kDaniilidis: {
       const bool all_pairs = method != Method::kParkMartin;
       const std::vector<Motion> motions = MakeMotions(pairs, all_pairs);
-      Pose shah_X, shah_Y;
-      std::string shah_why;
-      Eigen::Matrix3d reference_storage;
-      const Eigen::Matrix3d* sign_reference = nullptr;
-      if (Shah(pairs, &shah_Y, &shah_X, &shah_why)) {
-        reference_storage = shah_X.rotation();
-        sign_reference = &reference_storage;
-      }
       result.motions_used = static_cast<int>(motions.size());
       Eigen::Matrix3d R_X;
       Eigen::Vector3d p_X;
       if (method == Method::kDaniilidis) {
-        ok = Daniilidis(motions, sign_reference, &X, &why);
+        ok = Daniilidis(motions, pairs, &X, &why);
       } else {
-        if (method == Method::kTsaiLenz) ok = TsaiLenz(motions, sign_reference, &R_X, &why);
-        else if (method == Method::kHoraud) ok = Horaud(motions, sign_reference, &R_X, &why);
+        if (method == Method::kTsaiLenz) ok = TsaiLenz(motions, pairs, &R_X, &why);
+        else if (method == Method::kHoraud) ok = Horaud(motions, pairs, &R_X, &why);
         else if (method == Method::kAndreff) ok = Andreff(motions, &R_X, &why);
-        else ok = ParkMartin(motions, sign_reference, &R_X, &why);
+        else ok = ParkMartin(motions, pairs, &R_X, &why);
         if (ok) ok = SolveTranslationAxxb(motions, R_X, &p_X, &why);
         if (ok) X = Pose(R_X, p_X);
       }

@@ -58,6 +58,8 @@ class Pose {
   static Pose FromProjected(const Eigen::Matrix3d& M, const Eigen::Vector3d& t);
   static Pose Translation(const Eigen::Vector3d& t) { return Pose(Eigen::Matrix3d::Identity(), t); }
   static Pose Rotation(const Eigen::Matrix3d& R) { return Pose(R, Eigen::Vector3d::Zero()); }
+  /// Rotation by `angle` about the unit vector `axis` (normalised here).
+  static Pose AngleAxis(double angle, const Eigen::Vector3d& axis);
   static Pose RotX(double angle);
   static Pose RotZ(double angle);
 
