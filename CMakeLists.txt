@@ -40,7 +40,7 @@ add_subdirectory(core)
 
 if(KINECAL_BUILD_SIM)
   find_package(mujoco 2.2 QUIET)
-  if(mujoco_FOUND)
+  if(mujoco_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/src)
     add_subdirectory(sim)
   else()
     message(WARNING "MuJoCo not found (apt-get install libmujoco-dev): building core only")
