@@ -1,13 +1,13 @@
 # Degenerate script: the operator only turns the coupler about one axis (flange 1's x axis at
 # home, which is vertical), so every relative rotation shares that axis and T_M1_M2 is not
-# determined. kinecal run must exit 3 and say why. Otherwise the paper scenario.
+# determined. kinecal run must exit 3 and say why. Otherwise the paper scenario with exact
+# kinematics (deviating models would tilt the measured axes by ~1 mrad and mask the degeneracy).
 name: degenerate_planar
 seed: 3
 robots:
   - urdf: ../models/ur10/ur10.urdf
     base: {translation_m: [0, 0, 0], rpy_deg: [0, 0, 0]}
     q_seed_deg: [164, -87, 104, -18, 74, -90]
-    deviations: {sigma_length_mm: 0.3, sigma_angle_mrad: 0.3}
     sampling:
       rate_hz: 125
       encoder_noise_rad: 2.0e-5
@@ -20,7 +20,6 @@ robots:
   - urdf: ../models/ur10/ur10.urdf
     base: {translation_m: [1.4, 0, 0], rpy_deg: [0, 0, 180]}
     q_seed_deg: [164, -87, 104, -18, 74, 90]
-    deviations: {sigma_length_mm: 0.3, sigma_angle_mrad: 0.3}
     sampling:
       rate_hz: 125
       encoder_noise_rad: 2.0e-5
@@ -45,3 +44,9 @@ operator:
   move_s: 1.2
   hold_s: 0.2
   dwell_s: 0.8
+  # A careful operator: a stiff hand keeps the turns about the one axis to within ~0.1 deg.
+  hand: {stiffness_nm_per_rad: 4000, damping_nm_s_per_rad: 60, max_torque_nm: 80}
+pipeline:
+  stationary: {min_dwell_s: 0.5}
+  # Flag rotation-axis spreads below 1 % of the largest (what remains is the hand's wobble).
+  solve: {min_axis_spread: 0.01}

@@ -41,3 +41,5 @@ operator:
   move_s: 1.2
   hold_s: 0.2
   dwell_s: 0.8
+pipeline:
+  stationary: {min_dwell_s: 0.5}
