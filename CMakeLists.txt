@@ -22,6 +22,8 @@ if(KINECAL_WERROR)
 endif()
 if(KINECAL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # GCC 12 reports false maybe-uninitialized warnings inside libstdc++ under -fsanitize.
+  add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <urdf_model/model.h>
@@ -19,6 +18,12 @@ Pose ToPose(const urdf::Pose& p) {
   const Eigen::Quaterniond q(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z);
   return Pose::FromProjected(q.normalized().toRotationMatrix(),
                              Eigen::Vector3d(p.position.x, p.position.y, p.position.z));
+}
+
+std::string Trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  const auto e = s.find_last_not_of(" \t\r");
+  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
 }
 
 Pose TransZ(double d) { return Pose::Translation(Eigen::Vector3d(0, 0, d)); }
@@ -227,24 +232,30 @@ DhDeltas ReadUrCalibration(const std::string& path) {
     ++lineno;
     const auto hash = line.find('#');
     if (hash != std::string::npos) line = line.substr(0, hash);
-    std::smatch m;
-    if (std::regex_match(line, m, std::regex(R"(\s*\[(\w+)\]\s*)"))) {
-      in_mounting = (m[1] == "mounting");
+    const std::string trimmed = Trim(line);
+    if (trimmed.size() >= 2 && trimmed.front() == '[' && trimmed.back() == ']') {
+      in_mounting = (Trim(trimmed.substr(1, trimmed.size() - 2)) == "mounting");
       continue;
     }
     if (!in_mounting) continue;
-    if (!std::regex_match(line, m, std::regex(R"(\s*(\w+)\s*=\s*\[(.*)\]\s*)"))) continue;
+    const auto eq = trimmed.find('=');
+    if (eq == std::string::npos) continue;
+    const std::string key = Trim(trimmed.substr(0, eq));
+    const std::string value = Trim(trimmed.substr(eq + 1));
     for (int k = 0; k < 4; ++k) {
-      if (m[1] != names[k]) continue;
+      if (key != names[k]) continue;
+      if (value.size() < 2 || value.front() != '[' || value.back() != ']') {
+        throw InputError(path, lineno, names[k], "expected a list [v0, v1, ...]");
+      }
       std::vector<double> values;
-      std::stringstream list(m[2].str());
+      std::stringstream list(value.substr(1, value.size() - 2));
       std::string item;
       while (std::getline(list, item, ',')) {
         char* end = nullptr;
         const double v = std::strtod(item.c_str(), &end);
         while (end && *end == ' ') ++end;
         if (end == item.c_str() || (end && *end != '\0') || !std::isfinite(v)) {
-          throw InputError(path, lineno, names[k], "not a number: '" + item + "'");
+          throw InputError(path, lineno, names[k], "not a number: '" + Trim(item) + "'");
         }
         values.push_back(v);
       }
