@@ -1,0 +1,101 @@
+// The calibration pipeline of Gaspar et al. 2018, §3, on recorded joint logs:
+//   merge two controllers' logs -> stationary filter (Eq. 13) -> subsets by joint-space distance
+//   -> average each -> forward kinematics per robot -> solve T_M1_E1 T_E1_E2 = T_M1_M2 T_M2_E2
+// and the evaluation on a held-out session (§3.2, Table 1). Sample counts are reported at every
+// stage so a user sees where data was lost.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "kinecal/evaluation.h"
+#include "kinecal/joint_log.h"
+#include "kinecal/pipeline_config.h"
+#include "kinecal/pose_clustering.h"
+#include "kinecal/robot_model.h"
+#include "kinecal/solver.h"
+
+namespace kinecal {
+
+/// Sample counts at every stage of the pipeline.
+struct StageCounts {
+  int raw_robot1 = 0;       ///< samples in robot 1's log (the merged log's length for A_Raw)
+  int raw_robot2 = 0;       ///< samples in robot 2's log (the merged log's length for A_Raw)
+  int merged = 0;           ///< samples on the merged timeline
+  int dropped_gap = 0;      ///< timeline samples dropped: the other robot's log had a gap
+  int dropped_outside = 0;  ///< timeline samples dropped: outside the other robot's time range
+  int stationary = 0;       ///< merged samples below the speed threshold epsilon
+  int dwells = 0;           ///< stationary runs at least min_dwell_s long
+  int short_dwells = 0;     ///< stationary runs dropped for being shorter
+  int dwell_samples = 0;    ///< samples in the kept dwells
+  int subsets = 0;          ///< subsets (poses) found
+  int small_subsets = 0;    ///< subsets dropped for having too few samples
+  int used = 0;             ///< averaged poses given to the solver / evaluation
+};
+
+/// The poses a session yields: the averaged subsets and their forward kinematics.
+struct SessionPoses {
+  StageCounts counts;
+  std::vector<PoseSubset> subsets;
+  /// pairs[k] = (r1.Fk(subsets[k].q1), r2.Fk(subsets[k].q2)): T_M1_E1 and T_M2_E2.
+  std::vector<PosePair> pairs;
+};
+
+/// Runs merge, filter, clustering and forward kinematics on one session. Throws InputError if a
+/// robot model does not have kLogJoints joints (naming the URDF).
+SessionPoses ExtractPoses(const JointLog& log1, const JointLog& log2, const RobotModel& r1,
+                          const RobotModel& r2, const PipelineConfig& config);
+/// The same for a session already on one timeline (A_Raw); the merge stage is skipped.
+SessionPoses ExtractPoses(const MergedLog& merged, const RobotModel& r1, const RobotModel& r2,
+                          const PipelineConfig& config);
+
+struct CalibrationReport {
+  StageCounts counts;
+  /// The averaged poses that were given to the solver.
+  std::vector<PoseSubset> subsets;
+  std::vector<PosePair> pairs;
+  /// The solver's result. When too few poses remain the solver is not run: status is kDegenerate
+  /// and the message says how many poses were found and what to do. Degenerate motion (rotation
+  /// about one axis) also gives kDegenerate, with advice appended to the solver's message.
+  SolveResult solve;
+  bool ok() const { return solve.ok(); }
+};
+
+/// Calibrates from one session: T_M1_M2 (base of robot 2 in base of robot 1) and T_E1_E2 (flange
+/// 2 in flange 1). Degenerate data is reported in the result, not thrown.
+CalibrationReport RunCalibration(const JointLog& calib1, const JointLog& calib2,
+                                 const RobotModel& r1, const RobotModel& r2,
+                                 const PipelineConfig& config, Method method);
+CalibrationReport RunCalibration(const MergedLog& calib, const RobotModel& r1,
+                                 const RobotModel& r2, const PipelineConfig& config,
+                                 Method method);
+
+/// The evaluation of a calibration on a held-out session.
+struct Evaluation {
+  StageCounts counts;  ///< of the evaluation session
+  CouplerStats stats;  ///< T_E1_E2 over the evaluation poses (Table 1)
+  bool ok() const { return stats.ok(); }
+};
+
+/// Evaluates T_M1_M2 on a held-out session (§3.2): the same pipeline up to forward kinematics,
+/// then T_E1_E2 for every pose as inverse(T_M1_E1) * T_M1_M2 * T_M2_E2.
+Evaluation Evaluate(const JointLog& eval1, const JointLog& eval2, const RobotModel& r1,
+                    const RobotModel& r2, const PipelineConfig& config, const Pose& T_M1_M2);
+Evaluation Evaluate(const MergedLog& eval, const RobotModel& r1, const RobotModel& r2,
+                    const PipelineConfig& config, const Pose& T_M1_M2);
+
+/// JSON forms. CalibrationReport: the keys of `kinecal solve`'s result (method, status, message,
+/// T_M1_M2, T_E1_E2 as 4x4 row-major nested lists, residuals) plus `pipeline` (the counts).
+/// Evaluation: {samples, mean, std, pipeline}, mean and std with keys x_mm, y_mm, z_mm, rx_deg,
+/// ry_deg, rz_deg.
+nlohmann::json ToJson(const StageCounts& counts);
+nlohmann::json ToJson(const CouplerComponents& c);
+nlohmann::json ToJson(const CalibrationReport& report);
+nlohmann::json ToJson(const Evaluation& evaluation);
+
+/// Loads a robot model from a URDF and, if `ur_calibration` is not empty, applies that UR
+/// calibration.conf's DH deviations. Throws InputError naming the file at fault.
+RobotModel LoadRobot(const std::string& urdf_path, const std::string& ur_calibration = "");
+
+}  // namespace kinecal

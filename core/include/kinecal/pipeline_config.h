@@ -1,0 +1,53 @@
+// All parameters of the calibration pipeline, read from one YAML file (documented, with defaults,
+// in docs/pipeline.md). Every key is optional; an unknown key or a bad value is an InputError
+// naming the file, the line and the key.
+#pragma once
+
+#include <string>
+
+#include "kinecal/log_merge.h"
+#include "kinecal/pose_clustering.h"
+#include "kinecal/solver.h"
+#include "kinecal/stationary_filter.h"
+
+namespace YAML {
+class Node;
+}
+
+namespace kinecal {
+
+struct PipelineConfig {
+  MergeOptions merge;            ///< YAML section `merge`
+  StationaryOptions stationary;  ///< YAML section `stationary` (max_gap_s comes from merge)
+  ClusterOptions clustering;     ///< YAML section `clustering`
+  /// YAML section `solve`: min_poses (-> min_samples), min_axis_spread, min_rotation_deg.
+  SolveOptions solve;
+  /// Optional UR calibration.conf per robot (YAML `robot1.calibration`, `robot2.calibration`),
+  /// resolved relative to the config file's directory; empty = the nominal URDF.
+  std::string robot1_calibration;
+  std::string robot2_calibration;
+
+  /// The defaults (those of the member structs, with solve.min_samples = kDefaultMinPoses).
+  PipelineConfig();
+};
+
+/// Default of `solve.min_poses`: fewer averaged poses than this end the pipeline with status
+/// kDegenerate.
+constexpr int kDefaultMinPoses = 6;
+
+/// Reads a pipeline config file. Throws InputError(file, line, key, what) for a file that cannot
+/// be read, invalid YAML, an unknown key, a value of the wrong type or out of range.
+PipelineConfig LoadPipelineConfig(const std::string& yaml_path);
+
+/// Parses a config held in memory; `source_name` names it in errors and relative calibration
+/// paths are resolved against `base_dir` (empty: as given).
+PipelineConfig ParsePipelineConfig(const std::string& yaml_text, const std::string& source_name,
+                                   const std::string& base_dir = "");
+
+/// Reads a config from a YAML map node (e.g. the `pipeline:` section of a scenario file). Errors
+/// as in LoadPipelineConfig; keys are named relative to `key_prefix` (e.g. "pipeline.").
+PipelineConfig PipelineConfigFromYaml(const YAML::Node& node, const std::string& source_name,
+                                      const std::string& base_dir = "",
+                                      const std::string& key_prefix = "");
+
+}  // namespace kinecal

@@ -1,0 +1,47 @@
+// Grouping stationary samples into poses by Euclidean distance in the joint space of both robots
+// (the paper's subsets of A_Filt, §3.1) and averaging each.
+#pragma once
+
+#include <vector>
+
+#include "kinecal/joint_log.h"
+#include "kinecal/stationary_filter.h"
+
+namespace kinecal {
+
+struct ClusterOptions {
+  /// A sample joins a subset when the Euclidean distance of its 12-vector (theta1, theta2) to the
+  /// subset's mean is at most this [rad].
+  double radius_rad = 0.005;
+  /// true: a dwell whose mean is within radius_rad of an earlier subset's (the operator came back
+  /// to an earlier pose) is merged into that subset; false: every dwell is its own subset.
+  bool merge_returns = true;
+  /// Subsets with fewer samples than this are dropped.
+  int min_samples = 10;
+};
+
+/// One pose: the mean joint angles of a subset of stationary samples.
+struct PoseSubset {
+  Vector6d q1 = Vector6d::Zero();  ///< mean joint angles of robot 1 [rad]
+  Vector6d q2 = Vector6d::Zero();  ///< mean joint angles of robot 2 [rad]
+  int samples = 0;                 ///< merged samples averaged
+  int visits = 0;                  ///< dwells (separate visits) merged into this subset
+  double t_first = 0.0;            ///< time of the first sample [s]
+};
+
+struct ClusterResult {
+  /// Subsets with at least min_samples samples, ordered by first sample time.
+  std::vector<PoseSubset> subsets;
+  /// Subsets found before dropping the small ones.
+  int found = 0;
+  /// Subsets dropped for having fewer than min_samples samples.
+  int dropped_small = 0;
+};
+
+/// Groups the samples of the dwells into subsets and averages each (mean of joint angles).
+/// Within a dwell, samples join the current subset while they stay within radius_rad of its
+/// mean (a slow drift starts a new subset).
+ClusterResult ClusterPoses(const MergedLog& log, const std::vector<Dwell>& dwells,
+                           const ClusterOptions& options);
+
+}  // namespace kinecal
