@@ -5,6 +5,13 @@ add_library(kinecal_core
   src/robot_model.cc
   src/atomic_file.cc
   src/input_error.cc
+  src/joint_log.cc
+  src/log_merge.cc
+  src/stationary_filter.cc
+  src/pose_clustering.cc
+  src/evaluation.cc
+  src/pipeline_config.cc
+  src/pipeline.cc
 )
 add_library(kinecal::core ALIAS kinecal_core)
 target_include_directories(kinecal_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -1,0 +1,208 @@
+#include "kinecal/pipeline.h"
+
+#include <sstream>
+#include <stdexcept>
+
+#include "kinecal/input_error.h"
+#include "kinecal/log_merge.h"
+#include "kinecal/stationary_filter.h"
+
+namespace kinecal {
+namespace {
+
+void CheckJoints(const RobotModel& robot) {
+  if (robot.dof() != kLogJoints) {
+    throw InputError(robot.source(), 0, "joint",
+                     "robot '" + robot.name() + "' has " + std::to_string(robot.dof()) +
+                         " moving joints between '" + robot.root_link() + "' and '" +
+                         robot.tip_link() + "'; joint logs have " + std::to_string(kLogJoints));
+  }
+}
+
+// Filter, cluster and FK on a merged session; counts.raw_* and the merge counts are set by the
+// caller.
+SessionPoses PosesFromMerged(const MergedLog& merged, const RobotModel& r1, const RobotModel& r2,
+                             const PipelineConfig& config, StageCounts counts) {
+  CheckJoints(r1);
+  CheckJoints(r2);
+  StationaryOptions stationary = config.stationary;
+  stationary.max_gap_s = config.merge.max_gap_s;
+  const StationaryResult dwells = FindDwells(merged, stationary);
+  const ClusterResult clusters = ClusterPoses(merged, dwells.dwells, config.clustering);
+
+  SessionPoses out;
+  out.counts = counts;
+  out.counts.merged = static_cast<int>(merged.size());
+  out.counts.stationary = dwells.stationary_samples;
+  out.counts.dwells = static_cast<int>(dwells.dwells.size());
+  out.counts.short_dwells = dwells.short_dwells;
+  out.counts.dwell_samples = dwells.dwell_samples;
+  out.counts.subsets = clusters.found;
+  out.counts.small_subsets = clusters.dropped_small;
+  out.counts.used = static_cast<int>(clusters.subsets.size());
+  out.subsets = clusters.subsets;
+  out.pairs.reserve(out.subsets.size());
+  for (const PoseSubset& s : out.subsets) out.pairs.push_back({r1.Fk(s.q1), r2.Fk(s.q2)});
+  return out;
+}
+
+// What to do when too few poses remain, from where the data were lost.
+std::string TooFewPosesMessage(const StageCounts& n, const PipelineConfig& config) {
+  std::ostringstream m;
+  m << "found " << n.used << " stationary poses, need at least " << config.solve.min_samples
+    << " (solve.min_poses): ";
+  if (n.merged == 0) {
+    m << "the two logs share no time range; record both robots at the same time";
+  } else if (n.stationary == 0) {
+    m << "the robots never stood still (no sample below stationary.max_speed_rad_s = "
+      << config.stationary.max_speed_rad_s << " rad/s); hold each pose still";
+  } else if (n.dwells < config.solve.min_samples) {
+    m << n.dwells << " stationary runs were long enough and " << n.short_dwells
+      << " too short; hold each pose still for at least " << config.stationary.min_dwell_s
+      << " s (stationary.min_dwell_s)";
+  } else {
+    m << n.dwells << " dwells formed " << n.subsets << " distinct poses (" << n.small_subsets
+      << " dropped with fewer than " << config.clustering.min_samples
+      << " samples); move to more distinct poses, further apart than clustering.radius_rad = "
+      << config.clustering.radius_rad << " rad";
+  }
+  m << ", then rotate the coupled flanges about more than one axis between poses";
+  return m.str();
+}
+
+constexpr const char* kDegenerateAdvice =
+    "; rotate the coupled flanges about more than one axis, by tens of degrees, between poses";
+
+CalibrationReport Calibrate(SessionPoses poses, const PipelineConfig& config, Method method) {
+  CalibrationReport report;
+  report.counts = poses.counts;
+  report.subsets = std::move(poses.subsets);
+  report.pairs = std::move(poses.pairs);
+  if (static_cast<int>(report.pairs.size()) < config.solve.min_samples) {
+    report.solve.method = method;
+    report.solve.status = SolveStatus::kDegenerate;
+    report.solve.message = TooFewPosesMessage(report.counts, config);
+    return report;
+  }
+  report.solve = Solve(report.pairs, method, config.solve);
+  if (report.solve.status == SolveStatus::kDegenerate) report.solve.message += kDegenerateAdvice;
+  return report;
+}
+
+nlohmann::json PoseJson(const Pose& T) {
+  const Eigen::Matrix4d M = T.matrix();
+  nlohmann::json rows = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r) rows.push_back({M(r, 0), M(r, 1), M(r, 2), M(r, 3)});
+  return rows;
+}
+
+nlohmann::json ResidualsJson(const Residuals& r) {
+  nlohmann::json samples = nlohmann::json::array();
+  for (const SampleResidual& s : r.samples) {
+    samples.push_back({{"rotation_deg", s.rotation_deg}, {"translation_mm", s.translation_mm}});
+  }
+  return {{"rotation_rms_deg", r.rotation_rms_deg},
+          {"rotation_max_deg", r.rotation_max_deg},
+          {"translation_rms_mm", r.translation_rms_mm},
+          {"translation_max_mm", r.translation_max_mm},
+          {"samples", samples}};
+}
+
+// The JSON form of a solve result (the keys of `kinecal solve`).
+nlohmann::json SolveResultJson(const SolveResult& r) {
+  nlohmann::json j = {{"method", MethodName(r.method)},
+                      {"status", StatusName(r.status)},
+                      {"message", r.message}};
+  if (r.ok()) {
+    j["T_M1_M2"] = PoseJson(r.T_M1_M2);
+    j["T_E1_E2"] = PoseJson(r.T_E1_E2);
+    j["residuals"] = ResidualsJson(r.residuals);
+  }
+  return j;
+}
+
+}  // namespace
+
+SessionPoses ExtractPoses(const JointLog& log1, const JointLog& log2, const RobotModel& r1,
+                          const RobotModel& r2, const PipelineConfig& config) {
+  const MergeResult merged = MergeLogs(log1, log2, config.merge);
+  StageCounts counts;
+  counts.raw_robot1 = static_cast<int>(log1.size());
+  counts.raw_robot2 = static_cast<int>(log2.size());
+  counts.dropped_gap = merged.dropped_gap;
+  counts.dropped_outside = merged.dropped_outside;
+  return PosesFromMerged(merged.log, r1, r2, config, counts);
+}
+
+SessionPoses ExtractPoses(const MergedLog& merged, const RobotModel& r1, const RobotModel& r2,
+                          const PipelineConfig& config) {
+  StageCounts counts;
+  counts.raw_robot1 = counts.raw_robot2 = static_cast<int>(merged.size());
+  return PosesFromMerged(merged, r1, r2, config, counts);
+}
+
+CalibrationReport RunCalibration(const JointLog& calib1, const JointLog& calib2,
+                                 const RobotModel& r1, const RobotModel& r2,
+                                 const PipelineConfig& config, Method method) {
+  return Calibrate(ExtractPoses(calib1, calib2, r1, r2, config), config, method);
+}
+
+CalibrationReport RunCalibration(const MergedLog& calib, const RobotModel& r1,
+                                 const RobotModel& r2, const PipelineConfig& config,
+                                 Method method) {
+  return Calibrate(ExtractPoses(calib, r1, r2, config), config, method);
+}
+
+Evaluation Evaluate(const JointLog& eval1, const JointLog& eval2, const RobotModel& r1,
+                    const RobotModel& r2, const PipelineConfig& config, const Pose& T_M1_M2) {
+  const SessionPoses poses = ExtractPoses(eval1, eval2, r1, r2, config);
+  return {poses.counts, EvaluateCoupler(poses.pairs, T_M1_M2)};
+}
+
+Evaluation Evaluate(const MergedLog& eval, const RobotModel& r1, const RobotModel& r2,
+                    const PipelineConfig& config, const Pose& T_M1_M2) {
+  const SessionPoses poses = ExtractPoses(eval, r1, r2, config);
+  return {poses.counts, EvaluateCoupler(poses.pairs, T_M1_M2)};
+}
+
+nlohmann::json ToJson(const StageCounts& n) {
+  return {{"raw_robot1", n.raw_robot1},       {"raw_robot2", n.raw_robot2},
+          {"merged", n.merged},               {"dropped_gap", n.dropped_gap},
+          {"dropped_outside", n.dropped_outside}, {"stationary", n.stationary},
+          {"dwells", n.dwells},               {"short_dwells", n.short_dwells},
+          {"dwell_samples", n.dwell_samples}, {"subsets", n.subsets},
+          {"small_subsets", n.small_subsets}, {"used", n.used}};
+}
+
+nlohmann::json ToJson(const CouplerComponents& c) {
+  return {{"x_mm", c.x_mm},     {"y_mm", c.y_mm},     {"z_mm", c.z_mm},
+          {"rx_deg", c.rx_deg}, {"ry_deg", c.ry_deg}, {"rz_deg", c.rz_deg}};
+}
+
+nlohmann::json ToJson(const CalibrationReport& report) {
+  nlohmann::json j = SolveResultJson(report.solve);
+  j["pipeline"] = ToJson(report.counts);
+  return j;
+}
+
+nlohmann::json ToJson(const Evaluation& evaluation) {
+  nlohmann::json j = {{"samples", evaluation.stats.samples},
+                      {"mean", ToJson(evaluation.stats.mean)},
+                      {"std", ToJson(evaluation.stats.std)},
+                      {"pipeline", ToJson(evaluation.counts)}};
+  if (!evaluation.stats.ok()) j["message"] = evaluation.stats.message;
+  return j;
+}
+
+RobotModel LoadRobot(const std::string& urdf_path, const std::string& ur_calibration) {
+  RobotModel model = RobotModel::FromUrdfFile(urdf_path);
+  if (ur_calibration.empty()) return model;
+  const DhDeltas deltas = ReadUrCalibration(ur_calibration);
+  try {
+    return model.WithDhDeltas(deltas);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(ur_calibration, 0, "", std::string(e.what()) + " (URDF " + urdf_path + ")");
+  }
+}
+
+}  // namespace kinecal
