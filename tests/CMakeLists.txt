@@ -20,6 +20,7 @@ function(kinecal_test name source)
   gtest_discover_tests(${name} PROPERTIES LABELS "${KT_LABELS}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
+add_subdirectory(testing)
 add_subdirectory(core)
 if(KINECAL_BUILD_SIM)
   add_subdirectory(sim)

@@ -1,0 +1,176 @@
+#include "kinecal/joint_log.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "kinecal/input_error.h"
+#include "synthetic_session.h"
+
+namespace kinecal {
+namespace {
+
+constexpr double kExact = 1e-12;
+// The synthetic writer prints 12 significant digits.
+constexpr double kWriterPrecision = 1e-10;
+
+const char* kRtdeHeader =
+    "timestamp target_q_0 actual_q_0 actual_q_1 actual_q_2 actual_q_3 actual_q_4 actual_q_5 "
+    "actual_qd_0\n";
+
+// Expects an InputError with this source, line and field.
+template <typename F>
+void ExpectInputError(F&& parse, int line, const std::string& field, const std::string& words) {
+  try {
+    parse();
+    FAIL() << "no InputError thrown";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "log.txt") << e.what();
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_EQ(e.field(), field) << e.what();
+    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    const std::string prefix = line > 0 ? "log.txt:" + std::to_string(line) + ":" : "log.txt: ";
+    EXPECT_EQ(std::string(e.what()).rfind(prefix, 0), 0u) << e.what();
+  }
+}
+
+void ExpectRtdeError(const std::string& text, int line, const std::string& field,
+                     const std::string& words) {
+  ExpectInputError([&] { ParseRtdeLog(text, "log.txt"); }, line, field, words);
+}
+
+TEST(JointLogTest, ParsesSpaceSeparatedRtdeIgnoringOtherColumnsAndComments) {
+  const std::string text = std::string("# recorded by rtde\n\n") + kRtdeHeader +
+                           "0.000 9 0.1 0.2 0.3 0.4 0.5 0.6 7\r\n"
+                           "# a comment between rows\n"
+                           "0.008\t9  -1e-3 +2 3 4 5 6.25   7\n";
+  const JointLog log = ParseRtdeLog(text, "log.txt");
+  ASSERT_EQ(log.size(), 2u);
+  EXPECT_NEAR(log.t[1], 0.008, kExact);
+  EXPECT_NEAR(log.q[0][0], 0.1, kExact);
+  EXPECT_NEAR(log.q[0][5], 0.6, kExact);
+  EXPECT_NEAR(log.q[1][0], -1e-3, kExact);
+  EXPECT_NEAR(log.q[1][1], 2.0, kExact);
+  EXPECT_NEAR(log.q[1][5], 6.25, kExact);
+}
+
+TEST(JointLogTest, ParsesCommaSeparatedRtde) {
+  const std::string text =
+      "timestamp, actual_q_5,actual_q_4,actual_q_3,actual_q_2,actual_q_1,actual_q_0,other\n"
+      "1.5, 6, 5, 4, 3, 2, 1, x\n";
+  const JointLog log = ParseRtdeLog(text, "log.txt");
+  ASSERT_EQ(log.size(), 1u);
+  EXPECT_NEAR(log.t[0], 1.5, kExact);
+  for (int j = 0; j < kLogJoints; ++j) EXPECT_NEAR(log.q[0][j], j + 1.0, kExact);
+}
+
+TEST(JointLogTest, ParsesMergedARawLog) {
+  std::string text = "t q1_0 q1_1 q1_2 q1_3 q1_4 q1_5 q2_0 q2_1 q2_2 q2_3 q2_4 q2_5\n";
+  text += "0.5 1 2 3 4 5 6 -1 -2 -3 -4 -5 -6\n0.6 1 2 3 4 5 6 -1 -2 -3 -4 -5 -6.5\n";
+  const MergedLog log = ParseMergedLog(text, "log.txt");
+  ASSERT_EQ(log.size(), 2u);
+  EXPECT_NEAR(log.t[1], 0.6, kExact);
+  EXPECT_NEAR(log.q1[0][2], 3.0, kExact);
+  EXPECT_NEAR(log.q2[1][5], -6.5, kExact);
+}
+
+TEST(JointLogTest, RoundTripsTheSyntheticWriterBothSeparators) {
+  JointLog log;
+  for (int i = 0; i < 100; ++i) {
+    log.t.push_back(0.008 * i + 12.0);
+    Vector6d q;
+    for (int j = 0; j < kLogJoints; ++j) q[j] = std::sin(0.1 * i + j) * 3.0;
+    log.q.push_back(q);
+  }
+  for (bool comma : {false, true}) {
+    const JointLog back = ParseRtdeLog(testing::ToRtdeText(log, comma), "log.txt");
+    ASSERT_EQ(back.size(), log.size());
+    for (std::size_t i = 0; i < log.size(); ++i) {
+      EXPECT_NEAR(back.t[i], log.t[i], kWriterPrecision);
+      EXPECT_LT((back.q[i] - log.q[i]).norm(), kWriterPrecision);
+    }
+  }
+}
+
+TEST(JointLogTest, ReadsAFileAndNamesAMissingOne) {
+  const std::string path = ::testing::TempDir() + "/joint_log_test.txt";
+  {
+    std::ofstream out(path);
+    out << kRtdeHeader << "0 0 1 2 3 4 5 6 0\n";
+  }
+  EXPECT_EQ(ReadRtdeLog(path).size(), 1u);
+  std::remove(path.c_str());
+  EXPECT_THROW(ReadRtdeLog(path), InputError);
+}
+
+// One test per class of bad input: each names file, line and column.
+TEST(JointLogBadInputTest, ShortRow) {
+  ExpectRtdeError(std::string(kRtdeHeader) + "0 0 1 2 3 4 5 6 0\n0.1 0 1 2 3\n", 3, "actual_q_3",
+                  "short row");
+}
+
+TEST(JointLogBadInputTest, LongRow) {
+  ExpectRtdeError(std::string(kRtdeHeader) + "0 0 1 2 3 4 5 6 0 9\n", 2, "", "long row");
+}
+
+TEST(JointLogBadInputTest, NonNumber) {
+  ExpectRtdeError(std::string(kRtdeHeader) + "0 0 1 2 3 4 5 6 0\n0.1 0 1 2 abc 4 5 6 0\n", 3,
+                  "actual_q_2", "not a number: 'abc'");
+}
+
+TEST(JointLogBadInputTest, NumberWithTrailingGarbage) {
+  ExpectRtdeError(std::string(kRtdeHeader) + "0 0 1 2 3 4 5 6x 0\n", 2, "actual_q_5",
+                  "not a number");
+}
+
+TEST(JointLogBadInputTest, NaN) {
+  ExpectRtdeError(std::string(kRtdeHeader) + "0 0 1 2 3 nan 5 6 0\n", 2, "actual_q_3",
+                  "not a finite number");
+}
+
+TEST(JointLogBadInputTest, Infinity) {
+  ExpectRtdeError(std::string(kRtdeHeader) + "0 0 1 2 3 4 -inf 6 0\n", 2, "actual_q_4",
+                  "not a finite number");
+}
+
+TEST(JointLogBadInputTest, TimestampGoingBackwards) {
+  ExpectRtdeError(std::string(kRtdeHeader) + "1.0 0 1 2 3 4 5 6 0\n0.9 0 1 2 3 4 5 6 0\n", 3,
+                  "timestamp", "backwards");
+}
+
+TEST(JointLogBadInputTest, TimestampRepeated) {
+  ExpectRtdeError(std::string(kRtdeHeader) + "1.0 0 1 2 3 4 5 6 0\n1.0 0 1 2 3 4 5 6 0\n", 3,
+                  "timestamp", "not after the previous row");
+}
+
+TEST(JointLogBadInputTest, MissingColumn) {
+  ExpectRtdeError("# header follows\ntimestamp actual_q_0 actual_q_1 actual_q_2 actual_q_4 "
+                  "actual_q_5\n0 1 2 3 4 5\n",
+                  2, "actual_q_3", "missing column");
+}
+
+TEST(JointLogBadInputTest, DuplicateColumn) {
+  ExpectRtdeError("timestamp actual_q_0 actual_q_1 actual_q_2 actual_q_3 actual_q_4 actual_q_5 "
+                  "actual_q_0\n",
+                  1, "actual_q_0", "twice");
+}
+
+TEST(JointLogBadInputTest, HeaderWithoutRows) {
+  ExpectRtdeError(std::string("# nothing recorded\n") + kRtdeHeader + "# still nothing\n", 2, "",
+                  "no data rows");
+}
+
+TEST(JointLogBadInputTest, EmptyFile) {
+  ExpectInputError([] { ParseRtdeLog("# only a comment\n\n", "log.txt"); }, 0, "", "empty log");
+}
+
+TEST(JointLogBadInputTest, MergedLogMissingRobot2Column) {
+  ExpectInputError(
+      [] { ParseMergedLog("t q1_0 q1_1 q1_2 q1_3 q1_4 q1_5 q2_0 q2_1\n", "log.txt"); }, 1,
+      "q2_2", "missing column");
+}
+
+}  // namespace
+}  // namespace kinecal

@@ -1,0 +1,141 @@
+#include "kinecal/pipeline_config.h"
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <fstream>
+
+#include "kinecal/input_error.h"
+
+namespace kinecal {
+namespace {
+
+void ExpectConfigError(const std::string& yaml, int line, const std::string& field,
+                       const std::string& words) {
+  try {
+    ParsePipelineConfig(yaml, "config.yaml");
+    FAIL() << "no InputError for:\n" << yaml;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "config.yaml");
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_EQ(e.field(), field) << e.what();
+    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+  }
+}
+
+TEST(PipelineConfigTest, EmptyFileGivesTheDefaults) {
+  const PipelineConfig c = ParsePipelineConfig("# all defaults\n", "config.yaml");
+  const PipelineConfig d;
+  EXPECT_EQ(c.merge.max_gap_s, d.merge.max_gap_s);
+  EXPECT_EQ(c.stationary.max_speed_rad_s, d.stationary.max_speed_rad_s);
+  EXPECT_EQ(c.clustering.radius_rad, d.clustering.radius_rad);
+  EXPECT_EQ(c.solve.min_samples, kDefaultMinPoses);
+  EXPECT_TRUE(c.robot1_calibration.empty());
+}
+
+TEST(PipelineConfigTest, ReadsEveryKey) {
+  const PipelineConfig c = ParsePipelineConfig(R"(
+merge:
+  timeline: robot2
+  max_gap_s: 0.1
+stationary:
+  enabled: false
+  velocity_window_s: 0.3
+  max_speed_rad_s: 0.02
+  min_dwell_s: 0.5
+clustering:
+  radius_rad: 0.01
+  merge_returns: false
+  min_samples: 5
+solve:
+  min_poses: 8
+  min_axis_spread: 0.01
+  min_rotation_rad: 0.1
+  max_iterations: 20
+robot1:
+  calibration: cal1.conf
+robot2:
+  calibration: /abs/cal2.conf
+)",
+                                               "config.yaml", "/base");
+  EXPECT_EQ(c.merge.timeline, MergeTimeline::kRobot2);
+  EXPECT_EQ(c.merge.max_gap_s, 0.1);
+  EXPECT_EQ(c.stationary.max_gap_s, 0.1);
+  EXPECT_FALSE(c.stationary.enabled);
+  EXPECT_EQ(c.stationary.velocity_window_s, 0.3);
+  EXPECT_EQ(c.stationary.max_speed_rad_s, 0.02);
+  EXPECT_EQ(c.stationary.min_dwell_s, 0.5);
+  EXPECT_EQ(c.clustering.radius_rad, 0.01);
+  EXPECT_FALSE(c.clustering.merge_returns);
+  EXPECT_EQ(c.clustering.min_samples, 5);
+  EXPECT_EQ(c.solve.min_samples, 8);
+  EXPECT_EQ(c.solve.min_axis_spread, 0.01);
+  EXPECT_EQ(c.solve.min_rotation_rad, 0.1);
+  EXPECT_EQ(c.solve.max_iterations, 20);
+  EXPECT_EQ(c.robot1_calibration, "/base/cal1.conf");
+  EXPECT_EQ(c.robot2_calibration, "/abs/cal2.conf");
+}
+
+TEST(PipelineConfigTest, LoadsAFileResolvingPathsAgainstItsDirectory) {
+  const std::string path = ::testing::TempDir() + "/pipeline_config_test.yaml";
+  {
+    std::ofstream out(path);
+    out << "robot2:\n  calibration: ur.conf\n";
+  }
+  const PipelineConfig c = LoadPipelineConfig(path);
+  EXPECT_EQ(c.robot2_calibration, path.substr(0, path.rfind('/')) + "/ur.conf");
+  EXPECT_THROW(LoadPipelineConfig(path + ".missing"), InputError);
+}
+
+TEST(PipelineConfigTest, EmbeddedSectionNamesKeysWithItsPrefix) {
+  const YAML::Node scenario = YAML::Load("name: x\npipeline:\n  stationary:\n    min_dwell_s: 2\n");
+  const PipelineConfig c = PipelineConfigFromYaml(scenario["pipeline"], "scenario.yaml", "", "pipeline.");
+  EXPECT_EQ(c.stationary.min_dwell_s, 2.0);
+  try {
+    PipelineConfigFromYaml(YAML::Load("a: 1\npipeline:\n  stationary:\n    min_dwel_s: 2\n")["pipeline"],
+                           "scenario.yaml", "", "pipeline.");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 4);
+    EXPECT_EQ(e.field(), "pipeline.stationary.min_dwel_s");
+  }
+}
+
+TEST(PipelineConfigBadInputTest, UnknownTopLevelKey) {
+  ExpectConfigError("merge:\n  max_gap_s: 0.1\nfilter:\n  x: 1\n", 3, "filter", "unknown key");
+}
+
+TEST(PipelineConfigBadInputTest, UnknownKeyInASection) {
+  ExpectConfigError("stationary:\n  enabled: true\n  epsilon: 0.1\n", 3, "stationary.epsilon",
+                    "known here: enabled, max_speed_rad_s");
+}
+
+TEST(PipelineConfigBadInputTest, NotANumber) {
+  ExpectConfigError("stationary:\n  max_speed_rad_s: fast\n", 2, "stationary.max_speed_rad_s",
+                    "must be a finite number");
+}
+
+TEST(PipelineConfigBadInputTest, NaNIsNotANumber) {
+  ExpectConfigError("merge:\n  max_gap_s: .nan\n", 2, "merge.max_gap_s", "finite number");
+}
+
+TEST(PipelineConfigBadInputTest, OutOfRange) {
+  ExpectConfigError("clustering:\n  radius_rad: -0.1\n", 2, "clustering.radius_rad", "must be > 0");
+  ExpectConfigError("solve:\n  min_poses: 2\n", 2, "solve.min_poses", "must be >= 3");
+}
+
+TEST(PipelineConfigBadInputTest, WrongTypes) {
+  ExpectConfigError("clustering:\n  min_samples: 2.5\n", 2, "clustering.min_samples",
+                    "must be an integer");
+  ExpectConfigError("stationary:\n  enabled: maybe\n", 2, "stationary.enabled", "true or false");
+  ExpectConfigError("merge:\n  timeline: both\n", 2, "merge.timeline", "robot1 or robot2");
+  ExpectConfigError("merge: 3\n", 1, "merge.", "must be a map");
+  ExpectConfigError("merge:\n  max_gap_s: [1, 2]\n", 2, "merge.max_gap_s", "finite number");
+}
+
+TEST(PipelineConfigBadInputTest, InvalidYaml) {
+  ExpectConfigError("merge:\n  max_gap_s: [1, 2\n", 3, "", "invalid YAML");
+}
+
+}  // namespace
+}  // namespace kinecal

@@ -1,0 +1,116 @@
+#include "kinecal/stationary_filter.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace kinecal {
+namespace {
+
+constexpr double kRate = 125.0;
+constexpr std::uint64_t kSeed = 20180705;
+
+// A merged log of `duration` s at kRate where joint 0 of robot 1 follows q(t).
+template <typename F>
+MergedLog Log(double duration, F&& q_of_t, double noise = 0.0, std::uint64_t seed = kSeed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  MergedLog log;
+  for (int i = 0; i / kRate <= duration; ++i) {
+    const double t = i / kRate;
+    Vector6d q1 = Vector6d::Constant(0.5), q2 = Vector6d::Constant(-0.5);
+    q1[0] = q_of_t(t);
+    if (noise > 0) {
+      for (int j = 0; j < kLogJoints; ++j) {
+        q1[j] += noise * n(rng);
+        q2[j] += noise * n(rng);
+      }
+    }
+    log.t.push_back(t);
+    log.q1.push_back(q1);
+    log.q2.push_back(q2);
+  }
+  return log;
+}
+
+TEST(StationaryFilterTest, SpeedOfALinearRampIsItsSlopeAndOfAConstantZero) {
+  const MergedLog ramp = Log(2.0, [](double t) { return 0.3 * t; });
+  const std::vector<double> speed = EstimateJointSpeed(ramp, 0.2, 0.05);
+  for (double s : speed) EXPECT_NEAR(s, 0.3, 1e-9);
+  const MergedLog still = Log(2.0, [](double) { return 1.0; });
+  for (double s : EstimateJointSpeed(still, 0.2, 0.05)) EXPECT_NEAR(s, 0.0, 1e-12);
+}
+
+TEST(StationaryFilterTest, RegressionIsFarMoreRobustToEncoderNoiseThanATwoSampleDifference) {
+  constexpr double kNoise = 1e-4;
+  const MergedLog log = Log(5.0, [](double) { return 1.0; }, kNoise);
+  const std::vector<double> speed = EstimateJointSpeed(log, 0.2, 0.05);
+  double worst = 0.0, worst_difference = 0.0;
+  for (std::size_t i = 1; i < log.size(); ++i) {
+    worst = std::max(worst, speed[i]);
+    Eigen::Matrix<double, 12, 1> d;
+    d << log.q1[i] - log.q1[i - 1], log.q2[i] - log.q2[i - 1];
+    worst_difference = std::max(worst_difference, d.norm() / (log.t[i] - log.t[i - 1]));
+  }
+  EXPECT_LT(worst, 0.005);               // well below the default epsilon of 0.01 rad/s
+  EXPECT_GT(worst_difference, 0.05);     // a two-sample difference would see motion everywhere
+  EXPECT_GT(worst_difference, 20 * worst);
+}
+
+TEST(StationaryFilterTest, WindowsDoNotCrossGapsAndTooFewSamplesAreNeverStationary) {
+  MergedLog log = Log(1.0, [](double) { return 0.0; });
+  // Keep one isolated sample after a 1 s gap.
+  log.t.push_back(2.0);
+  log.q1.push_back(log.q1.back());
+  log.q2.push_back(log.q2.back());
+  const std::vector<double> speed = EstimateJointSpeed(log, 0.2, 0.05);
+  EXPECT_TRUE(std::isinf(speed.back()));
+  EXPECT_NEAR(speed[speed.size() - 2], 0.0, 1e-12);
+}
+
+// Dwell 1 s, move 1 s, dwell 0.5 s, move, dwell 1.5 s.
+double Profile(double t) {
+  auto smooth = [](double x) { return x <= 0 ? 0.0 : x >= 1 ? 1.0 : x * x * (3 - 2 * x); };
+  return 0.5 * smooth(t - 1.0) + 0.5 * smooth(t - 2.5);
+}
+
+TEST(StationaryFilterTest, FindsDwellsAndDropsShortOnes) {
+  const MergedLog log = Log(5.0, Profile, 2e-5);
+  StationaryOptions options;
+  options.min_dwell_s = 0.8;
+  const StationaryResult r = FindDwells(log, options);
+  ASSERT_EQ(r.dwells.size(), 2u);
+  EXPECT_EQ(r.short_dwells, 1);
+  EXPECT_NEAR(log.t[r.dwells[0].begin], 0.0, 1e-9);
+  EXPECT_GT(log.t[r.dwells[0].end - 1], 0.85);
+  EXPECT_LE(log.t[r.dwells[0].end - 1], 1.02);
+  EXPECT_GE(log.t[r.dwells[1].begin], 3.5);
+  EXPECT_LT(log.t[r.dwells[1].begin], 3.65);
+  EXPECT_EQ(r.dwells[1].end, log.size());
+  int in_dwells = 0;
+  for (const Dwell& d : r.dwells) in_dwells += static_cast<int>(d.end - d.begin);
+  EXPECT_EQ(r.dwell_samples, in_dwells);
+  EXPECT_GT(r.stationary_samples, r.dwell_samples);
+}
+
+TEST(StationaryFilterTest, AGapSplitsADwell) {
+  MergedLog log = Log(3.0, [](double) { return 0.0; });
+  const std::size_t cut = log.size() / 2;
+  for (std::size_t i = cut; i < log.size(); ++i) log.t[i] += 0.2;  // 0.2 s without samples
+  StationaryOptions options;
+  options.min_dwell_s = 1.0;
+  EXPECT_EQ(FindDwells(log, options).dwells.size(), 2u);
+}
+
+TEST(StationaryFilterTest, DisabledKeepsEverySample) {
+  const MergedLog log = Log(5.0, Profile);
+  StationaryOptions options;
+  options.enabled = false;
+  const StationaryResult r = FindDwells(log, options);
+  ASSERT_EQ(r.dwells.size(), 1u);
+  EXPECT_EQ(r.dwell_samples, static_cast<int>(log.size()));
+}
+
+}  // namespace
+}  // namespace kinecal

@@ -1,0 +1,4 @@
+# Synthetic coupled-robot sessions for tests and benchmarks (no gtest dependency).
+add_library(kinecal_synthetic STATIC synthetic_session.cc)
+target_include_directories(kinecal_synthetic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(kinecal_synthetic PUBLIC kinecal::core PRIVATE kinecal_warnings)
