@@ -5,6 +5,9 @@ add_library(kinecal_core
   src/robot_model.cc
   src/atomic_file.cc
   src/input_error.cc
+  src/solver.cc
+  src/pose_pairs_io.cc
+  src/result_json.cc
   src/joint_log.cc
   src/log_merge.cc
   src/stationary_filter.cc
