@@ -5,6 +5,7 @@
 
 #include "kinecal/input_error.h"
 #include "kinecal/log_merge.h"
+#include "kinecal/result_json.h"
 #include "kinecal/stationary_filter.h"
 
 namespace kinecal {
@@ -89,38 +90,6 @@ CalibrationReport Calibrate(SessionPoses poses, const PipelineConfig& config, Me
   return report;
 }
 
-nlohmann::json PoseJson(const Pose& T) {
-  const Eigen::Matrix4d M = T.matrix();
-  nlohmann::json rows = nlohmann::json::array();
-  for (int r = 0; r < 4; ++r) rows.push_back({M(r, 0), M(r, 1), M(r, 2), M(r, 3)});
-  return rows;
-}
-
-nlohmann::json ResidualsJson(const Residuals& r) {
-  nlohmann::json samples = nlohmann::json::array();
-  for (const SampleResidual& s : r.samples) {
-    samples.push_back({{"rotation_deg", s.rotation_deg}, {"translation_mm", s.translation_mm}});
-  }
-  return {{"rotation_rms_deg", r.rotation_rms_deg},
-          {"rotation_max_deg", r.rotation_max_deg},
-          {"translation_rms_mm", r.translation_rms_mm},
-          {"translation_max_mm", r.translation_max_mm},
-          {"samples", samples}};
-}
-
-// The JSON form of a solve result (the keys of `kinecal solve`).
-nlohmann::json SolveResultJson(const SolveResult& r) {
-  nlohmann::json j = {{"method", MethodName(r.method)},
-                      {"status", StatusName(r.status)},
-                      {"message", r.message}};
-  if (r.ok()) {
-    j["T_M1_M2"] = PoseJson(r.T_M1_M2);
-    j["T_E1_E2"] = PoseJson(r.T_E1_E2);
-    j["residuals"] = ResidualsJson(r.residuals);
-  }
-  return j;
-}
-
 }  // namespace
 
 SessionPoses ExtractPoses(const JointLog& log1, const JointLog& log2, const RobotModel& r1,
@@ -180,7 +149,7 @@ nlohmann::json ToJson(const CouplerComponents& c) {
 }
 
 nlohmann::json ToJson(const CalibrationReport& report) {
-  nlohmann::json j = SolveResultJson(report.solve);
+  nlohmann::json j = SolveResultToJson(report.solve);
   j["pipeline"] = ToJson(report.counts);
   return j;
 }

@@ -8,8 +8,6 @@
 namespace kinecal::testing {
 namespace {
 
-constexpr int kMaxIkIterations = 200;
-constexpr double kIkDamping = 1e-6;
 // Configurations with a smaller Jacobian singular value are too close to a singularity.
 constexpr double kMinSingularValue = 0.05;
 constexpr int kMaxPoseAttempts = 100;
@@ -17,17 +15,13 @@ constexpr int kMaxPoseAttempts = 100;
 constexpr double kBranchTolerance = 1e-6;
 constexpr int kTextPrecision = 12;
 
-// The 6x6 geometric Jacobian at the flange in the base frame, rows [v; omega].
-Eigen::Matrix<double, 6, 6> Jacobian(const RobotModel& robot, const Vector6d& q) {
-  const std::vector<Pose> frames = robot.FkAll(q);
-  const Eigen::Vector3d p = frames.back().translation();
-  Eigen::Matrix<double, 6, 6> J;
-  for (int i = 0; i < kLogJoints; ++i) {
-    const Eigen::Vector3d z = frames[i].rotation() * robot.joints()[i].axis;
-    J.block<3, 1>(0, i) = z.cross(p - frames[i].translation());
-    J.block<3, 1>(3, i) = z;
-  }
-  return J;
+// Inverse kinematics from `seed`; false if it does not converge.
+bool Closure(const RobotModel& robot, const Pose& T_base_flange, const Vector6d& seed,
+             Vector6d* q) {
+  const IkResult ik = SolveIk(robot, T_base_flange, seed);
+  if (!ik.converged) return false;
+  *q = ik.q;
+  return true;
 }
 
 double MinimumJerk(double tau) { return tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau)); }
@@ -51,33 +45,6 @@ Pose CentreFlangePose(const CoupledTruth& truth) {
 
 }  // namespace
 
-CoupledTruth FacingUr10Truth() {
-  constexpr double kDegToRad = M_PI / 180.0;
-  constexpr double kMmToM = 1e-3;
-  CoupledTruth truth;
-  truth.T_M1_M2 = Pose(RotationFromRpy(Eigen::Vector3d(0.01, -0.02, M_PI - 0.15)),
-                       Eigen::Vector3d(1.25, 0.08, 0.02));
-  truth.T_E1_E2 =
-      Pose(RotationFromRpy(Eigen::Vector3d(-179.95, -0.15, -1.10) * kDegToRad),
-           Eigen::Vector3d(-0.94, -0.92, 25.82) * kMmToM);
-  return truth;
-}
-
-bool SolveIk(const RobotModel& robot, const Pose& T_base_flange, Vector6d* q, double tolerance) {
-  for (int it = 0; it < kMaxIkIterations; ++it) {
-    const Pose T = robot.Fk(*q);
-    Vector6d e;
-    e.head<3>() = T_base_flange.translation() - T.translation();
-    e.tail<3>() = LogSO3(T_base_flange.rotation() * T.rotation().transpose());
-    if (e.norm() < tolerance) return true;
-    const Eigen::Matrix<double, 6, 6> J = Jacobian(robot, *q);
-    const Eigen::Matrix<double, 6, 6> H =
-        J.transpose() * J + kIkDamping * Eigen::Matrix<double, 6, 6>::Identity();
-    *q += H.ldlt().solve(J.transpose() * e);
-  }
-  return false;
-}
-
 SyntheticSession MakeSession(const RobotModel& r1, const RobotModel& r2, const CoupledTruth& truth,
                              const SessionSpec& spec) {
   std::mt19937_64 rng(spec.seed);
@@ -86,11 +53,11 @@ SyntheticSession MakeSession(const RobotModel& r1, const RobotModel& r2, const C
   const Pose T_M2_M1 = truth.T_M1_M2.inverse();
 
   // Seeds: elbow-up configurations found from a rough guess.
+  Vector6d guess;
+  guess << 0.0, -1.2, 1.8, -2.2, -1.57, 0.0;
   Vector6d seed1, seed2;
-  seed1 << 0.0, -1.2, 1.8, -2.2, -1.57, 0.0;
-  seed2 = seed1;
-  if (!SolveIk(r1, T_M1_E1_centre, &seed1) ||
-      !SolveIk(r2, T_M2_M1 * T_M1_E1_centre * truth.T_E1_E2, &seed2)) {
+  if (!Closure(r1, T_M1_E1_centre, guess, &seed1) ||
+      !Closure(r2, T_M2_M1 * T_M1_E1_centre * truth.T_E1_E2, guess, &seed2)) {
     throw std::runtime_error("MakeSession: the centre pose is not reachable");
   }
 
@@ -99,16 +66,18 @@ SyntheticSession MakeSession(const RobotModel& r1, const RobotModel& r2, const C
     bool found = false;
     for (int attempt = 0; attempt < kMaxPoseAttempts && !found; ++attempt) {
       const Eigen::Vector3d dp(unit(rng), unit(rng), unit(rng));
-      const Eigen::Vector3d dr(unit(rng), unit(rng), unit(rng));
+      Eigen::Vector3d dr(unit(rng), unit(rng), unit(rng));
+      if (!spec.rotation_axis.isZero()) dr = spec.rotation_axis * dr.x();
       const Pose T_M1_E1 =
           Pose(T_M1_E1_centre.rotation() * ExpSO3(dr * spec.pose_spread_rad),
                T_M1_E1_centre.translation() + dp * spec.pose_spread_m);
-      Vector6d q1 = seed1, q2 = seed2;
-      if (!SolveIk(r1, T_M1_E1, &q1) || !SolveIk(r2, T_M2_M1 * T_M1_E1 * truth.T_E1_E2, &q2)) {
+      Vector6d q1, q2;
+      if (!Closure(r1, T_M1_E1, seed1, &q1) ||
+          !Closure(r2, T_M2_M1 * T_M1_E1 * truth.T_E1_E2, seed2, &q2)) {
         continue;
       }
-      const auto s1 = Jacobian(r1, q1).jacobiSvd().singularValues();
-      const auto s2 = Jacobian(r2, q2).jacobiSvd().singularValues();
+      const Eigen::VectorXd s1 = r1.Jacobian(q1).jacobiSvd().singularValues();
+      const Eigen::VectorXd s2 = r2.Jacobian(q2).jacobiSvd().singularValues();
       if (s1.minCoeff() < kMinSingularValue || s2.minCoeff() < kMinSingularValue) continue;
       session.dwell_q1.push_back(q1);
       session.dwell_q2.push_back(q2);
@@ -140,7 +109,7 @@ SyntheticSession MakeSession(const RobotModel& r1, const RobotModel& r2, const C
     for (int k = 0; k < knots; ++k) {
       const double s = MinimumJerk(static_cast<double>(k) / (knots - 1));
       const Vector6d q1 = session.dwell_q1[m] + s * (session.dwell_q1[m + 1] - session.dwell_q1[m]);
-      if (!SolveIk(r2, T_M2_M1 * r1.Fk(q1) * truth.T_E1_E2, &q2)) {
+      if (!Closure(r2, T_M2_M1 * r1.Fk(q1) * truth.T_E1_E2, q2, &q2)) {
         throw std::runtime_error("MakeSession: closure failed during a move");
       }
       move_q2[m].push_back(q2);

@@ -4,7 +4,7 @@
 // T_E1_E2 (flange 2 in flange 1). Robot 1 dwells at a sequence of configurations joined by
 // minimum-jerk joint-space moves; robot 2's configuration closes the chain,
 //   T_M2_E2 = inverse(T_M1_M2) * T_M1_E1 * T_E1_E2,
-// solved numerically (damped Newton on SE(3)). Each controller's log is then sampled at its own
+// solved by kinecal::SolveIk. Each controller's log is then sampled at its own
 // rate and phase, with a latency, dropped packets and Gaussian encoder noise.
 #pragma once
 
@@ -25,10 +25,6 @@ struct CoupledTruth {
   Pose T_E1_E2;
 };
 
-/// Two UR-10s facing each other 1.25 m apart, coupled flange to flange with the coupler the
-/// paper measured (Table 1 mean: (-0.94, -0.92, 25.82) mm, (-179.95, -0.15, -1.10) deg).
-CoupledTruth FacingUr10Truth();
-
 struct SessionSpec {
   int distinct_poses = 16;       ///< dwell configurations
   int returns = 2;               ///< extra dwells that revisit earlier configurations exactly
@@ -43,6 +39,9 @@ struct SessionSpec {
   double noise_rad = 2e-5;       ///< standard deviation of the encoder noise [rad]
   double pose_spread_m = 0.12;   ///< flange positions spread +- this about the centre [m]
   double pose_spread_rad = 0.5;  ///< flange orientations spread +- this about each axis [rad]
+  /// If non-zero, every pose's flange orientation differs from the centre's only by a rotation
+  /// about this unit axis of the flange frame (degenerate data: all motions about one axis).
+  Eigen::Vector3d rotation_axis = Eigen::Vector3d::Zero();
   double knot_dt_s = 0.01;       ///< robot 2's closure is solved at this spacing during moves [s]
   std::uint64_t seed = 1;
 };
@@ -57,11 +56,6 @@ struct SyntheticSession {
 /// Builds a session. Throws std::runtime_error if a closure solve fails (never for the defaults).
 SyntheticSession MakeSession(const RobotModel& r1, const RobotModel& r2, const CoupledTruth& truth,
                              const SessionSpec& spec);
-
-/// Solves robot.Fk(q) = T_base_flange by damped Newton from the initial *q. Returns false if it
-/// does not converge to the tolerance (position [m] and rotation [rad] error norm).
-bool SolveIk(const RobotModel& robot, const Pose& T_base_flange, Vector6d* q,
-             double tolerance = 1e-12);
 
 /// Writes a log in the RTDE recorder's layout: `timestamp`, target_q_*, actual_q_*, actual_qd_*
 /// (the unused columns hold plausible values), space- or comma-separated.

@@ -1,0 +1,276 @@
+#include "kinecal/pipeline.h"
+
+#include <gtest/gtest.h>
+
+#include <cctype>
+#include <cstdio>
+#include <fstream>
+#include <tuple>
+
+#include "kinecal/input_error.h"
+#include "kinecal/log_merge.h"
+#include "kinecal_testing.h"
+#include "synthetic_cell.h"
+#include "synthetic_session.h"
+
+namespace kinecal {
+namespace {
+
+constexpr double kMetresToMm = 1000.0;
+constexpr double kRadToDeg = 180.0 / M_PI;
+constexpr std::uint64_t kCalibrationSeed = 20180912;
+constexpr std::uint64_t kEvaluationSeed = 20180913;
+
+const RobotModel& Ur10() {
+  static const RobotModel model = RobotModel::FromUrdfFile(testing::SourcePath("models/ur10/ur10.urdf"));
+  return model;
+}
+
+testing::CoupledTruth Truth() { return {testing::TrueT_M1_M2(), testing::TrueT_E1_E2()}; }
+
+struct Errors {
+  double x_mm, x_deg, y_mm, y_deg;
+};
+
+Errors ErrorsOf(const SolveResult& r, const testing::CoupledTruth& truth) {
+  const PoseError ex = PoseDistance(r.T_M1_M2, truth.T_M1_M2);
+  const PoseError ey = PoseDistance(r.T_E1_E2, truth.T_E1_E2);
+  return {ex.translation_m * kMetresToMm, ex.rotation_rad * kRadToDeg,
+          ey.translation_m * kMetresToMm, ey.rotation_rad * kRadToDeg};
+}
+
+testing::SyntheticSession Session(double noise, std::uint64_t seed,
+                                  testing::SessionSpec spec = {}) {
+  spec.noise_rad = noise;
+  spec.seed = seed;
+  std::printf("synthetic session: seed %llu, noise %g rad\n",
+              static_cast<unsigned long long>(seed), noise);
+  return testing::MakeSession(Ur10(), Ur10(), Truth(), spec);
+}
+
+// The issue's floors: within 0.05 mm / 0.005 deg at 2e-5 rad, 0.1 mm / 0.01 deg at 1e-4 rad.
+struct Floor {
+  double noise_rad, mm, deg;
+};
+constexpr Floor kFloors[] = {{2e-5, 0.05, 0.005}, {1e-4, 0.1, 0.01}};
+
+std::string AccuracyCaseName(
+    const ::testing::TestParamInfo<std::tuple<Method, Floor>>& case_info) {
+  std::string name = MethodName(std::get<0>(case_info.param)) + "_noise_" +
+                     std::to_string(std::get<1>(case_info.param).noise_rad);
+  for (char& c : name) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return name;
+}
+
+class PipelineAccuracyTest : public ::testing::TestWithParam<std::tuple<Method, Floor>> {};
+
+TEST_P(PipelineAccuracyTest, RecoversBothTransformsFromLaggedNoisyLogs) {
+  const auto [method, floor] = GetParam();
+  const testing::SyntheticSession s = Session(floor.noise_rad, kCalibrationSeed);
+  const CalibrationReport report =
+      RunCalibration(s.log1, s.log2, Ur10(), Ur10(), PipelineConfig(), method);
+  ASSERT_TRUE(report.ok()) << report.solve.message;
+  const testing::SessionSpec spec;
+  // The revisits are merged into their earlier subsets: one pose per distinct configuration.
+  EXPECT_EQ(report.counts.used, spec.distinct_poses);
+  EXPECT_EQ(report.counts.dwells, spec.distinct_poses + spec.returns);
+  const Errors e = ErrorsOf(report.solve, Truth());
+  EXPECT_LT(e.x_mm, floor.mm);
+  EXPECT_LT(e.x_deg, floor.deg);
+  EXPECT_LT(e.y_mm, floor.mm);
+  EXPECT_LT(e.y_deg, floor.deg);
+  std::printf("%s at %g rad: T_M1_M2 off by %.4f mm / %.5f deg, T_E1_E2 by %.4f mm / %.5f deg\n",
+              MethodName(method).c_str(), floor.noise_rad, e.x_mm, e.x_deg, e.y_mm, e.y_deg);
+}
+
+INSTANTIATE_TEST_SUITE_P(DefaultAndPaperMethods, PipelineAccuracyTest,
+                         ::testing::Combine(::testing::Values(DefaultMethod(), Method::kParkMartin),
+                                            ::testing::ValuesIn(kFloors)),
+                         AccuracyCaseName);
+
+// Robot 2's log lags by 8 ms, so while the flanges move (up to ~0.5 m/s and ~1.9 rad/s here,
+// joint speeds within the UR-10's limits) the two robots' samples at one time stamp are up to
+// ~4 mm / 0.9 deg out of closure. The stationary filter removes those samples; without it (and
+// without the min-samples guard, which alone would drop most moving subsets) they bias the solve.
+TEST(PipelineTest, WithoutTheStationaryFilterTheLaggedMovesRuinTheResult) {
+  const testing::SyntheticSession s = Session(2e-5, kCalibrationSeed);
+  PipelineConfig unfiltered;
+  unfiltered.stationary.enabled = false;  // every merged sample enters the clustering
+  unfiltered.clustering.min_samples = 1;  // and every subset is used, moving or not
+  for (Method method : {DefaultMethod(), Method::kParkMartin}) {
+    const CalibrationReport with =
+        RunCalibration(s.log1, s.log2, Ur10(), Ur10(), PipelineConfig(), method);
+    const CalibrationReport without = RunCalibration(s.log1, s.log2, Ur10(), Ur10(), unfiltered, method);
+    ASSERT_TRUE(with.ok()) << with.solve.message;
+    ASSERT_TRUE(without.ok()) << without.solve.message;
+    const Errors e_with = ErrorsOf(with.solve, Truth());
+    const Errors e_without = ErrorsOf(without.solve, Truth());
+    std::printf("%s: T_M1_M2 off by %.4f mm / %.5f deg with the filter (%d poses), %.2f mm / "
+                "%.3f deg without (%d poses)\n",
+                MethodName(method).c_str(), e_with.x_mm, e_with.x_deg, with.counts.used,
+                e_without.x_mm, e_without.x_deg, without.counts.used);
+    EXPECT_GT(e_without.x_mm, 2.0);
+    EXPECT_GT(e_without.x_deg, 0.1);
+    EXPECT_GT(e_without.x_mm, 100 * e_with.x_mm);
+    EXPECT_GT(e_without.x_deg, 100 * e_with.x_deg);
+  }
+}
+
+TEST(PipelineTest, HeldOutEvaluationGivesTheCouplerWithSmallSpread) {
+  constexpr double kNoise = 1e-4;
+  const testing::SyntheticSession calib = Session(kNoise, kCalibrationSeed);
+  testing::SessionSpec eval_spec;
+  eval_spec.distinct_poses = 12;
+  eval_spec.returns = 0;
+  const testing::SyntheticSession eval = Session(kNoise, kEvaluationSeed, eval_spec);
+  const PipelineConfig config;
+  const CalibrationReport report =
+      RunCalibration(calib.log1, calib.log2, Ur10(), Ur10(), config, DefaultMethod());
+  ASSERT_TRUE(report.ok()) << report.solve.message;
+  const Evaluation ev = Evaluate(eval.log1, eval.log2, Ur10(), Ur10(), config, report.solve.T_M1_M2);
+  ASSERT_TRUE(ev.ok()) << ev.stats.message;
+  EXPECT_EQ(ev.stats.samples, eval_spec.distinct_poses);
+  EXPECT_EQ(ev.counts.used, eval_spec.distinct_poses);
+  const Eigen::Vector3d t = testing::TrueT_E1_E2().translation() * kMetresToMm;
+  const Eigen::Vector3d rpy = RpyFromRotation(testing::TrueT_E1_E2().rotation()) * kRadToDeg;
+  const CouplerComponents& m = ev.stats.mean;
+  EXPECT_NEAR(m.x_mm, t.x(), 0.1);
+  EXPECT_NEAR(m.y_mm, t.y(), 0.1);
+  EXPECT_NEAR(m.z_mm, t.z(), 0.1);
+  EXPECT_NEAR(m.rx_deg, rpy.x(), 0.01);  // -179.95: wraps about +-180
+  EXPECT_NEAR(m.ry_deg, rpy.y(), 0.01);
+  EXPECT_NEAR(m.rz_deg, rpy.z(), 0.01);
+  const CouplerComponents& sd = ev.stats.std;
+  for (double v : {sd.x_mm, sd.y_mm, sd.z_mm}) EXPECT_LT(v, 0.05);
+  for (double v : {sd.rx_deg, sd.ry_deg, sd.rz_deg}) EXPECT_LT(v, 0.005);
+}
+
+TEST(PipelineTest, DifferentRatesAndTimelineRobot2) {
+  testing::SessionSpec spec;
+  spec.rate2_hz = 500.0;  // e-Series robot 2, CB3 robot 1
+  spec.phase2_s = 0.0011;
+  const testing::SyntheticSession s = Session(2e-5, kCalibrationSeed, spec);
+  for (MergeTimeline timeline : {MergeTimeline::kRobot1, MergeTimeline::kRobot2}) {
+    PipelineConfig config;
+    config.merge.timeline = timeline;
+    const CalibrationReport report =
+        RunCalibration(s.log1, s.log2, Ur10(), Ur10(), config, DefaultMethod());
+    ASSERT_TRUE(report.ok()) << report.solve.message;
+    const Errors e = ErrorsOf(report.solve, Truth());
+    EXPECT_LT(e.x_mm, 0.05);
+    EXPECT_LT(e.x_deg, 0.005);
+    EXPECT_EQ(report.counts.merged + report.counts.dropped_gap + report.counts.dropped_outside,
+              timeline == MergeTimeline::kRobot1 ? report.counts.raw_robot1
+                                                 : report.counts.raw_robot2);
+  }
+}
+
+TEST(PipelineTest, MergedARawLogGivesTheSameResultAsTwoLogs) {
+  const testing::SyntheticSession s = Session(2e-5, kCalibrationSeed);
+  const PipelineConfig config;
+  const CalibrationReport two = RunCalibration(s.log1, s.log2, Ur10(), Ur10(), config, DefaultMethod());
+  const MergedLog merged =
+      ParseMergedLog(testing::ToMergedText(MergeLogs(s.log1, s.log2, config.merge).log), "merged");
+  const CalibrationReport one = RunCalibration(merged, Ur10(), Ur10(), config, DefaultMethod());
+  ASSERT_TRUE(one.ok()) << one.solve.message;
+  EXPECT_TRUE(testing::PoseNear(one.solve.T_M1_M2, two.solve.T_M1_M2, 1e-8, 1e-8));
+  EXPECT_EQ(one.counts.raw_robot1, static_cast<int>(merged.size()));
+  EXPECT_EQ(one.counts.used, two.counts.used);
+}
+
+TEST(PipelineTest, DwellsShorterThanTheMinimumAreDegenerateWithAdvice) {
+  testing::SessionSpec spec;
+  spec.dwell_s = 0.6;
+  const testing::SyntheticSession s = Session(2e-5, kCalibrationSeed, spec);
+  const CalibrationReport report =
+      RunCalibration(s.log1, s.log2, Ur10(), Ur10(), PipelineConfig(), DefaultMethod());
+  EXPECT_EQ(report.solve.status, SolveStatus::kDegenerate);
+  EXPECT_EQ(report.counts.used, 0);
+  EXPECT_GT(report.counts.short_dwells, spec.distinct_poses);
+  EXPECT_NE(report.solve.message.find("found 0 stationary poses"), std::string::npos)
+      << report.solve.message;
+  EXPECT_NE(report.solve.message.find("hold each pose still for at least 1 s"), std::string::npos)
+      << report.solve.message;
+}
+
+TEST(PipelineTest, RotationAboutOneAxisIsDegenerateWithAdvice) {
+  testing::SessionSpec spec;
+  spec.rotation_axis = Eigen::Vector3d::UnitZ();
+  const testing::SyntheticSession s = Session(2e-5, kCalibrationSeed, spec);
+  const CalibrationReport report =
+      RunCalibration(s.log1, s.log2, Ur10(), Ur10(), PipelineConfig(), Method::kParkMartin);
+  EXPECT_EQ(report.solve.status, SolveStatus::kDegenerate) << report.solve.message;
+  EXPECT_EQ(report.counts.used, spec.distinct_poses);
+  EXPECT_NE(report.solve.message.find("more than one axis"), std::string::npos)
+      << report.solve.message;
+}
+
+TEST(PipelineTest, JsonHasTheSolveKeysCountsAndTable1) {
+  const testing::SyntheticSession s = Session(2e-5, kCalibrationSeed);
+  const PipelineConfig config;
+  const CalibrationReport report =
+      RunCalibration(s.log1, s.log2, Ur10(), Ur10(), config, DefaultMethod());
+  const nlohmann::json j = ToJson(report);
+  for (const char* key : {"method", "status", "message", "T_M1_M2", "T_E1_E2", "residuals"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_EQ(j["T_M1_M2"].size(), 4u);
+  EXPECT_EQ(j["T_M1_M2"][0].size(), 4u);
+  for (const char* key : {"raw_robot1", "raw_robot2", "merged", "stationary", "subsets", "used"}) {
+    EXPECT_TRUE(j["pipeline"].contains(key)) << key;
+  }
+  EXPECT_EQ(j["pipeline"]["used"], report.counts.used);
+  const nlohmann::json e =
+      ToJson(Evaluate(s.log1, s.log2, Ur10(), Ur10(), config, report.solve.T_M1_M2));
+  EXPECT_EQ(e["samples"], report.counts.used);
+  for (const char* part : {"mean", "std"}) {
+    for (const char* key : {"x_mm", "y_mm", "z_mm", "rx_deg", "ry_deg", "rz_deg"}) {
+      EXPECT_TRUE(e[part].contains(key)) << part << "." << key;
+    }
+  }
+}
+
+TEST(PipelineTest, ARobotWithoutSixJointsIsAnInputError) {
+  const RobotModel two_joints = RobotModel::FromUrdfString(R"(<robot name="planar">
+  <link name="base"/><link name="l1"/><link name="tool0"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="tool0"/>
+    <origin xyz="1 0 0"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+</robot>)",
+                                                               "planar.urdf");
+  const testing::SyntheticSession s = Session(2e-5, kCalibrationSeed);
+  try {
+    RunCalibration(s.log1, s.log2, Ur10(), two_joints, PipelineConfig(), DefaultMethod());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "planar.urdf");
+    EXPECT_NE(std::string(e.what()).find("2 moving joints"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PipelineTest, LoadRobotAppliesAUrCalibration) {
+  const std::string urdf = testing::SourcePath("models/ur10/ur10.urdf");
+  const std::string conf = ::testing::TempDir() + "/pipeline_test_calibration.conf";
+  {
+    std::ofstream out(conf);
+    out << "[mounting]\n"
+           "delta_theta = [1e-3, -2e-3, 0, 0, 5e-4, 0]\n"
+           "delta_a = [0, 1e-3, 0, 0, 0, 0]\n"
+           "delta_d = [2e-4, 0, 0, 0, 0, 0]\n"
+           "delta_alpha = [0, 0, 1e-3, 0, 0, 0]\n";
+  }
+  const RobotModel nominal = LoadRobot(urdf);
+  const RobotModel calibrated = LoadRobot(urdf, conf);
+  const RobotModel expected = nominal.WithDhDeltas(ReadUrCalibration(conf));
+  Eigen::VectorXd q(6);
+  q << 0.1, -1.2, 1.5, -1.9, -1.57, 0.3;
+  EXPECT_TRUE(testing::PoseNear(calibrated.Fk(q), expected.Fk(q), 1e-12, 1e-12));
+  EXPECT_GT(PoseDistance(calibrated.Fk(q), nominal.Fk(q)).translation_m, 1e-4);
+  std::remove(conf.c_str());
+  EXPECT_THROW(LoadRobot(urdf, conf), InputError);
+}
+
+}  // namespace
+}  // namespace kinecal
