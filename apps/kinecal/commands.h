@@ -22,7 +22,7 @@ using RunFn = std::function<int()>;
 
 RunFn AddSolveCommand(CLI::App& app);
 RunFn AddFkCommand(CLI::App& app);
-// RunFn AddCalibrateCommand(CLI::App& app);
+RunFn AddCalibrateCommand(CLI::App& app);
 #ifdef KINECAL_HAVE_SIM
 RunFn AddSimulateCommand(CLI::App& app);
 RunFn AddRunCommand(CLI::App& app);

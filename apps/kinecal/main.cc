@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
   auto add = [&](RunFn fn) { commands.emplace_back(app.get_subcommands({}).back(), std::move(fn)); };
   add(AddSolveCommand(app));
   add(AddFkCommand(app));
-  // add(AddCalibrateCommand(app));  // issue 3 (pipeline)
+  add(AddCalibrateCommand(app));
 #ifdef KINECAL_HAVE_SIM
   add(AddSimulateCommand(app));
   add(AddRunCommand(app));

@@ -1,5 +1,6 @@
 #include "kinecal/pipeline.h"
 
+#include <cstdio>
 #include <sstream>
 #include <stdexcept>
 
@@ -161,6 +162,34 @@ nlohmann::json ToJson(const Evaluation& evaluation) {
                       {"pipeline", ToJson(evaluation.counts)}};
   if (!evaluation.stats.ok()) j["message"] = evaluation.stats.message;
   return j;
+}
+
+std::string DescribeCounts(const StageCounts& n) {
+  std::ostringstream out;
+  out << "  raw samples      robot 1: " << n.raw_robot1 << ", robot 2: " << n.raw_robot2 << "\n"
+      << "  merged           " << n.merged << " (" << n.dropped_gap << " dropped at gaps, "
+      << n.dropped_outside << " outside the other log)\n"
+      << "  stationary       " << n.stationary << "\n"
+      << "  dwells           " << n.dwells << " with " << n.dwell_samples << " samples ("
+      << n.short_dwells << " too short)\n"
+      << "  subsets          " << n.subsets << " (" << n.small_subsets << " with too few samples)\n"
+      << "  used             " << n.used << "\n";
+  return out.str();
+}
+
+std::string DescribeTable1(const CouplerStats& s) {
+  char buf[512];
+  const CouplerComponents& m = s.mean;
+  const CouplerComponents& d = s.std;
+  std::snprintf(buf, sizeof buf,
+                "T_E1_E2 over M = %d evaluation poses (Gaspar et al. 2018, Table 1):\n"
+                "                    Translation [mm]              Rotation [deg]\n"
+                "                    x         y         z         x         y         z\n"
+                "  Mean      %9.3f %9.3f %9.3f %9.3f %9.3f %9.3f\n"
+                "  Std dev   %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f\n",
+                s.samples, m.x_mm, m.y_mm, m.z_mm, m.rx_deg, m.ry_deg, m.rz_deg, d.x_mm, d.y_mm,
+                d.z_mm, d.rx_deg, d.ry_deg, d.rz_deg);
+  return buf;
 }
 
 RobotModel LoadRobot(const std::string& urdf_path, const std::string& ur_calibration) {

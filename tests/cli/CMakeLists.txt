@@ -1,3 +1,5 @@
 # End-to-end tests of the kinecal executable (exit codes, output files, stderr messages).
 kinecal_test(cli_solve_test cli_solve_test.cc)
 add_dependencies(cli_solve_test kinecal)
+kinecal_test(cli_calibrate_test cli_calibrate_test.cc LIBS kinecal_synthetic)
+add_dependencies(cli_calibrate_test kinecal)

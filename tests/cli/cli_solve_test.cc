@@ -5,34 +5,19 @@
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sys/wait.h>
 
 #include "kinecal/pose_pairs_io.h"
+#include "cli_testing.h"
 #include "kinecal_testing.h"
 #include "synthetic_cell.h"
 
 namespace kinecal {
 namespace {
 
-struct RunResult {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
-
-RunResult RunCli(const std::string& args) {
-  const std::string cmd = std::string(KINECAL_CLI) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-std::string Tmp(const std::string& name) { return ::testing::TempDir() + "/" + name; }
-
-bool Exists(const std::string& path) { return std::ifstream(path).good(); }
+using testing::Exists;
+using testing::RunCli;
+using testing::RunResult;
+using testing::Tmp;
 
 TEST(CliSolveTest, SolvesSyntheticPairsAndWritesJson) {
   const RobotModel model = RobotModel::FromUrdfFile(testing::SourcePath("models/ur10/ur10.urdf"));

@@ -94,6 +94,11 @@ nlohmann::json ToJson(const CouplerComponents& c);
 nlohmann::json ToJson(const CalibrationReport& report);
 nlohmann::json ToJson(const Evaluation& evaluation);
 
+/// Human-readable summaries for the CLI: the counts at every stage, one per line, and the
+/// evaluation in the layout of the paper's Table 1.
+std::string DescribeCounts(const StageCounts& counts);
+std::string DescribeTable1(const CouplerStats& stats);
+
 /// Loads a robot model from a URDF and, if `ur_calibration` is not empty, applies that UR
 /// calibration.conf's DH deviations. Throws InputError naming the file at fault.
 RobotModel LoadRobot(const std::string& urdf_path, const std::string& ur_calibration = "");

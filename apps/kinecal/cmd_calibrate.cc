@@ -1,0 +1,119 @@
+// kinecal calibrate --robot1 URDF --robot2 URDF (--log1 F --log2 F | --log MERGED)
+//   [--eval-log1 F --eval-log2 F | --eval-log MERGED] [--config FILE] [--method NAME]
+//   [--out result.json]
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "commands.h"
+#include "kinecal/atomic_file.h"
+#include "kinecal/input_error.h"
+#include "kinecal/pipeline.h"
+#include "kinecal/result_json.h"
+
+namespace kinecal::cli {
+namespace {
+
+// One session's logs: two RTDE logs or one merged A_Raw log.
+struct SessionLogs {
+  std::optional<JointLog> log1, log2;
+  std::optional<MergedLog> merged;
+  bool empty() const { return !merged && !log1; }
+};
+
+SessionLogs ReadSession(const std::string& log1, const std::string& log2,
+                        const std::string& merged, const std::string& what) {
+  SessionLogs s;
+  if (!merged.empty()) {
+    s.merged = ReadMergedLog(merged);
+  } else if (!log1.empty() && !log2.empty()) {
+    s.log1 = ReadRtdeLog(log1);
+    s.log2 = ReadRtdeLog(log2);
+  } else if (!log1.empty() || !log2.empty()) {
+    throw InputError(log1.empty() ? log2 : log1, 0, "",
+                     "the " + what + " needs both robots' logs (or one merged log)");
+  }
+  return s;
+}
+
+}  // namespace
+
+RunFn AddCalibrateCommand(CLI::App& app) {
+  struct Args {
+    std::string robot1, robot2, log1, log2, log, eval_log1, eval_log2, eval_log, config, out;
+    std::string method = MethodName(DefaultMethod());
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand(
+      "calibrate",
+      "Calibrate T_M1_M2 and T_E1_E2 from recorded joint logs of two coupled robots (paper §3): "
+      "merge, stationary filter, subsets, FK, solve, and evaluate on a held-out session");
+  sub->add_option("--robot1", args->robot1, "URDF of robot 1 (chain base -> tool0)")->required();
+  sub->add_option("--robot2", args->robot2, "URDF of robot 2 (chain base -> tool0)")->required();
+  CLI::Option* log1 = sub->add_option("--log1", args->log1, "robot 1's RTDE log (timestamp, actual_q_0..5)");
+  CLI::Option* log2 = sub->add_option("--log2", args->log2, "robot 2's RTDE log");
+  CLI::Option* log = sub->add_option("--log", args->log, "merged A_Raw log (t, q1_0..5, q2_0..5)");
+  log1->needs(log2);
+  log2->needs(log1);
+  log->excludes(log1)->excludes(log2);
+  CLI::Option* eval1 = sub->add_option("--eval-log1", args->eval_log1, "held-out session: robot 1's RTDE log");
+  CLI::Option* eval2 = sub->add_option("--eval-log2", args->eval_log2, "held-out session: robot 2's RTDE log");
+  CLI::Option* eval = sub->add_option("--eval-log", args->eval_log, "held-out session: merged A_Raw log");
+  eval1->needs(eval2);
+  eval2->needs(eval1);
+  eval->excludes(eval1)->excludes(eval2);
+  sub->add_option("--config", args->config, "pipeline parameters (YAML; see docs/pipeline.md)");
+  std::string names;
+  for (Method m : AllMethods()) names += (names.empty() ? "" : ", ") + MethodName(m);
+  sub->add_option("--method", args->method, "one of: " + names)->capture_default_str();
+  sub->add_option("--out", args->out, "write the result as JSON to this file");
+
+  return [args]() {
+    // Everything is read and checked before anything is computed or written.
+    Method method;
+    if (!ParseMethod(args->method, &method)) {
+      throw InputError("--method", 0, "", "unknown method '" + args->method + "'");
+    }
+    const PipelineConfig config =
+        args->config.empty() ? PipelineConfig() : LoadPipelineConfig(args->config);
+    const RobotModel r1 = LoadRobot(args->robot1, config.robot1_calibration);
+    const RobotModel r2 = LoadRobot(args->robot2, config.robot2_calibration);
+    const SessionLogs calib = ReadSession(args->log1, args->log2, args->log, "calibration session");
+    if (calib.empty()) {
+      throw InputError("--log1", 0, "", "give the calibration session: --log1 F --log2 F, or --log F");
+    }
+    const SessionLogs held_out =
+        ReadSession(args->eval_log1, args->eval_log2, args->eval_log, "evaluation session");
+
+    const CalibrationReport report =
+        calib.merged ? RunCalibration(*calib.merged, r1, r2, config, method)
+                     : RunCalibration(*calib.log1, *calib.log2, r1, r2, config, method);
+    std::cout << "calibration session:\n"
+              << DescribeCounts(report.counts) << DescribeSolveResult(report.solve);
+    nlohmann::json j = ToJson(report);
+    int code = report.ok() ? kExitOk : kExitFailure;
+    if (report.solve.status == SolveStatus::kDegenerate) {
+      std::cerr << "kinecal calibrate: " << report.solve.message << "\n";
+      code = kExitDegenerate;
+    }
+    if (report.ok() && !held_out.empty()) {
+      const Pose& T_M1_M2 = report.solve.T_M1_M2;
+      const Evaluation evaluation =
+          held_out.merged ? Evaluate(*held_out.merged, r1, r2, config, T_M1_M2)
+                          : Evaluate(*held_out.log1, *held_out.log2, r1, r2, config, T_M1_M2);
+      std::cout << "evaluation session:\n"
+                << DescribeCounts(evaluation.counts) << DescribeTable1(evaluation.stats);
+      j["evaluation"] = ToJson(evaluation);
+      if (!evaluation.ok()) {
+        std::cerr << "kinecal calibrate: " << evaluation.stats.message
+                  << "; hold each evaluation pose still for at least "
+                  << config.stationary.min_dwell_s << " s\n";
+        code = kExitDegenerate;
+      }
+    }
+    if (!args->out.empty()) WriteFileAtomic(args->out, j.dump(2) + "\n");
+    return code;
+  };
+}
+
+}  // namespace kinecal::cli

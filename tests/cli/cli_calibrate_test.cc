@@ -1,0 +1,181 @@
+// End-to-end tests of `kinecal calibrate`: exit codes, output files, stdout and stderr.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cli_testing.h"
+#include "kinecal/log_merge.h"
+#include "kinecal_testing.h"
+#include "synthetic_cell.h"
+#include "synthetic_session.h"
+
+namespace kinecal {
+namespace {
+
+using testing::Exists;
+using testing::RunCli;
+using testing::RunResult;
+using testing::Tmp;
+
+constexpr std::uint64_t kCalibrationSeed = 31;
+constexpr std::uint64_t kEvaluationSeed = 32;
+constexpr double kNoise = 2e-5;
+
+std::string Ur10Urdf() { return testing::SourcePath("models/ur10/ur10.urdf"); }
+
+testing::SyntheticSession Session(std::uint64_t seed, testing::SessionSpec spec = {}) {
+  const RobotModel ur10 = RobotModel::FromUrdfFile(Ur10Urdf());
+  spec.noise_rad = kNoise;
+  spec.seed = seed;
+  return testing::MakeSession(ur10, ur10, {testing::TrueT_M1_M2(), testing::TrueT_E1_E2()}, spec);
+}
+
+void Write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+// Writes a session as two RTDE logs (robot 1 space-, robot 2 comma-separated); returns the
+// command-line arguments naming them.
+std::string WriteRtdePair(const testing::SyntheticSession& s, const std::string& stem,
+                          const std::string& flag_prefix) {
+  Write(Tmp(stem + "1.txt"), testing::ToRtdeText(s.log1));
+  Write(Tmp(stem + "2.csv"), testing::ToRtdeText(s.log2, true));
+  return " --" + flag_prefix + "log1 " + Tmp(stem + "1.txt") + " --" + flag_prefix + "log2 " +
+         Tmp(stem + "2.csv");
+}
+
+std::string Robots() { return " --robot1 " + Ur10Urdf() + " --robot2 " + Ur10Urdf(); }
+
+nlohmann::json ReadJson(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+Pose PoseOf(const nlohmann::json& rows) {
+  Eigen::Matrix4d M;
+  for (int i = 0; i < 4; ++i) {
+    for (int k = 0; k < 4; ++k) M(i, k) = rows[i][k];
+  }
+  return Pose::FromMatrix(M);
+}
+
+TEST(CliCalibrateTest, TwoLogsWithEvaluationWriteTheResultAndTable1) {
+  const std::string out = Tmp("calibrate.json");
+  std::remove(out.c_str());
+  const std::string logs = WriteRtdePair(Session(kCalibrationSeed), "calib", "") +
+                           WriteRtdePair(Session(kEvaluationSeed), "eval", "eval-");
+  const RunResult r = RunCli("calibrate" + Robots() + logs + " --method park-martin --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("Table 1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("stationary"), std::string::npos) << r.output;
+  const nlohmann::json j = ReadJson(out);
+  for (const char* key :
+       {"method", "status", "message", "T_M1_M2", "T_E1_E2", "residuals", "pipeline", "evaluation"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["method"], "park-martin");
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_TRUE(testing::PoseNear(PoseOf(j["T_M1_M2"]), testing::TrueT_M1_M2(), 1e-4, 5e-5));
+  EXPECT_TRUE(testing::PoseNear(PoseOf(j["T_E1_E2"]), testing::TrueT_E1_E2(), 1e-4, 5e-5));
+  EXPECT_EQ(j["pipeline"]["used"], testing::SessionSpec().distinct_poses);
+  const nlohmann::json& e = j["evaluation"];
+  EXPECT_EQ(e["samples"], testing::SessionSpec().distinct_poses);
+  for (const char* part : {"mean", "std"}) {
+    for (const char* key : {"x_mm", "y_mm", "z_mm", "rx_deg", "ry_deg", "rz_deg"}) {
+      EXPECT_TRUE(e[part].contains(key)) << part << "." << key;
+    }
+  }
+  EXPECT_NEAR(e["mean"]["z_mm"].get<double>(), 25.82, 0.05);
+  EXPECT_NEAR(std::abs(e["mean"]["rx_deg"].get<double>()), 179.95, 0.005);
+  EXPECT_LT(e["std"]["rx_deg"].get<double>(), 0.005);
+}
+
+TEST(CliCalibrateTest, MergedLogsAndAConfigFile) {
+  const testing::SyntheticSession calib = Session(kCalibrationSeed);
+  const testing::SyntheticSession eval = Session(kEvaluationSeed);
+  Write(Tmp("calib_merged.txt"),
+        testing::ToMergedText(MergeLogs(calib.log1, calib.log2, MergeOptions()).log));
+  Write(Tmp("eval_merged.txt"),
+        testing::ToMergedText(MergeLogs(eval.log1, eval.log2, MergeOptions()).log));
+  Write(Tmp("pipeline.yaml"), "stationary:\n  min_dwell_s: 1.5\nclustering:\n  min_samples: 20\n");
+  const std::string out = Tmp("merged.json");
+  std::remove(out.c_str());
+  const RunResult r = RunCli("calibrate" + Robots() + " --log " + Tmp("calib_merged.txt") +
+                             " --eval-log " + Tmp("eval_merged.txt") + " --config " +
+                             Tmp("pipeline.yaml") + " --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = ReadJson(out);
+  EXPECT_EQ(j["pipeline"]["raw_robot1"], j["pipeline"]["merged"]);
+  EXPECT_TRUE(testing::PoseNear(PoseOf(j["T_M1_M2"]), testing::TrueT_M1_M2(), 1e-4, 5e-5));
+}
+
+// Each class of bad input: exit 2, "file:line:" on stderr, and no output file.
+TEST(CliCalibrateTest, BadInputExitsTwoWithFileLineAndNoOutput) {
+  const std::string good = WriteRtdePair(Session(kCalibrationSeed), "good", "");
+  const std::string header =
+      "timestamp actual_q_0 actual_q_1 actual_q_2 actual_q_3 actual_q_4 actual_q_5\n"
+      "0.0 0 1 2 3 4 5\n";
+  const struct {
+    const char* name;
+    std::string text;
+    std::string expected;
+  } cases[] = {
+      {"short_row", header + "0.008 0 1 2 3\n", ":3: field 'actual_q_4': short row"},
+      {"non_number", header + "0.008 0 1 x 3 4 5\n", ":3: field 'actual_q_2': not a number"},
+      {"nan", header + "0.008 0 1 2 nan 4 5\n", ":3: field 'actual_q_3': not a finite number"},
+      {"backwards", header + "-0.008 0 1 2 3 4 5\n", ":3: field 'timestamp': timestamps go backwards"},
+      {"missing_column", "timestamp actual_q_0\n0 1\n", ":1: field 'actual_q_1': missing column"},
+  };
+  const std::string out = Tmp("bad.json");
+  for (const auto& c : cases) {
+    const std::string bad = Tmp(std::string("bad_") + c.name + ".txt");
+    Write(bad, c.text);
+    std::remove(out.c_str());
+    // As the evaluation log: nothing is computed or written before every input is checked.
+    const RunResult r = RunCli("calibrate" + Robots() + good + " --eval-log1 " + bad +
+                               " --eval-log2 " + bad + " --out " + out);
+    EXPECT_EQ(r.exit_code, 2) << c.name << "\n" << r.output;
+    EXPECT_NE(r.output.find(bad + c.expected), std::string::npos) << c.name << "\n" << r.output;
+    EXPECT_FALSE(Exists(out)) << c.name;
+  }
+  Write(Tmp("bad.yaml"), "stationary:\n  max_speed: 0.1\n");
+  const RunResult r = RunCli("calibrate" + Robots() + good + " --config " + Tmp("bad.yaml") +
+                             " --out " + out);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(Tmp("bad.yaml") + ":2: field 'stationary.max_speed': unknown key"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(Exists(out));
+  EXPECT_EQ(RunCli("calibrate" + Robots()).exit_code, 2);
+  EXPECT_EQ(RunCli("calibrate" + Robots() + good + " --method nope").exit_code, 2);
+  EXPECT_EQ(RunCli("calibrate" + Robots() + " --log1 " + Tmp("good1.txt")).exit_code, 2);
+}
+
+TEST(CliCalibrateTest, TooShortDwellsExitThreeSayingHowLongToHold) {
+  testing::SessionSpec spec;
+  spec.dwell_s = 0.6;
+  const std::string out = Tmp("short.json");
+  std::remove(out.c_str());
+  const RunResult r = RunCli("calibrate" + Robots() +
+                             WriteRtdePair(Session(kCalibrationSeed, spec), "short", "") +
+                             " --out " + out);
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("found 0 stationary poses"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("hold each pose still for at least 1 s"), std::string::npos) << r.output;
+  ASSERT_TRUE(Exists(out));
+  EXPECT_EQ(ReadJson(out)["status"], "degenerate");
+  EXPECT_GT(ReadJson(out)["pipeline"]["short_dwells"].get<int>(), 0);
+}
+
+TEST(CliCalibrateTest, RotationAboutOneAxisExitsThree) {
+  testing::SessionSpec spec;
+  spec.rotation_axis = Eigen::Vector3d::UnitZ();
+  const RunResult r = RunCli("calibrate" + Robots() +
+                             WriteRtdePair(Session(kCalibrationSeed, spec), "axis", "") +
+                             " --method park-martin");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("more than one axis"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace kinecal
