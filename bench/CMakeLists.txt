@@ -18,3 +18,10 @@ if(KINECAL_BENCH_OPENCV)
     target_include_directories(solver_bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   endif()
 endif()
+
+# The calibration pipeline on 10-minute synthetic logs (issue 3's speed floors).
+add_executable(pipeline_bench pipeline_bench.cc ${PROJECT_SOURCE_DIR}/tests/testing/synthetic_session.cc)
+target_link_libraries(pipeline_bench PRIVATE kinecal::core benchmark::benchmark kinecal_warnings GTest::gtest)
+target_include_directories(pipeline_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/testing)
+target_compile_definitions(pipeline_bench PRIVATE
+  KINECAL_SOURCE_DIR="${KINECAL_SOURCE_DIR}" KINECAL_SHARED_DIR="${KINECAL_SHARED_DIR}")

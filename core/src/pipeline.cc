@@ -183,12 +183,12 @@ std::string DescribeTable1(const CouplerStats& s) {
   const CouplerComponents& d = s.std;
   std::snprintf(buf, sizeof buf,
                 "T_E1_E2 over M = %d evaluation poses (Gaspar et al. 2018, Table 1):\n"
-                "                    Translation [mm]              Rotation [deg]\n"
-                "                    x         y         z         x         y         z\n"
-                "  Mean      %9.3f %9.3f %9.3f %9.3f %9.3f %9.3f\n"
-                "  Std dev   %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f\n",
-                s.samples, m.x_mm, m.y_mm, m.z_mm, m.rx_deg, m.ry_deg, m.rz_deg, d.x_mm, d.y_mm,
-                d.z_mm, d.rx_deg, d.ry_deg, d.rz_deg);
+                "%-10s%30s%30s\n%-10s%10s%10s%10s%10s%10s%10s\n"
+                "%-10s%10.3f%10.3f%10.3f%10.3f%10.3f%10.3f\n"
+                "%-10s%10.4f%10.4f%10.4f%10.4f%10.4f%10.4f\n",
+                s.samples, "", "Translation [mm]", "Rotation [deg]", "", "x", "y", "z", "x", "y",
+                "z", "  Mean", m.x_mm, m.y_mm, m.z_mm, m.rx_deg, m.ry_deg, m.rz_deg, "  Std dev",
+                d.x_mm, d.y_mm, d.z_mm, d.rx_deg, d.ry_deg, d.rz_deg);
   return buf;
 }
 
