@@ -1,4 +1,4 @@
-set(KINECAL_CLI_SOURCES main.cc cmd_solve.cc cmd_fk.cc cmd_calibrate.cc)
+set(KINECAL_CLI_SOURCES main.cc common.cc cmd_solve.cc cmd_fk.cc cmd_calibrate.cc)
 if(KINECAL_BUILD_SIM)
   list(APPEND KINECAL_CLI_SOURCES cmd_simulate.cc cmd_run.cc)
 endif()

@@ -36,12 +36,25 @@ SessionLogs ReadSession(const std::string& log1, const std::string& log2,
   return s;
 }
 
+// Adds --PREFIXlog1, --PREFIXlog2 (both or neither) and --PREFIXlog (instead of them).
+void AddSessionOptions(CLI::App* sub, const std::string& prefix, const std::string& what,
+                       std::string* log1, std::string* log2, std::string* merged) {
+  CLI::Option* o1 =
+      sub->add_option("--" + prefix + "log1", *log1, what + "robot 1's RTDE log (timestamp, actual_q_0..5)");
+  CLI::Option* o2 = sub->add_option("--" + prefix + "log2", *log2, what + "robot 2's RTDE log");
+  CLI::Option* om =
+      sub->add_option("--" + prefix + "log", *merged, what + "merged A_Raw log (t, q1_0..5, q2_0..5)");
+  o1->needs(o2);
+  o2->needs(o1);
+  om->excludes(o1)->excludes(o2);
+}
+
 }  // namespace
 
 RunFn AddCalibrateCommand(CLI::App& app) {
   struct Args {
     std::string robot1, robot2, log1, log2, log, eval_log1, eval_log2, eval_log, config, out;
-    std::string method = MethodName(DefaultMethod());
+    std::string method;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
@@ -50,30 +63,16 @@ RunFn AddCalibrateCommand(CLI::App& app) {
       "merge, stationary filter, subsets, FK, solve, and evaluate on a held-out session");
   sub->add_option("--robot1", args->robot1, "URDF of robot 1 (chain base -> tool0)")->required();
   sub->add_option("--robot2", args->robot2, "URDF of robot 2 (chain base -> tool0)")->required();
-  CLI::Option* log1 = sub->add_option("--log1", args->log1, "robot 1's RTDE log (timestamp, actual_q_0..5)");
-  CLI::Option* log2 = sub->add_option("--log2", args->log2, "robot 2's RTDE log");
-  CLI::Option* log = sub->add_option("--log", args->log, "merged A_Raw log (t, q1_0..5, q2_0..5)");
-  log1->needs(log2);
-  log2->needs(log1);
-  log->excludes(log1)->excludes(log2);
-  CLI::Option* eval1 = sub->add_option("--eval-log1", args->eval_log1, "held-out session: robot 1's RTDE log");
-  CLI::Option* eval2 = sub->add_option("--eval-log2", args->eval_log2, "held-out session: robot 2's RTDE log");
-  CLI::Option* eval = sub->add_option("--eval-log", args->eval_log, "held-out session: merged A_Raw log");
-  eval1->needs(eval2);
-  eval2->needs(eval1);
-  eval->excludes(eval1)->excludes(eval2);
+  AddSessionOptions(sub, "", "", &args->log1, &args->log2, &args->log);
+  AddSessionOptions(sub, "eval-", "held-out session: ", &args->eval_log1, &args->eval_log2,
+                    &args->eval_log);
   sub->add_option("--config", args->config, "pipeline parameters (YAML; see docs/pipeline.md)");
-  std::string names;
-  for (Method m : AllMethods()) names += (names.empty() ? "" : ", ") + MethodName(m);
-  sub->add_option("--method", args->method, "one of: " + names)->capture_default_str();
+  AddMethodOption(sub, &args->method);
   sub->add_option("--out", args->out, "write the result as JSON to this file");
 
   return [args]() {
     // Everything is read and checked before anything is computed or written.
-    Method method;
-    if (!ParseMethod(args->method, &method)) {
-      throw InputError("--method", 0, "", "unknown method '" + args->method + "'");
-    }
+    const Method method = MethodFromArg(args->method);
     const PipelineConfig config =
         args->config.empty() ? PipelineConfig() : LoadPipelineConfig(args->config);
     const RobotModel r1 = LoadRobot(args->robot1, config.robot1_calibration);

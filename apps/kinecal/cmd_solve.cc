@@ -12,7 +12,7 @@ namespace kinecal::cli {
 
 RunFn AddSolveCommand(CLI::App& app) {
   struct Args {
-    std::string pairs, method = MethodName(DefaultMethod()), out;
+    std::string pairs, method, out;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
@@ -20,15 +20,10 @@ RunFn AddSolveCommand(CLI::App& app) {
   sub->add_option("pairs", args->pairs,
                   "CSV with columns x1,y1,z1,qx1,qy1,qz1,qw1 (T_M1_E1) and x2..qw2 (T_M2_E2), m")
       ->required();
-  std::string names;
-  for (Method m : AllMethods()) names += (names.empty() ? "" : ", ") + MethodName(m);
-  sub->add_option("--method", args->method, "one of: " + names)->capture_default_str();
+  AddMethodOption(sub, &args->method);
   sub->add_option("--out", args->out, "write the result as JSON to this file");
   return [args]() {
-    Method method;
-    if (!ParseMethod(args->method, &method)) {
-      throw InputError("--method", 0, "", "unknown method '" + args->method + "'");
-    }
+    const Method method = MethodFromArg(args->method);
     const std::vector<PosePair> pairs = ReadPosePairsCsv(args->pairs);
     const SolveResult result = Solve(pairs, method);
     std::cout << "read " << pairs.size() << " pose pairs from " << args->pairs << "\n"

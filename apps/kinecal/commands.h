@@ -7,6 +7,8 @@
 #include <functional>
 #include <string>
 
+#include "kinecal/solver.h"
+
 namespace kinecal::cli {
 
 /// Exit codes shared by all subcommands.
@@ -19,6 +21,11 @@ enum ExitCode : int {
 };
 
 using RunFn = std::function<int()>;
+
+/// Adds `--method NAME` to a subcommand, listing every method, default DefaultMethod().
+void AddMethodOption(CLI::App* sub, std::string* method);
+/// The method a `--method` value names; throws InputError("--method", ...) if unknown.
+Method MethodFromArg(const std::string& name);
 
 RunFn AddSolveCommand(CLI::App& app);
 RunFn AddFkCommand(CLI::App& app);

@@ -14,11 +14,6 @@
 namespace kinecal {
 namespace {
 
-using testing::Exists;
-using testing::RunCli;
-using testing::RunResult;
-using testing::Tmp;
-
 constexpr std::uint64_t kCalibrationSeed = 31;
 constexpr std::uint64_t kEvaluationSeed = 32;
 constexpr double kNoise = 2e-5;
@@ -38,10 +33,10 @@ void Write(const std::string& path, const std::string& text) { std::ofstream(pat
 // command-line arguments naming them.
 std::string WriteRtdePair(const testing::SyntheticSession& s, const std::string& stem,
                           const std::string& flag_prefix) {
-  Write(Tmp(stem + "1.txt"), testing::ToRtdeText(s.log1));
-  Write(Tmp(stem + "2.csv"), testing::ToRtdeText(s.log2, true));
-  return " --" + flag_prefix + "log1 " + Tmp(stem + "1.txt") + " --" + flag_prefix + "log2 " +
-         Tmp(stem + "2.csv");
+  Write(testing::Tmp(stem + "1.txt"), testing::ToRtdeText(s.log1));
+  Write(testing::Tmp(stem + "2.csv"), testing::ToRtdeText(s.log2, true));
+  return " --" + flag_prefix + "log1 " + testing::Tmp(stem + "1.txt") + " --" + flag_prefix + "log2 " +
+         testing::Tmp(stem + "2.csv");
 }
 
 std::string Robots() { return " --robot1 " + Ur10Urdf() + " --robot2 " + Ur10Urdf(); }
@@ -60,11 +55,11 @@ Pose PoseOf(const nlohmann::json& rows) {
 }
 
 TEST(CliCalibrateTest, TwoLogsWithEvaluationWriteTheResultAndTable1) {
-  const std::string out = Tmp("calibrate.json");
+  const std::string out = testing::Tmp("calibrate.json");
   std::remove(out.c_str());
   const std::string logs = WriteRtdePair(Session(kCalibrationSeed), "calib", "") +
                            WriteRtdePair(Session(kEvaluationSeed), "eval", "eval-");
-  const RunResult r = RunCli("calibrate" + Robots() + logs + " --method park-martin --out " + out);
+  const testing::RunResult r = testing::RunCli("calibrate" + Robots() + logs + " --method park-martin --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("Table 1"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("stationary"), std::string::npos) << r.output;
@@ -93,16 +88,16 @@ TEST(CliCalibrateTest, TwoLogsWithEvaluationWriteTheResultAndTable1) {
 TEST(CliCalibrateTest, MergedLogsAndAConfigFile) {
   const testing::SyntheticSession calib = Session(kCalibrationSeed);
   const testing::SyntheticSession eval = Session(kEvaluationSeed);
-  Write(Tmp("calib_merged.txt"),
+  Write(testing::Tmp("calib_merged.txt"),
         testing::ToMergedText(MergeLogs(calib.log1, calib.log2, MergeOptions()).log));
-  Write(Tmp("eval_merged.txt"),
+  Write(testing::Tmp("eval_merged.txt"),
         testing::ToMergedText(MergeLogs(eval.log1, eval.log2, MergeOptions()).log));
-  Write(Tmp("pipeline.yaml"), "stationary:\n  min_dwell_s: 1.5\nclustering:\n  min_samples: 20\n");
-  const std::string out = Tmp("merged.json");
+  Write(testing::Tmp("pipeline.yaml"), "stationary:\n  min_dwell_s: 1.5\nclustering:\n  min_samples: 20\n");
+  const std::string out = testing::Tmp("merged.json");
   std::remove(out.c_str());
-  const RunResult r = RunCli("calibrate" + Robots() + " --log " + Tmp("calib_merged.txt") +
-                             " --eval-log " + Tmp("eval_merged.txt") + " --config " +
-                             Tmp("pipeline.yaml") + " --out " + out);
+  const testing::RunResult r = testing::RunCli("calibrate" + Robots() + " --log " + testing::Tmp("calib_merged.txt") +
+                             " --eval-log " + testing::Tmp("eval_merged.txt") + " --config " +
+                             testing::Tmp("pipeline.yaml") + " --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json j = ReadJson(out);
   EXPECT_EQ(j["pipeline"]["raw_robot1"], j["pipeline"]["merged"]);
@@ -126,43 +121,43 @@ TEST(CliCalibrateTest, BadInputExitsTwoWithFileLineAndNoOutput) {
       {"backwards", header + "-0.008 0 1 2 3 4 5\n", ":3: field 'timestamp': timestamps go backwards"},
       {"missing_column", "timestamp actual_q_0\n0 1\n", ":1: field 'actual_q_1': missing column"},
   };
-  const std::string out = Tmp("bad.json");
+  const std::string out = testing::Tmp("bad.json");
   for (const auto& c : cases) {
-    const std::string bad = Tmp(std::string("bad_") + c.name + ".txt");
+    const std::string bad = testing::Tmp(std::string("bad_") + c.name + ".txt");
     Write(bad, c.text);
     std::remove(out.c_str());
     // As the evaluation log: nothing is computed or written before every input is checked.
-    const RunResult r = RunCli("calibrate" + Robots() + good + " --eval-log1 " + bad +
+    const testing::RunResult r = testing::RunCli("calibrate" + Robots() + good + " --eval-log1 " + bad +
                                " --eval-log2 " + bad + " --out " + out);
     EXPECT_EQ(r.exit_code, 2) << c.name << "\n" << r.output;
     EXPECT_NE(r.output.find(bad + c.expected), std::string::npos) << c.name << "\n" << r.output;
-    EXPECT_FALSE(Exists(out)) << c.name;
+    EXPECT_FALSE(testing::Exists(out)) << c.name;
   }
-  Write(Tmp("bad.yaml"), "stationary:\n  max_speed: 0.1\n");
-  const RunResult r = RunCli("calibrate" + Robots() + good + " --config " + Tmp("bad.yaml") +
+  Write(testing::Tmp("bad.yaml"), "stationary:\n  max_speed: 0.1\n");
+  const testing::RunResult r = testing::RunCli("calibrate" + Robots() + good + " --config " + testing::Tmp("bad.yaml") +
                              " --out " + out);
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find(Tmp("bad.yaml") + ":2: field 'stationary.max_speed': unknown key"),
+  EXPECT_NE(r.output.find(testing::Tmp("bad.yaml") + ":2: field 'stationary.max_speed': unknown key"),
             std::string::npos)
       << r.output;
-  EXPECT_FALSE(Exists(out));
-  EXPECT_EQ(RunCli("calibrate" + Robots()).exit_code, 2);
-  EXPECT_EQ(RunCli("calibrate" + Robots() + good + " --method nope").exit_code, 2);
-  EXPECT_EQ(RunCli("calibrate" + Robots() + " --log1 " + Tmp("good1.txt")).exit_code, 2);
+  EXPECT_FALSE(testing::Exists(out));
+  EXPECT_EQ(testing::RunCli("calibrate" + Robots()).exit_code, 2);
+  EXPECT_EQ(testing::RunCli("calibrate" + Robots() + good + " --method nope").exit_code, 2);
+  EXPECT_EQ(testing::RunCli("calibrate" + Robots() + " --log1 " + testing::Tmp("good1.txt")).exit_code, 2);
 }
 
 TEST(CliCalibrateTest, TooShortDwellsExitThreeSayingHowLongToHold) {
   testing::SessionSpec spec;
   spec.dwell_s = 0.6;
-  const std::string out = Tmp("short.json");
+  const std::string out = testing::Tmp("short.json");
   std::remove(out.c_str());
-  const RunResult r = RunCli("calibrate" + Robots() +
+  const testing::RunResult r = testing::RunCli("calibrate" + Robots() +
                              WriteRtdePair(Session(kCalibrationSeed, spec), "short", "") +
                              " --out " + out);
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("found 0 stationary poses"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("hold each pose still for at least 1 s"), std::string::npos) << r.output;
-  ASSERT_TRUE(Exists(out));
+  ASSERT_TRUE(testing::Exists(out));
   EXPECT_EQ(ReadJson(out)["status"], "degenerate");
   EXPECT_GT(ReadJson(out)["pipeline"]["short_dwells"].get<int>(), 0);
 }
@@ -170,7 +165,7 @@ TEST(CliCalibrateTest, TooShortDwellsExitThreeSayingHowLongToHold) {
 TEST(CliCalibrateTest, RotationAboutOneAxisExitsThree) {
   testing::SessionSpec spec;
   spec.rotation_axis = Eigen::Vector3d::UnitZ();
-  const RunResult r = RunCli("calibrate" + Robots() +
+  const testing::RunResult r = testing::RunCli("calibrate" + Robots() +
                              WriteRtdePair(Session(kCalibrationSeed, spec), "axis", "") +
                              " --method park-martin");
   EXPECT_EQ(r.exit_code, 3) << r.output;
