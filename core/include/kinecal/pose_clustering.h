@@ -25,7 +25,7 @@ struct PoseSubset {
   Vector6d q1 = Vector6d::Zero();  ///< mean joint angles of robot 1 [rad]
   Vector6d q2 = Vector6d::Zero();  ///< mean joint angles of robot 2 [rad]
   int samples = 0;                 ///< merged samples averaged
-  int visits = 0;                  ///< dwells (separate visits) merged into this subset
+  int visits = 0;                  ///< contiguous pieces (visits) merged into this subset
   double t_first = 0.0;            ///< time of the first sample [s]
 };
 
