@@ -25,6 +25,9 @@ std::vector<std::string> JointColumns(const std::string& prefix) {
   return names;
 }
 
+// Used to estimate the number of rows from the file size, to reserve memory once.
+constexpr std::size_t kTypicalFieldBytes = 16;
+
 bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
 
 std::string_view Trim(std::string_view s) {
@@ -119,7 +122,7 @@ Table ParseTable(std::string_view text, const std::string& source,
 
   Table table;
   const std::size_t width = wanted.size();
-  table.values.reserve(width * (text.size() / (16 * header.size() + 1) + 1));
+  table.values.reserve(width * (text.size() / (kTypicalFieldBytes * header.size() + 1) + 1));
   std::vector<double> row(width);
   double previous_time = 0.0;
   while (NextLine(text, &pos, &line)) {

@@ -165,6 +165,30 @@ TEST(PipelineTest, DifferentRatesAndTimelineRobot2) {
   }
 }
 
+TEST(PipelineTest, TwoDifferentRobotModels) {
+  // A UR-10 coupled to a UR5e (shorter reach: the bases are closer).
+  const RobotModel ur5e = RobotModel::FromUrdfFile(testing::SourcePath("models/ur5e/ur5e.urdf"));
+  const testing::CoupledTruth truth{
+      Pose(RotationFromRpy(Eigen::Vector3d(0.01, 0.005, M_PI + 0.1)), Eigen::Vector3d(1.05, -0.05, 0.03)),
+      testing::TrueT_E1_E2()};
+  testing::SessionSpec spec;
+  spec.pose_spread_m = 0.08;
+  spec.noise_rad = 1e-4;
+  spec.seed = kCalibrationSeed;
+  const testing::SyntheticSession s = testing::MakeSession(Ur10(), ur5e, truth, spec);
+  const CalibrationReport report =
+      RunCalibration(s.log1, s.log2, Ur10(), ur5e, PipelineConfig(), DefaultMethod());
+  ASSERT_TRUE(report.ok()) << report.solve.message;
+  const Errors e = ErrorsOf(report.solve, truth);
+  EXPECT_LT(e.x_mm, 0.1);
+  EXPECT_LT(e.x_deg, 0.01);
+  EXPECT_LT(e.y_mm, 0.1);
+  // The wrong model for robot 2 does not fit.
+  const CalibrationReport wrong =
+      RunCalibration(s.log1, s.log2, Ur10(), Ur10(), PipelineConfig(), DefaultMethod());
+  EXPECT_GT(wrong.solve.residuals.translation_rms_mm, 1.0);
+}
+
 TEST(PipelineTest, MergedARawLogGivesTheSameResultAsTwoLogs) {
   const testing::SyntheticSession s = Session(2e-5, kCalibrationSeed);
   const PipelineConfig config;
