@@ -30,16 +30,11 @@ void WriteFileAtomic(const std::string& path, const std::string& content) {
 }
 
 std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "", std::string("cannot open: ") + std::strerror(errno));
-  // One read into a buffer of the file's size (logs run to 100 MB; a stringstream copies twice).
-  const std::streamoff size = in.tellg();
-  if (size < 0) throw InputError(path, 0, "", "cannot determine the file size");
-  std::string content(static_cast<std::size_t>(size), '\0');
-  in.seekg(0);
-  in.read(content.data(), static_cast<std::streamsize>(size));
-  if (!in) throw InputError(path, 0, "", "read failed");
-  return content;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 }  // namespace kinecal

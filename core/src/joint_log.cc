@@ -1,12 +1,13 @@
 #include "kinecal/joint_log.h"
 
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <string>
 #include <vector>
 
-#include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
 
 namespace kinecal {
@@ -24,9 +25,6 @@ std::vector<std::string> JointColumns(const std::string& prefix) {
   for (int j = 0; j < kLogJoints; ++j) names.push_back(prefix + std::to_string(j));
   return names;
 }
-
-// Used to estimate the number of rows from the file size, to reserve memory once.
-constexpr std::size_t kTypicalFieldBytes = 16;
 
 bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
 
@@ -61,149 +59,204 @@ int SplitFields(std::string_view line, bool comma_separated, Visit&& visit) {
   return index;
 }
 
-// Reads the next line (without its '\n') from text at *pos; returns false at the end.
-bool NextLine(std::string_view text, std::size_t* pos, std::string_view* line) {
-  if (*pos >= text.size()) return false;
-  const std::size_t end = text.find('\n', *pos);
-  const std::size_t stop = end == std::string_view::npos ? text.size() : end;
-  *line = text.substr(*pos, stop - *pos);
-  *pos = stop + 1;
-  return true;
-}
-
 bool IsSkipped(std::string_view line) {
   const std::string_view t = Trim(line);
   return t.empty() || t.front() == '#';
 }
 
-// A table with the wanted columns only, row-major: values[row * wanted.size() + k].
-struct Table {
-  std::vector<double> values;
-  std::size_t rows = 0;
-};
-
-// Parses a header-led table, keeping the `wanted` columns (wanted[0] is the time column, which
-// must increase strictly). All errors name source, line and column.
-Table ParseTable(std::string_view text, const std::string& source,
-                 const std::vector<std::string>& wanted) {
-  std::size_t pos = 0;
-  std::string_view line;
-  int lineno = 0;
-  bool have_header = false;
-  while (NextLine(text, &pos, &line)) {
-    ++lineno;
-    if (!IsSkipped(line)) {
-      have_header = true;
-      break;
-    }
+// Calls line(text) for every line of a text held in memory (without the '\n').
+template <typename OnLine>
+void ForEachLine(std::string_view text, OnLine&& on_line) {
+  while (!text.empty()) {
+    const std::size_t end = text.find('\n');
+    on_line(text.substr(0, end));
+    if (end == std::string_view::npos) break;
+    text.remove_prefix(end + 1);
   }
-  if (!have_header) throw InputError(source, 0, "", "empty log: no header row");
-  const int header_line = lineno;
-  const bool comma_separated = line.find(',') != std::string_view::npos;
+}
 
-  std::vector<std::string> header;
-  SplitFields(line, comma_separated, [&](int, std::string_view f) { header.emplace_back(f); });
-  const int num_fields = static_cast<int>(header.size());
-  // slot[i] = index into `wanted` of header column i, or -1 if the column is ignored.
-  std::vector<int> slot(header.size(), -1);
-  for (std::size_t k = 0; k < wanted.size(); ++k) {
-    int found = -1;
-    for (int i = 0; i < num_fields; ++i) {
-      if (header[i] != wanted[k]) continue;
-      if (found >= 0) throw InputError(source, header_line, wanted[k], "column appears twice");
-      found = i;
+// The same for a file, read in fixed-size chunks: a log of 100 MB never sits in memory whole
+// (fewer page faults, no copy of the file).
+constexpr std::size_t kChunkBytes = std::size_t{1} << 20;
+
+template <typename OnLine>
+void ForEachLineOfFile(const std::string& path, OnLine&& on_line) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", std::string("cannot open: ") + std::strerror(errno));
+  std::vector<char> buffer(kChunkBytes);
+  std::size_t kept = 0;  // bytes of an unfinished line carried over from the previous chunk
+  while (true) {
+    if (kept == buffer.size()) buffer.resize(2 * buffer.size());  // a line longer than a chunk
+    in.read(buffer.data() + kept, static_cast<std::streamsize>(buffer.size() - kept));
+    const std::size_t filled = kept + static_cast<std::size_t>(in.gcount());
+    if (in.bad()) throw InputError(path, 0, "", "read failed");
+    const bool at_end = in.eof() || filled == kept;
+    std::string_view text(buffer.data(), filled);
+    const std::size_t last_newline = text.rfind('\n');
+    if (at_end) {
+      ForEachLine(text, on_line);
+      return;
     }
-    if (found < 0) {
-      throw InputError(source, header_line, wanted[k],
-                       "missing column (the header row must name it)");
+    if (last_newline == std::string_view::npos) {
+      kept = filled;
+      continue;
     }
-    slot[found] = static_cast<int>(k);
+    ForEachLine(text.substr(0, last_newline), on_line);
+    kept = filled - last_newline - 1;
+    std::memmove(buffer.data(), buffer.data() + last_newline + 1, kept);
   }
+}
 
-  Table table;
-  const std::size_t width = wanted.size();
-  table.values.reserve(width * (text.size() / (kTypicalFieldBytes * header.size() + 1) + 1));
-  std::vector<double> row(width);
-  double previous_time = 0.0;
-  while (NextLine(text, &pos, &line)) {
-    ++lineno;
-    if (IsSkipped(line)) continue;
-    const int count = SplitFields(line, comma_separated, [&](int i, std::string_view f) {
-      if (i >= num_fields || slot[i] < 0) return;
-      const std::string& name = header[i];
+// Parses a header-led table line by line, passing the `wanted` columns of each data row to a
+// sink (wanted[0] is the time column, which must increase strictly). All errors name source,
+// line and column.
+class TableParser {
+ public:
+  TableParser(const std::string& source, std::vector<std::string> wanted)
+      : source_(source), wanted_(std::move(wanted)), row_(wanted_.size()) {}
+
+  template <typename Sink>
+  void Line(std::string_view line, Sink&& sink) {
+    ++lineno_;
+    if (IsSkipped(line)) return;
+    if (header_.empty()) {
+      Header(line);
+      return;
+    }
+    const int count = SplitFields(line, comma_separated_, [&](int i, std::string_view f) {
+      if (i >= num_fields_ || slot_[i] < 0) return;
       if (!f.empty() && f.front() == '+') f.remove_prefix(1);
       double v = 0.0;
       const auto [end, ec] = std::from_chars(f.data(), f.data() + f.size(), v);
       if (ec != std::errc() || end != f.data() + f.size()) {
-        throw InputError(source, lineno, name, "not a number: '" + std::string(f) + "'");
+        throw InputError(source_, lineno_, header_[i], "not a number: '" + std::string(f) + "'");
       }
       if (!std::isfinite(v)) {
-        throw InputError(source, lineno, name, "not a finite number: '" + std::string(f) + "'");
+        throw InputError(source_, lineno_, header_[i],
+                         "not a finite number: '" + std::string(f) + "'");
       }
-      row[slot[i]] = v;
+      row_[slot_[i]] = v;
     });
-    if (count < num_fields) {
-      throw InputError(source, lineno, header[count],
+    if (count < num_fields_) {
+      throw InputError(source_, lineno_, header_[count],
                        "short row: " + std::to_string(count) + " fields, the header has " +
-                           std::to_string(num_fields));
+                           std::to_string(num_fields_));
     }
-    if (count > num_fields) {
-      throw InputError(source, lineno, "",
+    if (count > num_fields_) {
+      throw InputError(source_, lineno_, "",
                        "long row: " + std::to_string(count) + " fields, the header has " +
-                           std::to_string(num_fields));
+                           std::to_string(num_fields_));
     }
-    if (table.rows > 0 && !(row[0] > previous_time)) {
-      throw InputError(source, lineno, wanted[0],
-                       "timestamps go backwards: " + std::to_string(row[0]) +
-                           " is not after the previous row's " + std::to_string(previous_time));
+    if (rows_ > 0 && !(row_[0] > previous_time_)) {
+      throw InputError(source_, lineno_, wanted_[0],
+                       "timestamps go backwards: " + std::to_string(row_[0]) +
+                           " is not after the previous row's " + std::to_string(previous_time_));
     }
-    previous_time = row[0];
-    table.values.insert(table.values.end(), row.begin(), row.end());
-    ++table.rows;
+    previous_time_ = row_[0];
+    ++rows_;
+    sink(row_.data());
   }
-  if (table.rows == 0) throw InputError(source, header_line, "", "empty log: no data rows");
-  return table;
+
+  // Checks that the table had a header and at least one data row.
+  void Finish() const {
+    if (header_.empty()) throw InputError(source_, 0, "", "empty log: no header row");
+    if (rows_ == 0) throw InputError(source_, header_line_, "", "empty log: no data rows");
+  }
+
+ private:
+  void Header(std::string_view line) {
+    header_line_ = lineno_;
+    comma_separated_ = line.find(',') != std::string_view::npos;
+    SplitFields(line, comma_separated_, [&](int, std::string_view f) { header_.emplace_back(f); });
+    num_fields_ = static_cast<int>(header_.size());
+    slot_.assign(header_.size(), -1);
+    for (std::size_t k = 0; k < wanted_.size(); ++k) {
+      int found = -1;
+      for (int i = 0; i < num_fields_; ++i) {
+        if (header_[i] != wanted_[k]) continue;
+        if (found >= 0) throw InputError(source_, lineno_, wanted_[k], "column appears twice");
+        found = i;
+      }
+      if (found < 0) {
+        throw InputError(source_, lineno_, wanted_[k],
+                         "missing column (the header row must name it)");
+      }
+      slot_[found] = static_cast<int>(k);
+    }
+  }
+
+  std::string source_;
+  std::vector<std::string> wanted_;
+  std::vector<double> row_;
+  std::vector<std::string> header_;
+  std::vector<int> slot_;  // slot_[i]: index into wanted_ of header column i, or -1 (ignored)
+  int num_fields_ = 0;
+  bool comma_separated_ = false;
+  int lineno_ = 0;
+  int header_line_ = 0;
+  std::size_t rows_ = 0;
+  double previous_time_ = 0.0;
+};
+
+std::vector<std::string> RtdeColumns() {
+  std::vector<std::string> wanted{kRtdeTime};
+  for (const auto& name : JointColumns(kRtdeJointPrefix)) wanted.push_back(name);
+  return wanted;
 }
 
-Vector6d JointsAt(const Table& table, std::size_t width, std::size_t row, std::size_t first) {
-  return Eigen::Map<const Vector6d>(table.values.data() + row * width + first);
+std::vector<std::string> MergedColumns() {
+  std::vector<std::string> wanted{kMergedTime};
+  for (const auto& name : JointColumns(kMergedRobot1Prefix)) wanted.push_back(name);
+  for (const auto& name : JointColumns(kMergedRobot2Prefix)) wanted.push_back(name);
+  return wanted;
+}
+
+// Feeds every line of `ForEach` through a parser into the log.
+template <typename ForEach>
+JointLog RtdeLogFrom(const std::string& source, ForEach&& for_each_line) {
+  TableParser parser(source, RtdeColumns());
+  JointLog log;
+  for_each_line([&](std::string_view line) {
+    parser.Line(line, [&](const double* row) {
+      log.t.push_back(row[0]);
+      log.q.emplace_back(Eigen::Map<const Vector6d>(row + 1));
+    });
+  });
+  parser.Finish();
+  return log;
+}
+
+template <typename ForEach>
+MergedLog MergedLogFrom(const std::string& source, ForEach&& for_each_line) {
+  TableParser parser(source, MergedColumns());
+  MergedLog log;
+  for_each_line([&](std::string_view line) {
+    parser.Line(line, [&](const double* row) {
+      log.t.push_back(row[0]);
+      log.q1.emplace_back(Eigen::Map<const Vector6d>(row + 1));
+      log.q2.emplace_back(Eigen::Map<const Vector6d>(row + 1 + kLogJoints));
+    });
+  });
+  parser.Finish();
+  return log;
 }
 
 }  // namespace
 
 JointLog ParseRtdeLog(std::string_view text, const std::string& source_name) {
-  std::vector<std::string> wanted{kRtdeTime};
-  for (const auto& name : JointColumns(kRtdeJointPrefix)) wanted.push_back(name);
-  const Table table = ParseTable(text, source_name, wanted);
-  JointLog log;
-  log.t.resize(table.rows);
-  log.q.resize(table.rows);
-  for (std::size_t r = 0; r < table.rows; ++r) {
-    log.t[r] = table.values[r * wanted.size()];
-    log.q[r] = JointsAt(table, wanted.size(), r, 1);
-  }
-  return log;
+  return RtdeLogFrom(source_name, [&](auto&& on_line) { ForEachLine(text, on_line); });
 }
 
-JointLog ReadRtdeLog(const std::string& path) { return ParseRtdeLog(ReadFile(path), path); }
+JointLog ReadRtdeLog(const std::string& path) {
+  return RtdeLogFrom(path, [&](auto&& on_line) { ForEachLineOfFile(path, on_line); });
+}
 
 MergedLog ParseMergedLog(std::string_view text, const std::string& source_name) {
-  std::vector<std::string> wanted{kMergedTime};
-  for (const auto& name : JointColumns(kMergedRobot1Prefix)) wanted.push_back(name);
-  for (const auto& name : JointColumns(kMergedRobot2Prefix)) wanted.push_back(name);
-  const Table table = ParseTable(text, source_name, wanted);
-  MergedLog log;
-  log.t.resize(table.rows);
-  log.q1.resize(table.rows);
-  log.q2.resize(table.rows);
-  for (std::size_t r = 0; r < table.rows; ++r) {
-    log.t[r] = table.values[r * wanted.size()];
-    log.q1[r] = JointsAt(table, wanted.size(), r, 1);
-    log.q2[r] = JointsAt(table, wanted.size(), r, 1 + kLogJoints);
-  }
-  return log;
+  return MergedLogFrom(source_name, [&](auto&& on_line) { ForEachLine(text, on_line); });
 }
 
-MergedLog ReadMergedLog(const std::string& path) { return ParseMergedLog(ReadFile(path), path); }
+MergedLog ReadMergedLog(const std::string& path) {
+  return MergedLogFrom(path, [&](auto&& on_line) { ForEachLineOfFile(path, on_line); });
+}
 
 }  // namespace kinecal

@@ -105,6 +105,29 @@ TEST(JointLogTest, ReadsAFileAndNamesAMissingOne) {
   EXPECT_THROW(ReadRtdeLog(path), InputError);
 }
 
+// Files are read in 1 MB chunks: lines across chunk boundaries, and a line longer than a chunk.
+TEST(JointLogTest, ReadingALargeFileEqualsParsingItsText) {
+  JointLog log;
+  for (int i = 0; i < 20000; ++i) {
+    log.t.push_back(0.008 * i);
+    Vector6d q;
+    for (int j = 0; j < kLogJoints; ++j) q[j] = std::cos(0.01 * i + j);
+    log.q.push_back(q);
+  }
+  const std::string text = "# " + std::string(1500000, 'x') + "\n" + testing::ToRtdeText(log);
+  const std::string path = ::testing::TempDir() + "/joint_log_test_large.txt";
+  std::ofstream(path) << text;
+  const JointLog from_file = ReadRtdeLog(path);
+  const JointLog from_text = ParseRtdeLog(text, path);
+  ASSERT_EQ(from_file.size(), log.size());
+  ASSERT_EQ(from_text.size(), log.size());
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    ASSERT_EQ(from_file.t[i], from_text.t[i]);
+    ASSERT_EQ(from_file.q[i], from_text.q[i]);
+  }
+  std::remove(path.c_str());
+}
+
 // One test per class of bad input: each names file, line and column.
 TEST(JointLogBadInputTest, ShortRow) {
   ExpectRtdeError(std::string(kRtdeHeader) + "0 0 1 2 3 4 5 6 0\n0.1 0 1 2 3\n", 3, "actual_q_3",
