@@ -211,31 +211,26 @@ std::vector<std::string> MergedColumns() {
   return wanted;
 }
 
-// Feeds every line of `ForEach` through a parser into the log.
-template <typename ForEach>
-JointLog RtdeLogFrom(const std::string& source, ForEach&& for_each_line) {
-  TableParser parser(source, RtdeColumns());
-  JointLog log;
-  for_each_line([&](std::string_view line) {
-    parser.Line(line, [&](const double* row) {
-      log.t.push_back(row[0]);
-      log.q.emplace_back(Eigen::Map<const Vector6d>(row + 1));
-    });
-  });
-  parser.Finish();
-  return log;
+// Appends one parsed row (time, then the joint columns in the order of RtdeColumns or
+// MergedColumns) to a log.
+void AppendRow(const double* row, JointLog* log) {
+  log->t.push_back(row[0]);
+  log->q.emplace_back(Eigen::Map<const Vector6d>(row + 1));
 }
 
-template <typename ForEach>
-MergedLog MergedLogFrom(const std::string& source, ForEach&& for_each_line) {
-  TableParser parser(source, MergedColumns());
-  MergedLog log;
+void AppendRow(const double* row, MergedLog* log) {
+  log->t.push_back(row[0]);
+  log->q1.emplace_back(Eigen::Map<const Vector6d>(row + 1));
+  log->q2.emplace_back(Eigen::Map<const Vector6d>(row + 1 + kLogJoints));
+}
+
+// Feeds every line that `for_each_line` produces through a parser into a log.
+template <typename Log, typename ForEach>
+Log LogFrom(const std::string& source, std::vector<std::string> columns, ForEach&& for_each_line) {
+  TableParser parser(source, std::move(columns));
+  Log log;
   for_each_line([&](std::string_view line) {
-    parser.Line(line, [&](const double* row) {
-      log.t.push_back(row[0]);
-      log.q1.emplace_back(Eigen::Map<const Vector6d>(row + 1));
-      log.q2.emplace_back(Eigen::Map<const Vector6d>(row + 1 + kLogJoints));
-    });
+    parser.Line(line, [&](const double* row) { AppendRow(row, &log); });
   });
   parser.Finish();
   return log;
@@ -244,19 +239,23 @@ MergedLog MergedLogFrom(const std::string& source, ForEach&& for_each_line) {
 }  // namespace
 
 JointLog ParseRtdeLog(std::string_view text, const std::string& source_name) {
-  return RtdeLogFrom(source_name, [&](auto&& on_line) { ForEachLine(text, on_line); });
+  return LogFrom<JointLog>(source_name, RtdeColumns(),
+                           [&](auto&& on_line) { ForEachLine(text, on_line); });
 }
 
 JointLog ReadRtdeLog(const std::string& path) {
-  return RtdeLogFrom(path, [&](auto&& on_line) { ForEachLineOfFile(path, on_line); });
+  return LogFrom<JointLog>(path, RtdeColumns(),
+                           [&](auto&& on_line) { ForEachLineOfFile(path, on_line); });
 }
 
 MergedLog ParseMergedLog(std::string_view text, const std::string& source_name) {
-  return MergedLogFrom(source_name, [&](auto&& on_line) { ForEachLine(text, on_line); });
+  return LogFrom<MergedLog>(source_name, MergedColumns(),
+                            [&](auto&& on_line) { ForEachLine(text, on_line); });
 }
 
 MergedLog ReadMergedLog(const std::string& path) {
-  return MergedLogFrom(path, [&](auto&& on_line) { ForEachLineOfFile(path, on_line); });
+  return LogFrom<MergedLog>(path, MergedColumns(),
+                            [&](auto&& on_line) { ForEachLineOfFile(path, on_line); });
 }
 
 }  // namespace kinecal
