@@ -6,6 +6,7 @@
 
 #include <chrono>
 
+#include "kinecal/sim/experiment.h"
 #include "kinecal/sim/simulate.h"
 #include "mj_convert.h"
 
@@ -86,6 +87,22 @@ void BM_PaperScenarioSimulate(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PaperScenarioSimulate)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The paper scenario end to end (`kinecal run` without writing files): simulate both sessions,
+// calibrate from the calibration logs, evaluate on the evaluation logs. Floor: < 5 s wall.
+void BM_PaperScenarioEndToEnd(benchmark::State& state) {
+  const Scenario s = LoadScenario(ScenarioPath("paper_ur10_pair"));
+  for (auto _ : state) {
+    const ExperimentReport r = RunExperiment(s, {});
+    if (r.status != ExperimentStatus::kOk) {
+      state.SkipWithError(r.message.c_str());
+      return;
+    }
+    state.counters["calibration_wall_s"] = r.calibration_wall_s;
+    state.counters["error_mm"] = r.error_T_M1_M2.translation_mm;
+  }
+}
+BENCHMARK(BM_PaperScenarioEndToEnd)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 }  // namespace kinecal::sim

@@ -14,6 +14,7 @@ add_library(kinecal_sim
   src/random.cc
   src/simulate.cc
   src/outputs.cc
+  src/experiment.cc
 )
 add_library(kinecal::sim ALIAS kinecal_sim)
 target_include_directories(kinecal_sim

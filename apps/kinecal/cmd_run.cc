@@ -1,17 +1,62 @@
-// kinecal run SCENARIO.yaml --out DIR [--seed N]: simulate, calibrate, compare with the truth.
-// Not implemented yet: it needs the calibration pipeline (issue 3) on main.
+// kinecal run SCENARIO.yaml --out DIR [--seed N] [--method NAME]: simulate, calibrate with the
+// scenario's filter config and method, evaluate, and compare with the truth.
+#include <filesystem>
 #include <iostream>
 
 #include "commands.h"
+#include "kinecal/atomic_file.h"
+#include "kinecal/input_error.h"
+#include "kinecal/sim/experiment.h"
 
 namespace kinecal::cli {
 
 RunFn AddRunCommand(CLI::App& app) {
-  CLI::App* sub = app.add_subcommand("run", "Simulate, calibrate and compare with the truth (needs the pipeline; not yet available)");
-  sub->allow_extras();
-  return []() {
-    std::cerr << "kinecal run: not available yet (needs the calibration pipeline, issue 3)\n";
-    return int{kExitFailure};
+  struct Args {
+    std::string scenario, out, method;
+    std::uint64_t seed = 0;
+    bool has_seed = false;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand(
+      "run", "Simulate a scenario, calibrate from its logs, evaluate, and compare with the truth");
+  sub->add_option("scenario", args->scenario, "scenario YAML file")->required();
+  sub->add_option("--out", args->out, "output directory (logs, truth.json, report.json)")->required();
+  sub->add_option("--seed", args->seed, "seed (overrides the scenario's)")
+      ->each([args](const std::string&) { args->has_seed = true; });
+  sub->add_option("--method", args->method, "solver method (overrides the scenario's method:)");
+  return [args]() {
+    sim::Scenario scenario = sim::LoadScenario(args->scenario);
+    if (args->has_seed) scenario.seed = args->seed;
+    sim::ExperimentOptions options;
+    options.out_dir = args->out;
+    if (!args->method.empty()) {
+      options.has_method = true;
+      if (!ParseMethod(args->method, &options.method)) {
+        throw InputError("--method", 0, "", "unknown method '" + args->method + "'");
+      }
+    }
+    const sim::ExperimentReport report = sim::RunExperiment(scenario, options);
+    std::cout << sim::DescribeExperiment(report);
+    using S = sim::ExperimentStatus;
+    if (report.status == S::kBadScenario) {
+      std::cerr << "kinecal run: " << args->scenario << ": " << report.message << "\n";
+      return int{kExitBadInput};
+    }
+    std::filesystem::create_directories(args->out);
+    WriteFileAtomic((std::filesystem::path(args->out) / "report.json").string(),
+                    sim::ExperimentJson(report, true).dump(2) + "\n");
+    switch (report.status) {
+      case S::kOk: return int{kExitOk};
+      case S::kDiverged:
+        std::cerr << "kinecal run: simulation diverged: " << report.message << "\n";
+        return int{kExitDiverged};
+      case S::kDegenerate:
+        std::cerr << "kinecal run: degenerate calibration data: " << report.message << "\n";
+        return int{kExitDegenerate};
+      default:
+        std::cerr << "kinecal run: " << report.message << "\n";
+        return int{kExitFailure};
+    }
   };
 }
 

@@ -1,0 +1,70 @@
+// A simulated calibration experiment end to end (`kinecal run`): simulate a scenario, run the
+// calibration pipeline on the calibration logs with the scenario's filter config and method
+// (nominal robot models, as a real user would), evaluate on the evaluation logs as the paper
+// does (Table 1), and compare the estimate with the truth the simulator knows.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "kinecal/pipeline.h"
+#include "kinecal/sim/simulate.h"
+
+namespace kinecal::sim {
+
+/// The paper's Table 1 (Gaspar et al. 2018): mean and standard deviation of T_E1_E2 over the 21
+/// evaluation poses.
+CouplerComponents PaperTable1Mean();
+CouplerComponents PaperTable1Std();
+
+/// Distance of an estimate from the truth.
+struct TruthError {
+  double translation_mm = 0.0;
+  double rotation_deg = 0.0;
+};
+
+enum class ExperimentStatus {
+  kOk,
+  kBadScenario,   ///< the operator's script cannot be planned
+  kDiverged,      ///< the simulation diverged
+  kDegenerate,    ///< the pipeline found the calibration data degenerate (or too few poses)
+  kNotConverged,  ///< the solver did not converge
+};
+
+struct ExperimentReport {
+  ExperimentStatus status = ExperimentStatus::kOk;
+  std::string message;
+  SimulationResult sim;
+  Method method = Method::kParkMartin;
+  CalibrationReport calibration;
+  Evaluation evaluation;        ///< meaningful when calibration.ok()
+  TruthError error_T_M1_M2;     ///< estimate vs truth
+  TruthError error_T_E1_E2;
+  /// The paper's metric beside the truth: the largest translation / rotation std of Table 1 and
+  /// the ratio true error / that spread (> 1: the spread understates the error).
+  double spread_translation_mm = 0.0, spread_rotation_deg = 0.0;
+  double ratio_translation = 0.0, ratio_rotation = 0.0;
+  double calibration_wall_s = 0.0;  ///< pipeline + evaluation wall time
+};
+
+struct ExperimentOptions {
+  /// Overrides the scenario's `method:` when set.
+  bool has_method = false;
+  Method method = Method::kParkMartin;
+  /// Where to write the simulation's files ("" = nowhere); the logs are read back from there as
+  /// `kinecal calibrate` would.
+  std::string out_dir;
+};
+
+/// Runs the experiment. Throws InputError for a bad scenario or pipeline section.
+ExperimentReport RunExperiment(const Scenario& scenario, const ExperimentOptions& options);
+
+/// report.json: truth, estimate, error, evaluation, pipeline, sim (wall-time fields only when
+/// with_wall_time), status, message, method, spread.
+nlohmann::json ExperimentJson(const ExperimentReport& report, bool with_wall_time);
+/// Standard output of `kinecal run`: Table 1 beside the paper's values, the error against the
+/// truth and the evaluation spread with their ratio.
+std::string DescribeExperiment(const ExperimentReport& report);
+
+}  // namespace kinecal::sim

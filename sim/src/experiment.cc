@@ -1,0 +1,219 @@
+#include "kinecal/sim/experiment.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "kinecal/atomic_file.h"
+#include "kinecal/input_error.h"
+#include "kinecal/joint_log.h"
+#include "kinecal/pipeline_config.h"
+#include "kinecal/result_json.h"
+#include "kinecal/sim/outputs.h"
+
+namespace kinecal::sim {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+TruthError Distance(const Pose& truth, const Pose& estimate) {
+  const PoseError e = PoseDistance(truth, estimate);
+  return {e.translation_m * 1e3, e.rotation_rad * kRadToDeg};
+}
+
+PipelineConfig ScenarioPipelineConfig(const Scenario& s) {
+  if (s.pipeline_yaml.empty()) return PipelineConfig();
+  const std::string base = std::filesystem::path(s.source).parent_path().string();
+  // Parse from the scenario's own text, so that errors carry the scenario file's line numbers.
+  YAML::Node root;
+  try {
+    root = YAML::Load(s.text);
+  } catch (const YAML::Exception&) {
+  }
+  if (root.IsMap() && root["pipeline"]) {
+    return PipelineConfigFromYaml(root["pipeline"], s.source, base, "pipeline.");
+  }
+  return ParsePipelineConfig(s.pipeline_yaml, s.source + " (pipeline)", base);
+}
+
+Method ScenarioMethod(const Scenario& s, const ExperimentOptions& options) {
+  if (options.has_method) return options.method;
+  if (s.method.empty()) return DefaultMethod();
+  Method m;
+  if (!ParseMethod(s.method, &m)) {
+    throw InputError(s.source, 0, "method", "method: unknown method '" + s.method + "'");
+  }
+  return m;
+}
+
+JointLog LogOf(const SimulationResult& r, const std::string& session, int robot,
+               const std::string& out_dir) {
+  const SessionResult& s = session == "calib" ? r.calibration : r.evaluation;
+  if (!out_dir.empty()) return ReadRtdeLog(LogPath(out_dir, session, robot));
+  return ParseRtdeLog(RtdeCsv(s.packets[robot]), session + "_robot" + std::to_string(robot + 1));
+}
+
+double MaxOf(double a, double b, double c) { return std::max(a, std::max(b, c)); }
+
+}  // namespace
+
+CouplerComponents PaperTable1Mean() { return {-0.94, -0.92, 25.82, -179.95, -0.15, -1.10}; }
+CouplerComponents PaperTable1Std() { return {0.82, 0.52, 0.64, 0.04, 0.06, 0.11}; }
+
+ExperimentReport RunExperiment(const Scenario& scenario, const ExperimentOptions& options) {
+  ExperimentReport rep;
+  const PipelineConfig config = ScenarioPipelineConfig(scenario);
+  rep.method = ScenarioMethod(scenario, options);
+  rep.sim = Simulate(scenario);
+  if (rep.sim.status != SimStatus::kOk) {
+    rep.status = rep.sim.status == SimStatus::kDiverged ? ExperimentStatus::kDiverged
+                                                        : ExperimentStatus::kBadScenario;
+    rep.message = rep.sim.message;
+    return rep;
+  }
+  if (!options.out_dir.empty()) WriteSimulationOutputs(rep.sim, options.out_dir);
+  const auto t0 = std::chrono::steady_clock::now();
+  // Calibration uses the nominal models (or the pipeline's calibration files), never the truth.
+  const RobotModel r1 = LoadRobot(scenario.robots[0].urdf_path, config.robot1_calibration);
+  const RobotModel r2 = LoadRobot(scenario.robots[1].urdf_path, config.robot2_calibration);
+  rep.calibration = RunCalibration(LogOf(rep.sim, "calib", 0, options.out_dir),
+                                   LogOf(rep.sim, "calib", 1, options.out_dir), r1, r2, config,
+                                   rep.method);
+  if (!rep.calibration.ok()) {
+    rep.status = rep.calibration.solve.status == SolveStatus::kNotConverged
+                     ? ExperimentStatus::kNotConverged
+                     : ExperimentStatus::kDegenerate;
+    rep.message = rep.calibration.solve.message;
+    return rep;
+  }
+  rep.evaluation = Evaluate(LogOf(rep.sim, "eval", 0, options.out_dir),
+                            LogOf(rep.sim, "eval", 1, options.out_dir), r1, r2, config,
+                            rep.calibration.solve.T_M1_M2);
+  rep.calibration_wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rep.error_T_M1_M2 = Distance(rep.sim.T_M1_M2, rep.calibration.solve.T_M1_M2);
+  rep.error_T_E1_E2 = Distance(rep.sim.T_E1_E2, rep.calibration.solve.T_E1_E2);
+  if (rep.evaluation.ok()) {
+    const CouplerComponents& sd = rep.evaluation.stats.std;
+    rep.spread_translation_mm = MaxOf(sd.x_mm, sd.y_mm, sd.z_mm);
+    rep.spread_rotation_deg = MaxOf(sd.rx_deg, sd.ry_deg, sd.rz_deg);
+    if (rep.spread_translation_mm > 0) {
+      rep.ratio_translation = rep.error_T_M1_M2.translation_mm / rep.spread_translation_mm;
+    }
+    if (rep.spread_rotation_deg > 0) {
+      rep.ratio_rotation = rep.error_T_M1_M2.rotation_deg / rep.spread_rotation_deg;
+    }
+  } else {
+    rep.status = ExperimentStatus::kDegenerate;
+    rep.message = "evaluation: " + rep.evaluation.stats.message;
+  }
+  return rep;
+}
+
+namespace {
+
+const char* StatusName(ExperimentStatus s) {
+  switch (s) {
+    case ExperimentStatus::kOk: return "ok";
+    case ExperimentStatus::kBadScenario: return "bad_scenario";
+    case ExperimentStatus::kDiverged: return "diverged";
+    case ExperimentStatus::kDegenerate: return "degenerate";
+    case ExperimentStatus::kNotConverged: return "not_converged";
+  }
+  return "?";
+}
+
+nlohmann::json ErrorJson(const TruthError& e) {
+  return {{"translation_mm", e.translation_mm}, {"rotation_deg", e.rotation_deg}};
+}
+
+}  // namespace
+
+nlohmann::json ExperimentJson(const ExperimentReport& r, bool with_wall_time) {
+  nlohmann::json j;
+  j["scenario"] = r.sim.scenario.name;
+  j["seed"] = r.sim.scenario.seed;
+  j["status"] = StatusName(r.status);
+  j["message"] = r.message;
+  j["method"] = MethodName(r.method);
+  j["truth"] = {{"T_M1_M2", PoseToJson(r.sim.T_M1_M2)}, {"T_E1_E2", PoseToJson(r.sim.T_E1_E2)}};
+  j["sim"] = SimStatsJson(r.sim, with_wall_time);
+  if (r.status == ExperimentStatus::kBadScenario || r.status == ExperimentStatus::kDiverged) {
+    return j;
+  }
+  j["pipeline"] = ToJson(r.calibration.counts);
+  j["calibration"] = ToJson(r.calibration);
+  if (!r.calibration.ok()) return j;
+  j["estimate"] = {{"T_M1_M2", PoseToJson(r.calibration.solve.T_M1_M2)},
+                   {"T_E1_E2", PoseToJson(r.calibration.solve.T_E1_E2)}};
+  j["error"] = {{"T_M1_M2", ErrorJson(r.error_T_M1_M2)}, {"T_E1_E2", ErrorJson(r.error_T_E1_E2)},
+                // The flat keys: of T_M1_M2.
+                {"translation_mm", r.error_T_M1_M2.translation_mm},
+                {"rotation_deg", r.error_T_M1_M2.rotation_deg}};
+  j["evaluation"] = ToJson(r.evaluation);
+  j["paper_table1"] = {{"mean", ToJson(PaperTable1Mean())}, {"std", ToJson(PaperTable1Std())}};
+  j["spread_vs_truth"] = {{"largest_std_translation_mm", r.spread_translation_mm},
+                          {"largest_std_rotation_deg", r.spread_rotation_deg},
+                          {"true_error_translation_mm", r.error_T_M1_M2.translation_mm},
+                          {"true_error_rotation_deg", r.error_T_M1_M2.rotation_deg},
+                          {"ratio_translation", r.ratio_translation},
+                          {"ratio_rotation", r.ratio_rotation}};
+  if (with_wall_time) j["calibration_wall_s"] = r.calibration_wall_s;
+  return j;
+}
+
+std::string DescribeExperiment(const ExperimentReport& r) {
+  std::string out;
+  char buf[512];
+  const nlohmann::json stats = SimStatsJson(r.sim, true);
+  std::snprintf(buf, sizeof buf,
+                "Simulated %s (seed %llu): %.1f s of motion, closure error %.2f um while "
+                "guiding, %.2f um at rest; %.2f s wall (%.0f steps/s)\n",
+                r.sim.scenario.name.c_str(), static_cast<unsigned long long>(r.sim.scenario.seed),
+                stats["simulated_time_s"].get<double>(), stats["closure_moving_mm"].get<double>() * 1e3,
+                stats["closure_rest_mm"].get<double>() * 1e3, r.sim.wall_time_s,
+                stats["steps_per_s"].get<double>());
+  out += buf;
+  if (r.status == ExperimentStatus::kBadScenario || r.status == ExperimentStatus::kDiverged) {
+    return out + r.message + "\n";
+  }
+  out += DescribeCounts(r.calibration.counts);
+  if (!r.calibration.ok()) return out + "calibration: " + r.message + "\n";
+  out += "Method " + MethodName(r.method) + "\n";
+  if (r.evaluation.ok()) {
+    const CouplerComponents& m = r.evaluation.stats.mean;
+    const CouplerComponents& d = r.evaluation.stats.std;
+    const CouplerComponents pm = PaperTable1Mean(), pd = PaperTable1Std();
+    std::snprintf(buf, sizeof buf,
+                  "T_E1_E2 over M = %d evaluation poses, beside Gaspar et al. 2018 Table 1 (M = 21):\n"
+                  "                     Translation [mm]            Rotation [deg]\n"
+                  "                     x        y        z         x         y        z\n"
+                  "  Mean      sim   %8.3f %8.3f %8.3f %9.3f %8.3f %8.3f\n"
+                  "            paper %8.2f %8.2f %8.2f %9.2f %8.2f %8.2f\n"
+                  "  Std dev   sim   %8.3f %8.3f %8.3f %9.3f %8.3f %8.3f\n"
+                  "            paper %8.2f %8.2f %8.2f %9.2f %8.2f %8.2f\n",
+                  r.evaluation.stats.samples, m.x_mm, m.y_mm, m.z_mm, m.rx_deg, m.ry_deg, m.rz_deg,
+                  pm.x_mm, pm.y_mm, pm.z_mm, pm.rx_deg, pm.ry_deg, pm.rz_deg, d.x_mm, d.y_mm,
+                  d.z_mm, d.rx_deg, d.ry_deg, d.rz_deg, pd.x_mm, pd.y_mm, pd.z_mm, pd.rx_deg,
+                  pd.ry_deg, pd.rz_deg);
+    out += buf;
+  } else {
+    out += "evaluation: " + r.evaluation.stats.message + "\n";
+  }
+  std::snprintf(buf, sizeof buf,
+                "Error against the truth: T_M1_M2 %.4f mm / %.5f deg, coupler T_E1_E2 %.4f mm / "
+                "%.5f deg\n"
+                "Evaluation spread (largest std) %.4f mm / %.5f deg: true error / spread = %.2f "
+                "(translation), %.2f (rotation)\n",
+                r.error_T_M1_M2.translation_mm, r.error_T_M1_M2.rotation_deg,
+                r.error_T_E1_E2.translation_mm, r.error_T_E1_E2.rotation_deg,
+                r.spread_translation_mm, r.spread_rotation_deg, r.ratio_translation,
+                r.ratio_rotation);
+  out += buf;
+  return out;
+}
+
+}  // namespace kinecal::sim

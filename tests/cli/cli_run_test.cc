@@ -1,0 +1,36 @@
+// End-to-end tests of `kinecal run`: simulate + calibrate + compare, exit codes, report.json.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "sim_cli_testing.h"
+
+namespace kinecal::testing {
+namespace {
+
+TEST(CliRun, IdealWritesReportWithTruthEstimateAndError) {
+  const std::string out = Tmp("cli_run_ideal");
+  const RunResult r = RunCli("run " + ShortScenarioFile("ideal", 8, 6) + " --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("paper"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("true error / spread"), std::string::npos) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(out + "/report.json"));
+  for (const char* key : {"truth", "estimate", "error", "evaluation", "pipeline", "sim"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_LT(j["error"]["T_M1_M2"]["translation_mm"].get<double>(), 0.01);
+  EXPECT_TRUE(Exists(out + "/calib_robot1.csv"));
+  EXPECT_TRUE(Exists(out + "/truth.json"));
+}
+
+TEST(CliRun, DegenerateScriptIsExit3WithTheReason) {
+  const std::string out = Tmp("cli_run_degenerate");
+  const RunResult r = RunCli("run " + ShortScenarioFile("degenerate_planar", 8, 4) + " --out " + out);
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("one axis"), std::string::npos) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(out + "/report.json"));
+  EXPECT_EQ(j["status"].get<std::string>(), "degenerate");
+}
+
+}  // namespace
+}  // namespace kinecal::testing

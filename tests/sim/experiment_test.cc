@@ -1,0 +1,61 @@
+#include "kinecal/sim/experiment.h"
+
+#include <gtest/gtest.h>
+
+#include "sim_testing.h"
+
+namespace kinecal::sim {
+namespace {
+
+// Short end-to-end variants: enough poses for the pipeline's minimum, dwells long enough for the
+// scenarios' stationary filter (min_dwell_s 0.5).
+Scenario EndToEnd(const std::string& name, int calib, int eval) {
+  Scenario s = testing::ShortScenario(name, calib, eval);
+  s.op.dwell_s = 0.8;
+  return s;
+}
+
+// Issue floor: ideal.yaml recovers T_M1_M2 within 0.01 mm / 0.001 deg.
+TEST(Experiment, IdealRecoversTheTruthWithinFloors) {
+  const Scenario s = EndToEnd("ideal", 10, 6);
+  const ExperimentReport r = RunExperiment(s, {});
+  ASSERT_EQ(r.status, ExperimentStatus::kOk) << r.message;
+  EXPECT_LT(r.error_T_M1_M2.translation_mm, 0.01);
+  EXPECT_LT(r.error_T_M1_M2.rotation_deg, 0.001);
+  EXPECT_LT(r.error_T_E1_E2.translation_mm, 0.01);
+  EXPECT_EQ(r.calibration.counts.used, 10);
+  EXPECT_EQ(r.evaluation.stats.samples, 6);
+  RecordProperty("error_um", std::to_string(r.error_T_M1_M2.translation_mm * 1e3));
+  // Same scenario and seed: the same report, wall-time fields aside.
+  EXPECT_EQ(ExperimentJson(RunExperiment(s, {}), false).dump(), ExperimentJson(r, false).dump());
+}
+
+// The paper scenario (shortened): kinematic deviations of 0.3 mm / 0.3 mrad give a millimetre-level
+// error of T_M1_M2 that the evaluation spread understates.
+TEST(Experiment, PaperScenarioErrorAndSpread) {
+  const Scenario s = EndToEnd("paper_ur10_pair", 12, 8);
+  const ExperimentReport r = RunExperiment(s, {});
+  ASSERT_EQ(r.status, ExperimentStatus::kOk) << r.message;
+  EXPECT_GT(r.error_T_M1_M2.translation_mm, 0.1);
+  EXPECT_LT(r.error_T_M1_M2.translation_mm, 5.0);
+  EXPECT_GT(r.spread_translation_mm, 0.01);
+  EXPECT_LT(r.spread_translation_mm, 2.0);
+  EXPECT_GT(r.ratio_translation, 1.0);
+  const nlohmann::json j = ExperimentJson(r, true);
+  for (const char* key : {"truth", "estimate", "error", "evaluation", "pipeline", "sim"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_TRUE(j["error"].contains("translation_mm"));
+  EXPECT_TRUE(j["sim"].contains("steps_per_s"));
+  EXPECT_NE(DescribeExperiment(r).find("paper"), std::string::npos);
+}
+
+TEST(Experiment, SingleAxisScriptIsDegenerate) {
+  const Scenario s = EndToEnd("degenerate_planar", 8, 4);
+  const ExperimentReport r = RunExperiment(s, {});
+  EXPECT_EQ(r.status, ExperimentStatus::kDegenerate) << r.message;
+  EXPECT_NE(r.message.find("axis"), std::string::npos) << r.message;
+}
+
+}  // namespace
+}  // namespace kinecal::sim
