@@ -18,6 +18,8 @@ enum ExitCode : int {
   kExitBadInput = 2,    ///< bad input: file:line: message on stderr, no output file written
   kExitDegenerate = 3,  ///< degenerate data (too few poses, rotation about one axis, ...)
   kExitDiverged = 4,    ///< the simulation diverged
+  kExitRegression = 5,  ///< montecarlo --compare: a figure is worse than the baseline allows
+  kExitIncomplete = 6,  ///< merge: trials of the study are missing from the shards
 };
 
 using RunFn = std::function<int()>;
@@ -33,6 +35,8 @@ RunFn AddCalibrateCommand(CLI::App& app);
 #ifdef KINECAL_HAVE_SIM
 RunFn AddSimulateCommand(CLI::App& app);
 RunFn AddRunCommand(CLI::App& app);
+RunFn AddMontecarloCommand(CLI::App& app);
+RunFn AddMergeCommand(CLI::App& app);
 #endif
 
 }  // namespace kinecal::cli

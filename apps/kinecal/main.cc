@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
 #ifdef KINECAL_HAVE_SIM
   add(AddSimulateCommand(app));
   add(AddRunCommand(app));
+  add(AddMontecarloCommand(app));
+  add(AddMergeCommand(app));
 #endif
   try {
     app.parse(argc, argv);

@@ -1,0 +1,164 @@
+#include "kinecal/study/budget.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "kinecal/input_error.h"
+#include "kinecal/study/sweep.h"
+
+namespace kinecal::study {
+namespace {
+
+constexpr const char* kNone = "none";
+constexpr const char* kAll = "all";
+
+std::vector<std::string> KeysExcept(const std::string& keep) {
+  std::vector<std::string> keys;
+  for (const ErrorSource& s : ErrorSources()) {
+    if (s.name == keep) continue;
+    keys.insert(keys.end(), s.keys.begin(), s.keys.end());
+  }
+  return keys;
+}
+
+BudgetLine LineOf(const std::string& name, const PointSummary& p) {
+  BudgetLine l;
+  l.source = name;
+  const Quantiles& mm = p.errors.at("err_M_mm");
+  const Quantiles& deg = p.errors.at("err_M_deg");
+  l.median_mm = mm.median;
+  l.p90_mm = mm.p90;
+  l.median_deg = deg.median;
+  l.p90_deg = deg.p90;
+  return l;
+}
+
+}  // namespace
+
+const std::vector<ErrorSource>& ErrorSources() {
+  static const std::vector<ErrorSource> kSources{
+      {"dh_deviations", "true DH parameters off the nominal model",
+       {"robots.*.deviations"}},
+      {"encoder_noise", "encoder noise and quantisation",
+       {"robots.*.sampling.encoder_noise_rad", "robots.*.sampling.encoder_resolution_rad"}},
+      {"timing", "RTDE latency, jitter, drops and controller clock offset / drift",
+       {"robots.*.sampling.latency_s", "robots.*.sampling.latency_jitter_s",
+        "robots.*.sampling.drop_probability", "robots.*.sampling.clock_offset_s",
+        "robots.*.sampling.clock_drift_ppm"}},
+      {"payload_error", "configured payload differs from the coupler's true mass",
+       {"robots.*.payload_error_kg"}},
+  };
+  return kSources;
+}
+
+std::vector<std::string> BudgetPointNames() {
+  std::vector<std::string> names{kNone};
+  for (const ErrorSource& s : ErrorSources()) names.push_back(s.name);
+  names.push_back(kAll);
+  return names;
+}
+
+std::string BudgetScenario(const std::string& yaml_text, const std::string& point) {
+  if (point == kAll) return yaml_text;
+  if (point == kNone) return RemoveKeys(yaml_text, KeysExcept(""));
+  for (const ErrorSource& s : ErrorSources()) {
+    if (s.name == point) return RemoveKeys(yaml_text, KeysExcept(point));
+  }
+  throw InputError("--budget", 0, kBudgetKey, std::string(kBudgetKey) + ": unknown point '" + point + "'");
+}
+
+bool ScenarioHasSource(const std::string& yaml_text, const ErrorSource& source) {
+  bool changed = false;
+  RemoveKeys(yaml_text, source.keys, &changed);
+  return changed;
+}
+
+BudgetTable MakeBudgetTable(const std::vector<PointSummary>& points, const std::string& yaml_text) {
+  const std::vector<std::string> names = BudgetPointNames();
+  if (points.size() != names.size()) {
+    throw InputError("--budget", 0, kBudgetKey, "budget: expected " + std::to_string(names.size()) +
+                                                    " points, got " + std::to_string(points.size()));
+  }
+  BudgetTable t;
+  t.none = LineOf(names.front(), points.front());
+  t.all = LineOf(names.back(), points.back());
+  double sum_mm = 0, sum_deg = 0;
+  for (std::size_t i = 0; i < ErrorSources().size(); ++i) {
+    BudgetLine l = LineOf(names[i + 1], points[i + 1]);
+    l.present = ScenarioHasSource(yaml_text, ErrorSources()[i]);
+    if (std::isfinite(l.median_mm)) sum_mm += l.median_mm * l.median_mm;
+    if (std::isfinite(l.median_deg)) sum_deg += l.median_deg * l.median_deg;
+    t.sources.push_back(l);
+  }
+  for (BudgetLine& l : t.sources) {
+    l.share_mm = sum_mm > 0 && std::isfinite(l.median_mm) ? l.median_mm * l.median_mm / sum_mm : 0;
+    l.share_deg = sum_deg > 0 && std::isfinite(l.median_deg) ? l.median_deg * l.median_deg / sum_deg : 0;
+  }
+  t.rss_median_mm = std::sqrt(sum_mm);
+  t.rss_median_deg = std::sqrt(sum_deg);
+  return t;
+}
+
+namespace {
+
+nlohmann::json Num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+nlohmann::json LineJson(const BudgetLine& l, bool with_share) {
+  nlohmann::json j{{"source", l.source},
+                   {"median_mm", Num(l.median_mm)}, {"p90_mm", Num(l.p90_mm)},
+                   {"median_deg", Num(l.median_deg)}, {"p90_deg", Num(l.p90_deg)}};
+  if (with_share) {
+    j["present"] = l.present;
+    j["share_mm"] = Num(l.share_mm);
+    j["share_deg"] = Num(l.share_deg);
+  }
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json ToJson(const BudgetTable& t) {
+  nlohmann::json j;
+  for (const BudgetLine& l : t.sources) j["sources"].push_back(LineJson(l, true));
+  j["none"] = LineJson(t.none, false);
+  j["all"] = LineJson(t.all, false);
+  j["rss_median_mm"] = Num(t.rss_median_mm);
+  j["rss_median_deg"] = Num(t.rss_median_deg);
+  j["share_definition"] = "median(source alone)^2 / sum over sources of median(alone)^2";
+  return j;
+}
+
+std::string BudgetMarkdown(const BudgetTable& t) {
+  std::string out =
+      "| error source | T_M1_M2 median [mm] | p90 [mm] | share (mm) | median [deg] | p90 [deg] | "
+      "share (deg) |\n|---|---:|---:|---:|---:|---:|---:|\n";
+  char buf[512];
+  auto row = [&](const BudgetLine& l, const std::string& share_mm, const std::string& share_deg) {
+    std::snprintf(buf, sizeof buf, "| %s | %.4g | %.4g | %s | %.4g | %.4g | %s |\n", l.source.c_str(),
+                  l.median_mm, l.p90_mm, share_mm.c_str(), l.median_deg, l.p90_deg, share_deg.c_str());
+    out += buf;
+  };
+  auto pct = [](double x) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.1f %%", 100.0 * x);
+    return std::string(b);
+  };
+  row(t.none, "-", "-");
+  for (const BudgetLine& l : t.sources) {
+    if (!l.present) {
+      row(l, "not in scenario", "not in scenario");
+    } else {
+      row(l, pct(l.share_mm), pct(l.share_deg));
+    }
+  }
+  row(t.all, "-", "-");
+  std::snprintf(buf, sizeof buf,
+                "\nRoot sum of squares of the sources' medians: %.4g mm / %.4g deg, beside all "
+                "sources together: %.4g mm / %.4g deg (close when the sources add in quadrature). "
+                "\"none\" is the floor of the simulation and pipeline themselves.\n",
+                t.rss_median_mm, t.rss_median_deg, t.all.median_mm, t.all.median_deg);
+  out += buf;
+  return out;
+}
+
+}  // namespace kinecal::study

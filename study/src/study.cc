@@ -1,0 +1,484 @@
+#include "kinecal/study/study.h"
+
+#include <sys/resource.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "kinecal/atomic_file.h"
+#include "kinecal/input_error.h"
+#include "kinecal/pipeline_config.h"
+#include "kinecal/sim/experiment.h"
+#include "kinecal/study/results_h5.h"
+#include "kinecal/study/seed.h"
+#include "kinecal/study/progress.h"
+#include "kinecal/study/version.h"
+
+namespace kinecal::study {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+const char* StatusName(sim::ExperimentStatus s) {
+  using S = sim::ExperimentStatus;
+  switch (s) {
+    case S::kOk: return "ok";
+    case S::kBadScenario: return "bad_scenario";
+    case S::kDiverged: return "diverged";
+    case S::kDegenerate: return "degenerate";
+    case S::kNotConverged: return "not_converged";
+  }
+  return "error";
+}
+
+// Columns of the trial table a swept key must not shadow.
+bool IsReservedColumn(const std::string& key) {
+  static const std::set<std::string> kFixed{"point", "trial", "seed", "status", "message",
+                                            "sim_wall_s", "trial_wall_s"};
+  return kFixed.count(key) > 0 || NumberColumn(key) >= 0;
+}
+
+std::string BaseDir(const std::string& path) {
+  const std::string base = fs::path(path).parent_path().string();
+  return base.empty() ? "." : base;
+}
+
+// Parses one point's scenario and checks what RunExperiment would only check later (the
+// pipeline section, the method), so that bad sweep values fail before the first trial.
+sim::Scenario ParsePoint(const std::string& text, const std::string& path,
+                         const std::vector<Override>& coords, const std::string& option) {
+  try {
+    sim::Scenario s = sim::ParseScenario(text, path, BaseDir(path));
+    YAML::Node root = YAML::Load(text);
+    if (root["pipeline"]) PipelineConfigFromYaml(root["pipeline"], path, BaseDir(path), "pipeline.");
+    Method m;
+    if (!s.method.empty() && !ParseMethod(s.method, &m)) {
+      throw InputError(path, 0, "method", "unknown method '" + s.method + "'");
+    }
+    return s;
+  } catch (const InputError& e) {
+    if (coords.empty()) throw;
+    const std::string field = coords.size() == 1 ? coords.front().key : "";
+    throw InputError(option, 0, field,
+                     DescribeOverrides(coords) + ": " + e.what() +
+                         " (line numbers refer to the scenario with the values applied)");
+  }
+}
+
+nlohmann::json OverridesJson(const std::vector<Override>& v) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const Override& o : v) j.push_back({{"key", o.key}, {"value", o.value}});
+  return j;
+}
+
+nlohmann::json AxesJson(const std::vector<SweepAxis>& axes) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const SweepAxis& a : axes) j.push_back({{"key", a.key}, {"values", a.values}});
+  return j;
+}
+
+std::vector<Override> OverridesFrom(const nlohmann::json& j) {
+  std::vector<Override> v;
+  for (const auto& o : j) v.push_back({o.at("key").get<std::string>(), o.at("value").get<std::string>()});
+  return v;
+}
+
+std::vector<SweepAxis> AxesFrom(const nlohmann::json& j) {
+  std::vector<SweepAxis> v;
+  for (const auto& a : j) {
+    v.push_back({a.at("key").get<std::string>(), a.at("values").get<std::vector<std::string>>()});
+  }
+  return v;
+}
+
+std::vector<std::string> Keys(const std::vector<SweepAxis>& axes) {
+  std::vector<std::string> k;
+  for (const SweepAxis& a : axes) k.push_back(a.key);
+  return k;
+}
+
+// study.json as read back.
+struct StudyFile {
+  nlohmann::json json;
+  std::string scenario_name, scenario_path, scenario_text;
+  int trials = 0;
+  bool budget = false;
+  int shard_index = 0, shard_count = 1;
+  std::vector<Override> sets;
+  std::vector<SweepAxis> axes;
+};
+
+StudyFile ReadStudyFile(const std::string& dir) {
+  const std::string path = (fs::path(dir) / "study.json").string();
+  StudyFile f;
+  try {
+    f.json = nlohmann::json::parse(ReadFile(path));
+    f.scenario_name = f.json.at("scenario_name").get<std::string>();
+    f.scenario_path = f.json.at("scenario").get<std::string>();
+    f.scenario_text = f.json.at("scenario_text").get<std::string>();
+    f.trials = f.json.at("trials").get<int>();
+    f.budget = f.json.at("budget").get<bool>();
+    f.shard_index = f.json.at("shard").at("index").get<int>();
+    f.shard_count = f.json.at("shard").at("count").get<int>();
+    f.sets = OverridesFrom(f.json.at("sets"));
+    f.axes = AxesFrom(f.json.at("axes"));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path, 0, "", std::string("malformed study file: ") + e.what());
+  }
+  return f;
+}
+
+long MaxRssKb() {
+  struct rusage u;
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss;
+}
+
+void FillRow(const sim::ExperimentReport& rep, TrialRow* row) {
+  row->status = StatusName(rep.status);
+  row->message = rep.message;
+  row->sim_wall_s = rep.sim.wall_time_s;
+  using S = sim::ExperimentStatus;
+  if (rep.status == S::kBadScenario || rep.status == S::kDiverged) return;
+  double* n = row->numbers;
+  const StageCounts& c = rep.calibration.counts;
+  n[10] = c.merged;
+  n[11] = c.stationary;
+  n[12] = c.dwells;
+  n[13] = c.subsets;
+  n[14] = c.used;
+  if (!rep.calibration.ok()) return;
+  n[0] = rep.error_T_M1_M2.translation_mm;
+  n[1] = rep.error_T_M1_M2.rotation_deg;
+  n[2] = rep.error_T_E1_E2.translation_mm;
+  n[3] = rep.error_T_E1_E2.rotation_deg;
+  n[15] = rep.evaluation.counts.used;
+  if (!rep.evaluation.ok()) return;
+  const CouplerComponents& sd = rep.evaluation.stats.std;
+  const double table1_std[6] = {sd.x_mm, sd.y_mm, sd.z_mm, sd.rx_deg, sd.ry_deg, sd.rz_deg};
+  std::copy(table1_std, table1_std + 6, n + 4);
+}
+
+}  // namespace
+
+std::vector<std::pair<int, int>> ShardKeys(int points, int trials, int index, int count) {
+  std::vector<std::pair<int, int>> keys;
+  for (int p = 0; p < points; ++p) {
+    for (int t = 0; t < trials; ++t) {
+      const long long g = static_cast<long long>(p) * trials + t;
+      if (g % count == index) keys.push_back({p, t});
+    }
+  }
+  return keys;
+}
+
+StudyPlan PlanStudy(const StudySpec& spec) {
+  if (spec.trials < 1) throw InputError("--trials", 0, "", "needs at least 1 trial per point");
+  if (spec.shard_count < 1 || spec.shard_index < 0 || spec.shard_index >= spec.shard_count) {
+    throw InputError("--shard", 0, "",
+                     "expected I/N with 0 <= I < N, got " + std::to_string(spec.shard_index) + "/" +
+                         std::to_string(spec.shard_count));
+  }
+  if (spec.budget && !spec.sweeps.empty()) {
+    throw InputError("--budget", 0, "", "--budget cannot be combined with --sweep (use --set)");
+  }
+  std::set<std::string> seen;
+  for (const SweepAxis& a : spec.sweeps) {
+    if (a.key == kBudgetKey || IsReservedColumn(a.key)) {
+      throw InputError("--sweep", 0, a.key, "'" + a.key + "' cannot be swept (a column of the trial table)");
+    }
+    if (!seen.insert(a.key).second) throw InputError("--sweep", 0, a.key, "swept twice");
+  }
+  StudyPlan plan;
+  plan.spec = spec;
+  plan.scenario_text = ReadFile(spec.scenario_path);
+  plan.text_after_sets = ApplyOverrides(plan.scenario_text, spec.sets, "--set");
+  const sim::Scenario base = ParsePoint(plan.text_after_sets, spec.scenario_path, spec.sets, "--set");
+  plan.scenario_name = base.name;
+  plan.seed = base.seed;
+  if (spec.budget) {
+    plan.axes = {{kBudgetKey, BudgetPointNames()}};
+  } else {
+    plan.axes = spec.sweeps;
+  }
+  const std::size_t n_points = GridSize(plan.axes);
+  for (std::size_t p = 0; p < n_points; ++p) {
+    const std::vector<Override> coords = GridPoint(plan.axes, p);
+    std::string text;
+    if (spec.budget) {
+      text = BudgetScenario(plan.text_after_sets, coords.front().value);
+    } else {
+      text = ApplyOverrides(plan.text_after_sets, coords, "--sweep");
+    }
+    plan.points.push_back(ParsePoint(text, spec.scenario_path, spec.budget ? std::vector<Override>{} : coords,
+                                     "--sweep"));
+  }
+  plan.keys = ShardKeys(static_cast<int>(n_points), spec.trials, spec.shard_index, spec.shard_count);
+  return plan;
+}
+
+TrialRow RunTrial(const StudyPlan& plan, int point, int trial) {
+  const auto t0 = Clock::now();
+  TrialRow row;
+  row.point = point;
+  row.trial = trial;
+  for (const Override& o : GridPoint(plan.axes, static_cast<std::size_t>(point))) row.sweep.push_back(o.value);
+  row.seed = TrialSeed(plan.seed, static_cast<std::uint64_t>(point), static_cast<std::uint64_t>(trial));
+  try {
+    sim::Scenario s = plan.points[static_cast<std::size_t>(point)];
+    s.seed = row.seed;
+    FillRow(sim::RunExperiment(s, sim::ExperimentOptions{}), &row);
+  } catch (const std::exception& e) {
+    row.status = "error";
+    row.message = e.what();
+  }
+  row.trial_wall_s = Seconds(t0, Clock::now());
+  return row;
+}
+
+nlohmann::json StudyJson(const StudyPlan& plan) {
+  nlohmann::json j;
+  j["kinecal_version"] = kVersion;
+  j["scenario"] = plan.spec.scenario_path;
+  j["scenario_name"] = plan.scenario_name;
+  j["scenario_text"] = plan.scenario_text;
+  j["scenario_seed"] = plan.seed;
+  j["trials"] = plan.spec.trials;
+  j["sets"] = OverridesJson(plan.spec.sets);
+  j["sweeps"] = AxesJson(plan.spec.sweeps);
+  j["budget"] = plan.spec.budget;
+  j["axes"] = AxesJson(plan.axes);
+  j["shard"] = {{"index", plan.spec.shard_index}, {"count", plan.spec.shard_count}};
+  j["seed_rule"] = "TrialSeed = SplitMix64(SplitMix64(SplitMix64(scenario_seed) ^ point) ^ trial)";
+  return j;
+}
+
+nlohmann::json ToJson(const StudyTiming& t) {
+  return {{"jobs", t.jobs},
+          {"trials_run", t.trials_run},
+          {"wall_s", t.wall_s},
+          {"trials_wall_s", t.trials_wall_s},
+          {"trials_per_s", t.trials_per_s},
+          {"experiment_s", t.experiment_s},
+          {"machinery_s", t.machinery_s},
+          {"overhead_fraction", t.overhead_fraction},
+          {"setup_s", t.setup_s},
+          {"finish_s", t.finish_s},
+          {"max_rss_kb", t.max_rss_kb}};
+}
+
+StudyOutcome RunStudy(const StudySpec& spec, const StudyOptions& options) {
+  const auto t_start = Clock::now();
+  if (options.jobs < 1) throw InputError("--jobs", 0, "", "needs at least 1 job");
+  const StudyPlan plan = PlanStudy(spec);
+  const fs::path dir(options.out_dir);
+  fs::create_directories(dir);
+  const std::string study_path = (dir / "study.json").string();
+  const nlohmann::json study = StudyJson(plan);
+  if (fs::exists(study_path)) {
+    nlohmann::json old;
+    try {
+      old = nlohmann::json::parse(ReadFile(study_path));
+    } catch (const nlohmann::json::exception&) {
+      throw InputError(study_path, 0, "", "not a study file; use a new --out");
+    }
+    nlohmann::json a = old, b = study;
+    a.erase("kinecal_version");
+    b.erase("kinecal_version");
+    if (a != b) {
+      throw InputError(study_path, 0, "",
+                       "the directory holds another study (scenario, --set, --sweep, --trials, "
+                       "--budget or --shard differ); use a new --out");
+    }
+  } else {
+    WriteFileAtomic(study_path, study.dump(2) + "\n");
+  }
+  TrialLog log((dir / "trials.csv").string(), CsvHeader(Keys(plan.axes)), plan.axes.size());
+  std::vector<std::pair<int, int>> pending;
+  for (const auto& k : plan.keys) {
+    if (!log.Has(k.first, k.second)) pending.push_back(k);
+  }
+  StudyOutcome out;
+  out.total = plan.keys.size();
+  out.skipped = out.total - pending.size();
+  ProgressPrinter progress(options.progress, options.progress_tty, out.total, out.skipped);
+  const auto t_trials = Clock::now();
+  out.timing.setup_s = Seconds(t_start, t_trials);
+
+  std::atomic<std::size_t> next{0};
+  std::mutex mutex;  // guards log, progress, out.failed, the timing sums and first_error
+  double experiment_s = 0, machinery_s = 0;
+  std::string first_error;
+  auto worker = [&]() {
+    for (;;) {
+      const std::size_t k = next.fetch_add(1);
+      if (k >= pending.size()) return;
+      const auto t0 = Clock::now();
+      TrialRow row = RunTrial(plan, pending[k].first, pending[k].second);
+      const auto t1 = Clock::now();
+      std::lock_guard<std::mutex> lock(mutex);
+      try {
+        log.Append(row);
+      } catch (const std::exception& e) {
+        if (first_error.empty()) first_error = e.what();
+        next = pending.size();  // stop: rows can no longer be recorded
+        return;
+      }
+      if (!row.ok()) ++out.failed;
+      progress.TrialDone(!row.ok());
+      const auto t2 = Clock::now();
+      // The trial's own time is RunExperiment's; the rest (scenario copy, row, write, progress)
+      // is the study's machinery.
+      const double trial_s = Seconds(t0, t1);
+      const double experiment = std::min(trial_s, row.trial_wall_s);
+      experiment_s += experiment;
+      machinery_s += (trial_s - experiment) + Seconds(t1, t2);
+      ++out.run;
+    }
+  };
+  const int n_threads = std::max(1, std::min<int>(options.jobs, static_cast<int>(pending.size())));
+  std::vector<std::thread> threads;
+  for (int i = 0; i < n_threads && !pending.empty(); ++i) threads.emplace_back(worker);
+  for (std::thread& t : threads) t.join();
+  progress.Finish();
+  if (!first_error.empty()) throw std::runtime_error(first_error);
+  const auto t_finish = Clock::now();
+
+  out.finished = FinishStudy(options.out_dir, options.report);
+  const auto t_end = Clock::now();
+  StudyTiming& tm = out.timing;
+  tm.jobs = options.jobs;
+  tm.trials_run = out.run;
+  tm.trials_wall_s = Seconds(t_trials, t_finish);
+  tm.trials_per_s = tm.trials_wall_s > 0 ? static_cast<double>(out.run) / tm.trials_wall_s : 0;
+  tm.experiment_s = experiment_s;
+  tm.machinery_s = machinery_s;
+  tm.overhead_fraction = experiment_s > 0 ? machinery_s / experiment_s : 0;
+  tm.finish_s = Seconds(t_finish, t_end);
+  tm.wall_s = Seconds(t_start, t_end);
+  tm.max_rss_kb = MaxRssKb();
+  WriteFileAtomic((dir / "timing.json").string(), ToJson(tm).dump(2) + "\n");
+  return out;
+}
+
+FinishedStudy FinishStudy(const std::string& dir, const ReportOptions& report) {
+  const StudyFile f = ReadStudyFile(dir);
+  const std::vector<std::string> keys = Keys(f.axes);
+  std::vector<TrialRow> rows =
+      ReadTrialsCsv((fs::path(dir) / "trials.csv").string(), CsvHeader(keys), keys.size());
+  std::sort(rows.begin(), rows.end(), [](const TrialRow& a, const TrialRow& b) {
+    return std::make_pair(a.point, a.trial) < std::make_pair(b.point, b.trial);
+  });
+  rows.erase(std::unique(rows.begin(), rows.end(),
+                         [](const TrialRow& a, const TrialRow& b) {
+                           return a.point == b.point && a.trial == b.trial;
+                         }),
+             rows.end());
+  FinishedStudy fin;
+  const int n_points = static_cast<int>(GridSize(f.axes));
+  fin.expected = ShardKeys(n_points, f.trials, f.shard_index, f.shard_count).size();
+  fin.complete = rows.size() == fin.expected;
+  fin.points = Summarize(rows, f.axes);
+
+  std::string csv = CsvHeader(keys);
+  for (const TrialRow& r : rows) csv += CsvLine(r);
+  WriteFileAtomic((fs::path(dir) / "results.csv").string(), csv);
+
+  nlohmann::json sweep_spec = {{"sets", f.json.at("sets")}, {"axes", f.json.at("axes")},
+                               {"trials", f.trials}, {"budget", f.budget},
+                               {"shard", f.json.at("shard")}};
+  WriteResultsH5((fs::path(dir) / "results.h5").string(), rows, keys,
+                 {{"kinecal_version", kVersion},
+                  {"scenario", f.scenario_path},
+                  {"scenario_text", f.scenario_text},
+                  {"sweep_spec", sweep_spec.dump()},
+                  {"seed_rule", f.json.at("seed_rule").get<std::string>()}});
+
+  nlohmann::json& s = fin.summary;
+  s["kinecal_version"] = kVersion;
+  s["scenario"] = f.scenario_name;
+  s["trials"] = f.trials;
+  s["sets"] = f.json.at("sets");
+  s["axes"] = f.json.at("axes");
+  s["shard"] = f.json.at("shard");
+  s["expected_trials"] = fin.expected;
+  s["rows"] = rows.size();
+  s["complete"] = fin.complete;
+  s["points"] = nlohmann::json::array();
+  for (const PointSummary& p : fin.points) s["points"].push_back(ToJson(p));
+  ReportInput in;
+  in.scenario_name = f.scenario_name;
+  in.scenario_path = f.scenario_path;
+  in.trials = f.trials;
+  in.sets = f.sets;
+  in.axes = f.axes;
+  in.expected = fin.expected;
+  if (f.budget) {
+    const std::string text_after_sets = ApplyOverrides(f.scenario_text, f.sets, "--set");
+    const BudgetTable table = MakeBudgetTable(fin.points, text_after_sets);
+    s["budget"] = ToJson(table);
+    in.budget_markdown = BudgetMarkdown(table);
+  }
+  WriteFileAtomic((fs::path(dir) / "summary.json").string(), s.dump(2) + "\n");
+  WriteReport(dir, in, rows, fin.points, report);
+  return fin;
+}
+
+FinishedStudy MergeStudies(const std::vector<std::string>& dirs, const std::string& out_dir,
+                           const ReportOptions& report) {
+  if (dirs.empty()) throw InputError("merge", 0, "", "no study directories given");
+  std::vector<StudyFile> files;
+  for (const std::string& d : dirs) files.push_back(ReadStudyFile(d));
+  auto definition = [](const StudyFile& f) {
+    nlohmann::json j = f.json;
+    j.erase("shard");
+    j.erase("kinecal_version");
+    return j;
+  };
+  const nlohmann::json def = definition(files.front());
+  std::set<int> shards;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (definition(files[i]) != def) {
+      throw InputError(dirs[i] + "/study.json", 0, "",
+                       "a different study from " + dirs.front() + " (only --shard may differ)");
+    }
+    if (files[i].shard_count != files.front().shard_count) {
+      throw InputError(dirs[i] + "/study.json", 0, "shard", "shard count differs from " + dirs.front());
+    }
+    if (!shards.insert(files[i].shard_index).second) {
+      throw InputError(dirs[i] + "/study.json", 0, "shard",
+                       "shard " + std::to_string(files[i].shard_index) + " given twice");
+    }
+  }
+  const std::vector<std::string> keys = Keys(files.front().axes);
+  const std::string header = CsvHeader(keys);
+  std::map<std::pair<int, int>, TrialRow> rows;
+  for (const std::string& d : dirs) {
+    for (TrialRow& r : ReadTrialsCsv((fs::path(d) / "trials.csv").string(), header, keys.size())) {
+      rows.emplace(std::make_pair(r.point, r.trial), std::move(r));
+    }
+  }
+  fs::create_directories(out_dir);
+  nlohmann::json merged = files.front().json;
+  merged["shard"] = {{"index", 0}, {"count", 1}};
+  merged["merged_from"] = dirs;
+  WriteFileAtomic((fs::path(out_dir) / "study.json").string(), merged.dump(2) + "\n");
+  std::string csv = header;
+  for (const auto& kv : rows) csv += CsvLine(kv.second);
+  WriteFileAtomic((fs::path(out_dir) / "trials.csv").string(), csv);
+  return FinishStudy(out_dir, report);
+}
+
+}  // namespace kinecal::study

@@ -1,0 +1,71 @@
+// Tests of report.md and its gnuplot plots.
+#include "kinecal/study/report.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "kinecal/atomic_file.h"
+#include "study_testing.h"
+
+namespace kinecal::study {
+namespace {
+
+std::vector<TrialRow> Rows() {
+  std::vector<TrialRow> rows;
+  for (int p = 0; p < 2; ++p) {
+    for (int t = 0; t < 5; ++t) {
+      TrialRow r;
+      r.point = p;
+      r.trial = t;
+      r.sweep = {p == 0 ? "1e-5" : "4e-5"};
+      r.status = t == 4 ? "degenerate" : "ok";
+      r.message = t == 4 ? "too few poses" : "";
+      for (int c = 0; c < 4; ++c) r.numbers[c] = 0.01 * (1 + p) * (1 + t);
+      rows.push_back(r);
+    }
+  }
+  return rows;
+}
+
+ReportInput Input() {
+  ReportInput in;
+  in.scenario_name = "short";
+  in.scenario_path = "short.yaml";
+  in.trials = 5;
+  in.axes = {{"robots.*.sampling.encoder_noise_rad", {"1e-5", "4e-5"}}};
+  in.expected = 10;
+  return in;
+}
+
+TEST(WriteReport, TableFailuresAndMissingGnuplot) {
+  const std::string dir = testing::FreshDir("report_nognuplot");
+  ReportOptions options;
+  options.gnuplot = "/nonexistent/gnuplot";
+  const std::vector<TrialRow> rows = Rows();
+  const std::string md = WriteReport(dir, Input(), rows, Summarize(rows, Input().axes), options);
+  EXPECT_EQ(md, ReadFile(dir + "/report.md"));
+  EXPECT_NE(md.find("| 1 | 4e-5 | 5 | 4 | 1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| degenerate | 2 | too few poses |"), std::string::npos) << md;
+  EXPECT_NE(md.find("was not found"), std::string::npos) << md;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/plots"));
+}
+
+TEST(WriteReport, GnuplotDrawsBoxPlotsAndHistograms) {
+  std::string gnuplot;
+  if (!FindExecutable("gnuplot", &gnuplot)) GTEST_SKIP() << "gnuplot not installed";
+  const std::string dir = testing::FreshDir("report_gnuplot");
+  const std::vector<TrialRow> rows = Rows();
+  const std::string md = WriteReport(dir, Input(), rows, Summarize(rows, Input().axes), ReportOptions{});
+  for (const char* png : {"plots/box_0_err_M_mm.png", "plots/box_0_err_M_deg.png",
+                          "plots/hist_err_M_mm.png", "plots/hist_err_M_deg.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + png)) << png << "\n" << ReadFile(dir + "/plots/gnuplot.log");
+    EXPECT_NE(md.find(png), std::string::npos) << md;
+    // PNG signature.
+    EXPECT_EQ(ReadFile(dir + "/" + png).substr(1, 3), "PNG");
+  }
+  EXPECT_EQ(md.find("gnuplot failed"), std::string::npos) << ReadFile(dir + "/plots/gnuplot.log");
+}
+
+}  // namespace
+}  // namespace kinecal::study

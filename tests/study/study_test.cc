@@ -1,0 +1,197 @@
+// End-to-end tests of studies on a short scenario: --jobs independence, failed trials as rows,
+// resume after a kill, shards + merge, the error budget, and sweep errors. Each trial is a real
+// simulated experiment (a fraction of a second), so the counts are kept small.
+#include "kinecal/study/study.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "kinecal/atomic_file.h"
+#include "kinecal/input_error.h"
+#include "kinecal/study/seed.h"
+#include "study_testing.h"
+
+namespace kinecal::study {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr int kTrials = 2;
+
+// Two points: the default filter, and one asking for more poses than the script has, so every
+// trial of point 1 fails as degenerate.
+StudySpec Spec(const std::string& scenario) {
+  StudySpec spec;
+  spec.scenario_path = scenario;
+  spec.trials = kTrials;
+  spec.sweeps = {ParseSweepArg("pipeline.solve.min_poses=6,50")};
+  return spec;
+}
+
+StudyOptions Options(const std::string& dir, int jobs) {
+  StudyOptions o;
+  o.jobs = jobs;
+  o.out_dir = dir;
+  o.report.plots = false;
+  return o;
+}
+
+// results.csv without the wall-time columns.
+std::string Comparable(const std::string& dir) {
+  const std::vector<TrialRow> rows = ReadTrialsCsv(dir + "/results.csv", CsvHeader({"pipeline.solve.min_poses"}), 1);
+  std::string out;
+  for (const TrialRow& r : rows) out += CsvLineWithoutWallTime(r);
+  return out;
+}
+
+TEST(Study, SameResultsWithOneAndTwoJobsAndFailedTrialsAreRows) {
+  const std::string dir = testing::FreshDir("jobs");
+  const std::string scenario = testing::ShortPaperScenario(dir);
+  const StudyOutcome one = RunStudy(Spec(scenario), Options(dir + "/j1", 1));
+  const StudyOutcome two = RunStudy(Spec(scenario), Options(dir + "/j2", 2));
+  EXPECT_EQ(one.run, 4u);
+  EXPECT_EQ(two.run, 4u);
+  EXPECT_TRUE(one.finished.complete);
+  EXPECT_EQ(Comparable(dir + "/j1"), Comparable(dir + "/j2"));
+  EXPECT_EQ(ReadFile(dir + "/j1/summary.json"), ReadFile(dir + "/j2/summary.json"));
+  const std::vector<TrialRow>& rows = one.finished.rows;
+  ASSERT_EQ(rows.size(), 4u);
+  const std::uint64_t seed = PlanStudy(Spec(scenario)).seed;
+  for (const TrialRow& r : rows) {
+    EXPECT_EQ(r.seed, TrialSeed(seed, r.point, r.trial));
+    if (r.point == 0) {
+      EXPECT_EQ(r.status, "ok") << r.message;
+      EXPECT_GT(r.numbers[NumberColumn("err_M_mm")], 0.0);
+      EXPECT_GT(r.numbers[NumberColumn("std_x_mm")], 0.0);
+    } else {
+      EXPECT_EQ(r.status, "degenerate");
+      EXPECT_NE(r.message.find("pose"), std::string::npos) << r.message;
+      EXPECT_GT(r.numbers[NumberColumn("calib_used")], 0.0);
+    }
+  }
+  // Different seeds give different errors.
+  EXPECT_NE(rows[0].numbers[0], rows[1].numbers[0]);
+  EXPECT_EQ(one.finished.points[1].failures.at("degenerate"), kTrials);
+  for (const char* f : {"study.json", "trials.csv", "results.csv", "results.h5", "summary.json",
+                        "report.md", "timing.json"}) {
+    EXPECT_TRUE(testing::Exists(dir + "/j2/" + f)) << f;
+  }
+}
+
+TEST(Study, ResumeAfterAKillGivesTheFullDuplicateFreeTable) {
+  const std::string dir = testing::FreshDir("resume");
+  const std::string scenario = testing::ShortPaperScenario(dir);
+  RunStudy(Spec(scenario), Options(dir + "/s", 2));
+  const std::string full = Comparable(dir + "/s");
+  // Simulate a kill during the third row's write: keep the header, two rows and half a line.
+  const std::string csv = ReadFile(dir + "/s/trials.csv");
+  std::size_t cut = 0;
+  for (int line = 0; line < 3; ++line) cut = csv.find('\n', cut) + 1;
+  WriteFileAtomic(dir + "/s/trials.csv", csv.substr(0, cut + (csv.find('\n', cut) - cut) / 2));
+  fs::remove(dir + "/s/results.csv");
+  const StudyOutcome again = RunStudy(Spec(scenario), Options(dir + "/s", 2));
+  EXPECT_EQ(again.skipped, 2u);
+  EXPECT_EQ(again.run, 2u);
+  EXPECT_EQ(Comparable(dir + "/s"), full);
+  const std::string trials = ReadFile(dir + "/s/trials.csv");
+  EXPECT_EQ(std::count(trials.begin(), trials.end(), '\n'), 5);  // header + 4 rows
+  // Once more: nothing left to do, nothing appended.
+  const StudyOutcome done = RunStudy(Spec(scenario), Options(dir + "/s", 2));
+  EXPECT_EQ(done.run, 0u);
+  EXPECT_EQ(ReadFile(dir + "/s/trials.csv"), trials);
+}
+
+TEST(Study, ShardsMergeIntoTheUnshardedStudy) {
+  const std::string dir = testing::FreshDir("shards");
+  const std::string scenario = testing::ShortPaperScenario(dir);
+  RunStudy(Spec(scenario), Options(dir + "/whole", 2));
+  for (int i = 0; i < 2; ++i) {
+    StudySpec spec = Spec(scenario);
+    spec.shard_index = i;
+    spec.shard_count = 2;
+    const StudyOutcome o = RunStudy(spec, Options(dir + "/shard" + std::to_string(i), 1));
+    EXPECT_EQ(o.total, 2u);
+  }
+  ReportOptions report;
+  report.plots = false;
+  const FinishedStudy merged = MergeStudies({dir + "/shard1", dir + "/shard0"}, dir + "/merged", report);
+  EXPECT_TRUE(merged.complete);
+  EXPECT_EQ(Comparable(dir + "/merged"), Comparable(dir + "/whole"));
+  EXPECT_EQ(ReadFile(dir + "/merged/summary.json"), ReadFile(dir + "/whole/summary.json"));
+  // One shard alone is incomplete; a shard of another study is refused.
+  EXPECT_FALSE(MergeStudies({dir + "/shard0"}, dir + "/half", report).complete);
+  EXPECT_THROW(MergeStudies({dir + "/shard0", dir + "/shard0"}, dir + "/twice", report), InputError);
+}
+
+TEST(Study, ShardKeysPartitionTheTrials) {
+  std::set<std::pair<int, int>> all;
+  for (int i = 0; i < 3; ++i) {
+    for (const auto& k : ShardKeys(4, 5, i, 3)) EXPECT_TRUE(all.insert(k).second);
+  }
+  EXPECT_EQ(all.size(), 20u);
+}
+
+TEST(Study, BudgetRunsEachSourceAloneAndReportsShares) {
+  const std::string dir = testing::FreshDir("budget");
+  StudySpec spec;
+  spec.scenario_path = testing::ShortPaperScenario(dir);
+  spec.trials = 1;
+  spec.budget = true;
+  const StudyOutcome o = RunStudy(spec, Options(dir + "/b", 2));
+  EXPECT_EQ(o.total, BudgetPointNames().size());
+  const nlohmann::json& b = o.finished.summary.at("budget");
+  ASSERT_EQ(b.at("sources").size(), ErrorSources().size());
+  EXPECT_FALSE(b.at("sources")[3].at("present").get<bool>());  // the paper has no payload error
+  double share = 0;
+  for (const auto& s : b.at("sources")) share += s.at("share_mm").get<double>();
+  EXPECT_NEAR(share, 1.0, 1e-9);
+  EXPECT_NE(ReadFile(dir + "/b/report.md").find("## Error budget"), std::string::npos);
+  spec.sweeps = {ParseSweepArg("operator.dwell_s=0.6,0.8")};
+  EXPECT_THROW(PlanStudy(spec), InputError);
+}
+
+TEST(Study, SweepErrorsNameTheKeyBeforeAnyTrial) {
+  const std::string dir = testing::FreshDir("sweep_errors");
+  StudySpec spec;
+  spec.scenario_path = testing::ShortPaperScenario(dir);
+  auto error_of = [&](const std::string& sweep) -> std::string {
+    spec.sweeps = {ParseSweepArg(sweep)};
+    try {
+      PlanStudy(spec);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  std::string e = error_of("robots.*.sampling.encoder_nosie_rad=1e-5");
+  EXPECT_NE(e.find("encoder_nosie_rad"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key"), std::string::npos) << e;
+  e = error_of("robots.*.sampling.latency_s=0.01,-1");
+  EXPECT_NE(e.find("latency_s"), std::string::npos) << e;
+  EXPECT_NE(e.find("outside"), std::string::npos) << e;
+  e = error_of("method=park-martin,nonsense");
+  EXPECT_NE(e.find("nonsense"), std::string::npos) << e;
+  e = error_of("pipeline.clustering.radius=0.01");
+  EXPECT_NE(e.find("radius"), std::string::npos) << e;
+  e = error_of("robots.3.sampling.latency_s=0.01");
+  EXPECT_NE(e.find("out of range"), std::string::npos) << e;
+  e = error_of("seed=1,2");
+  EXPECT_NE(e.find("cannot be swept"), std::string::npos) << e;
+}
+
+TEST(Study, AnotherStudyInTheSameDirectoryIsRefused) {
+  const std::string dir = testing::FreshDir("other_study");
+  const std::string scenario = testing::ShortPaperScenario(dir);
+  fs::create_directories(dir + "/s");
+  WriteFileAtomic(dir + "/s/study.json", StudyJson(PlanStudy(Spec(scenario))).dump(2));
+  StudySpec other = Spec(scenario);
+  other.trials = 3;
+  EXPECT_THROW(RunStudy(other, Options(dir + "/s", 1)), InputError);
+  EXPECT_FALSE(testing::Exists(dir + "/s/trials.csv"));
+}
+
+}  // namespace
+}  // namespace kinecal::study
