@@ -5,6 +5,7 @@
 // codes. File layout and seed rule: docs/montecarlo.md.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -109,6 +110,8 @@ RunFn AddMontecarloCommand(CLI::App& app) {
         throw InputError(args->compare, 0, "", std::string("not JSON: ") + e.what());
       }
       baseline = study::ParseBaseline(j, args->compare);
+      study::CheckBaselineMatches(baseline, study::PlanStudy(spec).scenario_name, spec.trials,
+                                  spec.sets, args->compare);
     }
     const study::StudyOutcome out = study::RunStudy(spec, options);
     PrintSummary(out.finished);

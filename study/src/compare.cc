@@ -71,10 +71,8 @@ Baseline ParseBaseline(const nlohmann::json& j, const std::string& source) {
   return b;
 }
 
-Comparison CompareWithBaseline(const Baseline& b, const std::string& scenario, int trials,
-                               const std::vector<Override>& sets,
-                               const std::vector<PointSummary>& current,
-                               const std::string& source) {
+void CheckBaselineMatches(const Baseline& b, const std::string& scenario, int trials,
+                          const std::vector<Override>& sets, const std::string& source) {
   if (b.scenario != scenario || b.trials != trials ||
       DescribeOverrides(b.sets) != DescribeOverrides(sets)) {
     throw InputError(source, 0, "",
@@ -83,6 +81,13 @@ Comparison CompareWithBaseline(const Baseline& b, const std::string& scenario, i
                          "); this study: '" + scenario + "', " + std::to_string(trials) +
                          " trials, --set " + DescribeOverrides(sets));
   }
+}
+
+Comparison CompareWithBaseline(const Baseline& b, const std::string& scenario, int trials,
+                               const std::vector<Override>& sets,
+                               const std::vector<PointSummary>& current,
+                               const std::string& source) {
+  CheckBaselineMatches(b, scenario, trials, sets, source);
   Comparison c;
   char buf[400];
   for (const PointSummary& base : b.points) {

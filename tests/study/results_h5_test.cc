@@ -5,6 +5,7 @@
 #include <hdf5.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "kinecal/atomic_file.h"
 #include "study_testing.h"
@@ -86,9 +87,9 @@ TEST(WriteResultsH5, SameRowsSameBytesAndNoTemporaryLeft) {
   WriteResultsH5(dir + "/a.h5", Rows(), {"k1", "k2"}, {{"v", "1"}});
   WriteResultsH5(dir + "/b.h5", Rows(), {"k1", "k2"}, {{"v", "1"}});
   EXPECT_EQ(ReadFile(dir + "/a.h5"), ReadFile(dir + "/b.h5"));
-  EXPECT_FALSE(testing::Exists(dir + "/a.h5.tmp"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/a.h5.tmp"));
   WriteResultsH5(dir + "/empty.h5", {}, {}, {});
-  EXPECT_TRUE(testing::Exists(dir + "/empty.h5"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/empty.h5"));
 }
 
 }  // namespace

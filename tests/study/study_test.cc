@@ -77,7 +77,7 @@ TEST(Study, SameResultsWithOneAndTwoJobsAndFailedTrialsAreRows) {
   EXPECT_EQ(one.finished.points[1].failures.at("degenerate"), kTrials);
   for (const char* f : {"study.json", "trials.csv", "results.csv", "results.h5", "summary.json",
                         "report.md", "timing.json"}) {
-    EXPECT_TRUE(testing::Exists(dir + "/j2/" + f)) << f;
+    EXPECT_TRUE(std::filesystem::exists(dir + "/j2/" + f)) << f;
   }
 }
 
@@ -190,7 +190,7 @@ TEST(Study, AnotherStudyInTheSameDirectoryIsRefused) {
   StudySpec other = Spec(scenario);
   other.trials = 3;
   EXPECT_THROW(RunStudy(other, Options(dir + "/s", 1)), InputError);
-  EXPECT_FALSE(testing::Exists(dir + "/s/trials.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/s/trials.csv"));
 }
 
 }  // namespace

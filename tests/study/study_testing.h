@@ -19,8 +19,6 @@ inline std::string ReplaceFirst(std::string s, const std::string& from, const st
   return s;
 }
 
-inline bool Exists(const std::string& path) { return std::filesystem::exists(path); }
-
 /// A fresh empty directory in the test's temporary directory.
 inline std::string FreshDir(const std::string& name) {
   const std::string dir = ::testing::TempDir() + "/study_" + name;

@@ -46,6 +46,11 @@ struct Comparison {
   bool ok() const { return worse == 0; }
 };
 
+/// Throws InputError naming `source` unless the baseline was made from a study of this scenario
+/// name, trial count and --set overrides (checked before a study runs, and again by Compare).
+void CheckBaselineMatches(const Baseline& baseline, const std::string& scenario, int trials,
+                          const std::vector<Override>& sets, const std::string& source);
+
 /// Compares the current study's points with the baseline's, matching points by their sweep
 /// coordinates (a baseline point the study lacks counts as worse). Throws InputError naming
 /// `source` when the study is not the baseline's (other scenario, trials or --set overrides).

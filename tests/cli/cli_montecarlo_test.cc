@@ -1,0 +1,58 @@
+// End-to-end tests of `kinecal montecarlo` and `kinecal merge`: exit codes of --compare, bad
+// sweep keys, the printed summary.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_testing.h"
+#include "kinecal/atomic_file.h"
+#include "../study/study_testing.h"
+
+namespace kinecal::testing {
+namespace {
+
+TEST(CliMontecarlo, CompareExitsZeroWhenEqualAndFiveWhenWorse) {
+  const std::string dir = FreshDir("cli_compare");
+  const std::string scenario = ShortPaperScenario(dir);
+  const std::string base = "montecarlo " + scenario + " --trials 2 --jobs 2 --no-plots --out " + dir + "/s";
+  RunResult r = RunCli(base + " --write-baseline " + dir + "/baseline.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("point 0: 2/2 ok"), std::string::npos) << r.output;
+  // The same study against its own baseline (resumed: no trial runs again).
+  r = RunCli(base + " --compare " + dir + "/baseline.json");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("0 trials run"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("0 of "), std::string::npos) << r.output;
+  // A baseline ten times better: the study is worse, exit 5.
+  nlohmann::json b = nlohmann::json::parse(ReadFile(dir + "/baseline.json"));
+  for (auto& p : b["points"]) {
+    for (auto& [name, q] : p["errors"].items()) {
+      for (const char* k : {"median", "p90", "p99"}) q[k] = q[k].get<double>() * 0.1;
+    }
+  }
+  WriteFileAtomic(dir + "/better.json", b.dump(2));
+  r = RunCli(base + " --compare " + dir + "/better.json");
+  EXPECT_EQ(r.exit_code, 5) << r.output;
+  EXPECT_NE(r.output.find("WORSE"), std::string::npos) << r.output;
+  // A baseline of another study is bad input.
+  r = RunCli("montecarlo " + scenario + " --trials 3 --no-plots --out " + dir + "/other --compare " +
+             dir + "/baseline.json --shard 0/3");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+}
+
+TEST(CliMontecarlo, BadSweepKeyIsExitTwoNamingTheKey) {
+  const std::string dir = FreshDir("cli_badkey");
+  const std::string scenario = ShortPaperScenario(dir);
+  RunResult r = RunCli("montecarlo " + scenario + " --trials 1 --out " + dir + "/s --sweep operator.dwel_s=0.5,0.6");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("operator.dwel_s"), std::string::npos) << r.output;
+  r = RunCli("montecarlo " + scenario + " --trials 1 --out " + dir + "/s --sweep operator.dwell_s");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  r = RunCli("montecarlo " + scenario + " --trials 1 --out " + dir + "/s --shard 2/2");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  r = RunCli("merge " + dir + "/nothing --out " + dir + "/m");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+}
+
+}  // namespace
+}  // namespace kinecal::testing
