@@ -204,9 +204,9 @@ std::string DescribeExperiment(const ExperimentReport& r) {
     out += "evaluation: " + r.evaluation.stats.message + "\n";
   }
   std::snprintf(buf, sizeof buf,
-                "Error against the truth: T_M1_M2 %.4f mm / %.5f deg, coupler T_E1_E2 %.4f mm / "
-                "%.5f deg\n"
-                "Evaluation spread (largest std) %.4f mm / %.5f deg: true error / spread = %.2f "
+                "Error against the truth: T_M1_M2 %.4g mm / %.4g deg, coupler T_E1_E2 %.4g mm / "
+                "%.4g deg\n"
+                "Evaluation spread (largest std) %.4g mm / %.4g deg: true error / spread = %.2f "
                 "(translation), %.2f (rotation)\n",
                 r.error_T_M1_M2.translation_mm, r.error_T_M1_M2.rotation_deg,
                 r.error_T_E1_E2.translation_mm, r.error_T_E1_E2.rotation_deg,

@@ -11,13 +11,15 @@ constexpr double kPpm = 1e-6;
 // TCP delivers in order; a packet arriving "at the same time" as the previous one is stamped
 // at least this much later by the PC.
 constexpr double kMinArrivalSpacing_s = 1e-6;
+// Slack for the first tick: a tick exactly at t = 0 must not be lost to rounding of offset * rate.
+constexpr double kTickRounding = 1e-9;
 
 }  // namespace
 
 EncoderStream::EncoderStream(const SamplingSpec& spec, int dof, Rng rng)
     : spec_(spec), dof_(dof), rng_(std::move(rng)) {
   // First tick at or after t = 0.
-  tick_ = static_cast<long>(std::ceil(spec_.clock_offset_s * spec_.rate_hz - 1e-9));
+  tick_ = static_cast<long>(std::ceil(spec_.clock_offset_s * spec_.rate_hz - kTickRounding));
   next_sample_time_ = SampleTimeOfTick(tick_);
   while (next_sample_time_ < 0.0) next_sample_time_ = SampleTimeOfTick(++tick_);
 }
