@@ -252,7 +252,7 @@ CouplerSpec ReadCoupler(const Reader& r, const YAML::Node& n, const std::string&
     const YAML::Node h = cr.Child(doc, halves[i], "", true);
     cr.CheckKeys(h, halves[i], {"mass_kg", "length_m", "part"});
     c.mass_kg[i] = cr.Double(h, "mass_kg", halves[i], 0.0, 0.001, 10.0);
-    c.half_length_m[i] = cr.Double(h, "length_m", halves[i], 0.0, 0.001, 0.5);
+    c.part_length_m[i] = cr.Double(h, "length_m", halves[i], 0.0, 0.001, 0.5);
   }
   return c;
 }

@@ -21,7 +21,7 @@ const char* const kPrefixes[2] = {"r1_", "r2_"};
 SceneRobot MakeSceneRobot(const Scenario& s, int i, const RobotModel& model, double coupler_mass) {
   const RobotSpec& r = s.robots[i];
   SceneRobot out{kPrefixes[i], model, r.urdf_path, r.T_W_M, r.damping, r.frictionloss,
-                 r.armature, coupler_mass, s.coupler.half_length_m[i], s.coupler.radius_m};
+                 r.armature, coupler_mass, s.coupler.part_length_m[i], s.coupler.radius_m};
   return out;
 }
 
@@ -79,7 +79,7 @@ Cell BuildCell(const Scenario& s) {
         s.robots[i].T_W_M.rotation().transpose() * Eigen::Vector3d(0, 0, -s.physics.gravity_m_s2);
     cell.controllers[i] = std::make_unique<GravityController>(BuildControllerMjcf(c, g_M));
   }
-  cell.grip_E1 = Eigen::Vector3d(0, 0, s.coupler.half_length_m[0]);
+  cell.grip_E1 = Eigen::Vector3d(0, 0, s.coupler.part_length_m[0]);
   // Home: both arms from their seeds, robot 2 closing the chain through the true coupler.
   const PlanningCell planning = MakePlanningCell(cell, s);
   cell.home.T_W_E1 = s.op.T_W_E1_home;

@@ -39,7 +39,7 @@ TEST(GravityController, PayloadErrorShowsAtTheShoulder) {
   // Shoulder-lift axis is horizontal; the coupler's centre is ~0.6 m out horizontally.
   const Pose T_M_E = exact.truth[0].Fk(q);
   const Pose T_M_L1 = exact.truth[0].FkAll(q)[1];
-  const Eigen::Vector3d com = T_M_E * Eigen::Vector3d(0, 0, 0.5 * s.coupler.half_length_m[0]);
+  const Eigen::Vector3d com = T_M_E * Eigen::Vector3d(0, 0, 0.5 * s.coupler.part_length_m[0]);
   const Eigen::Vector3d axis = T_M_L1.rotation().col(2);
   const Eigen::Vector3d f(0, 0, -9.81);
   const double expected = -axis.dot((com - T_M_L1.translation()).cross(f));

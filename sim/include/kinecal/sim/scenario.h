@@ -53,7 +53,7 @@ struct CouplerSpec {
   std::string file;        ///< resolved path of the coupler description
   std::string name;
   double radius_m = 0.032;
-  double half_length_m[2] = {0.0129, 0.0129};  ///< along +z of E1 (master) and of E2 (tool)
+  double part_length_m[2] = {0.0129, 0.0129};  ///< each half's length along +z of E1 (master), E2 (tool)
   double mass_kg[2] = {0.2, 0.2};
   Pose T_E1_E2;            ///< the true coupler pose: flange 2 in flange 1
 };
