@@ -4,7 +4,7 @@
 // Floors (issue 4): harness >= 0.85x bare steps/s; paper scenario end to end < 5 s on one core.
 #include <benchmark/benchmark.h>
 
-#include <chrono>
+#include <ctime>
 
 #include "kinecal/sim/experiment.h"
 #include "kinecal/sim/simulate.h"
@@ -17,8 +17,11 @@ std::string ScenarioPath(const std::string& name) {
   return std::string(KINECAL_SOURCE_DIR) + "/scenarios/" + name + ".yaml";
 }
 
-double Seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
-  return std::chrono::duration<double>(b - a).count();
+// This thread's CPU time [s]: on a shared machine wall time mostly measures the other processes.
+double CpuSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 // mj_step alone on the cell's model: contacts off as in the harness, gravity held by a constant
@@ -55,18 +58,19 @@ void BM_HarnessVsBare(benchmark::State& state) {
   for (auto _ : state) {
     SessionResult out;
     std::string message;
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = CpuSeconds();
     if (!RunSession(cell, s, plan.targets, "calibration", options, &out, &message)) {
       state.SkipWithError(message.c_str());
       return;
     }
-    const auto t1 = std::chrono::steady_clock::now();
+    const double t1 = CpuSeconds();
     bare_steps += BareSteps(cell, out.steps);
-    const auto t2 = std::chrono::steady_clock::now();
+    const double t2 = CpuSeconds();
     harness_steps += out.steps;
-    harness_s += Seconds(t0, t1);
-    bare_s += Seconds(t1, t2);
+    harness_s += t1 - t0;
+    bare_s += t2 - t1;
   }
+  // Steps per CPU second of each loop.
   state.counters["harness_steps_per_s"] = harness_steps / harness_s;
   state.counters["bare_steps_per_s"] = bare_steps / bare_s;
   state.counters["ratio"] = (harness_steps / harness_s) / (bare_steps / bare_s);
