@@ -22,29 +22,27 @@ const std::vector<double> kUrAlpha = {M_PI / 2, 0, 0, M_PI / 2, -M_PI / 2, 0};
 const std::vector<double> kUr5eD = {0.1625, 0, 0, 0.1333, 0.0997, 0.0996};
 const std::vector<double> kUr5eA = {0, -0.425, -0.3922, 0, 0, 0};
 
-TEST(RobotModelTest, Ur10FkEqualsStandardDhChain) {
-  const RobotModel model = RobotModel::FromUrdfFile(SourcePath("models/ur10/ur10.urdf"));
+/// FK of the URDF at random configurations equals the standard DH chain to 1e-9 m / 1e-9 rad.
+void ExpectFkEqualsDh(const std::string& urdf, const std::vector<double>& d,
+                      const std::vector<double>& a, uint64_t seed, int samples) {
+  const RobotModel model = RobotModel::FromUrdfFile(SourcePath(urdf));
   ASSERT_EQ(model.dof(), 6);
-  std::mt19937_64 rng(42);
+  std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-M_PI, M_PI);
-  for (int k = 0; k < 200; ++k) {
+  for (int k = 0; k < samples; ++k) {
     std::vector<double> q(6);
     Eigen::VectorXd qv(6);
     for (int i = 0; i < 6; ++i) qv[i] = q[i] = u(rng);
-    EXPECT_TRUE(PoseNear(model.Fk(qv), DhChain(q, kUr10D, kUr10A, kUrAlpha), 1e-9, 1e-9));
+    EXPECT_TRUE(PoseNear(model.Fk(qv), DhChain(q, d, a, kUrAlpha), 1e-9, 1e-9)) << urdf;
   }
 }
 
+TEST(RobotModelTest, Ur10FkEqualsStandardDhChain) {
+  ExpectFkEqualsDh("models/ur10/ur10.urdf", kUr10D, kUr10A, 42, 200);
+}
+
 TEST(RobotModelTest, Ur5eFkEqualsStandardDhChain) {
-  const RobotModel model = RobotModel::FromUrdfFile(SourcePath("models/ur5e/ur5e.urdf"));
-  std::mt19937_64 rng(43);
-  std::uniform_real_distribution<double> u(-M_PI, M_PI);
-  for (int k = 0; k < 100; ++k) {
-    std::vector<double> q(6);
-    Eigen::VectorXd qv(6);
-    for (int i = 0; i < 6; ++i) qv[i] = q[i] = u(rng);
-    EXPECT_TRUE(PoseNear(model.Fk(qv), DhChain(q, kUr5eD, kUr5eA, kUrAlpha), 1e-9, 1e-9));
-  }
+  ExpectFkEqualsDh("models/ur5e/ur5e.urdf", kUr5eD, kUr5eA, 43, 100);
 }
 
 TEST(RobotModelTest, Ur10LimitsFromUrdf) {
