@@ -1,5 +1,6 @@
 #include "kinecal/study/budget.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -82,20 +83,31 @@ BudgetTable MakeBudgetTable(const std::vector<PointSummary>& points, const std::
   BudgetTable t;
   t.none = LineOf(names.front(), points.front());
   t.all = LineOf(names.back(), points.back());
+  // A source's contribution is what it adds to the floor ("none") in quadrature.
+  auto excess = [](double alone, double floor) {
+    if (!std::isfinite(alone)) return 0.0;
+    const double f = std::isfinite(floor) ? floor : 0.0;
+    return std::max(0.0, alone * alone - f * f);
+  };
+  std::vector<double> ex_mm, ex_deg;
   double sum_mm = 0, sum_deg = 0;
   for (std::size_t i = 0; i < ErrorSources().size(); ++i) {
     BudgetLine l = LineOf(names[i + 1], points[i + 1]);
     l.present = ScenarioHasSource(yaml_text, ErrorSources()[i]);
-    if (std::isfinite(l.median_mm)) sum_mm += l.median_mm * l.median_mm;
-    if (std::isfinite(l.median_deg)) sum_deg += l.median_deg * l.median_deg;
+    ex_mm.push_back(l.present ? excess(l.median_mm, t.none.median_mm) : 0.0);
+    ex_deg.push_back(l.present ? excess(l.median_deg, t.none.median_deg) : 0.0);
+    sum_mm += ex_mm.back();
+    sum_deg += ex_deg.back();
     t.sources.push_back(l);
   }
-  for (BudgetLine& l : t.sources) {
-    l.share_mm = sum_mm > 0 && std::isfinite(l.median_mm) ? l.median_mm * l.median_mm / sum_mm : 0;
-    l.share_deg = sum_deg > 0 && std::isfinite(l.median_deg) ? l.median_deg * l.median_deg / sum_deg : 0;
+  for (std::size_t i = 0; i < t.sources.size(); ++i) {
+    t.sources[i].share_mm = sum_mm > 0 ? ex_mm[i] / sum_mm : 0.0;
+    t.sources[i].share_deg = sum_deg > 0 ? ex_deg[i] / sum_deg : 0.0;
   }
-  t.rss_median_mm = std::sqrt(sum_mm);
-  t.rss_median_deg = std::sqrt(sum_deg);
+  const double floor_mm = std::isfinite(t.none.median_mm) ? t.none.median_mm : 0.0;
+  const double floor_deg = std::isfinite(t.none.median_deg) ? t.none.median_deg : 0.0;
+  t.rss_median_mm = std::sqrt(floor_mm * floor_mm + sum_mm);
+  t.rss_median_deg = std::sqrt(floor_deg * floor_deg + sum_deg);
   return t;
 }
 
@@ -124,7 +136,9 @@ nlohmann::json ToJson(const BudgetTable& t) {
   j["all"] = LineJson(t.all, false);
   j["rss_median_mm"] = Num(t.rss_median_mm);
   j["rss_median_deg"] = Num(t.rss_median_deg);
-  j["share_definition"] = "median(source alone)^2 / sum over sources of median(alone)^2";
+  j["share_definition"] =
+      "excess_i = max(0, median(source i alone)^2 - median(none)^2), 0 for a source the scenario "
+      "lacks; share_i = excess_i / sum_j excess_j";
   return j;
 }
 
@@ -153,9 +167,11 @@ std::string BudgetMarkdown(const BudgetTable& t) {
   }
   row(t.all, "-", "-");
   std::snprintf(buf, sizeof buf,
-                "\nRoot sum of squares of the sources' medians: %.4g mm / %.4g deg, beside all "
-                "sources together: %.4g mm / %.4g deg (close when the sources add in quadrature). "
-                "\"none\" is the floor of the simulation and pipeline themselves.\n",
+                "\nShare: what a source alone adds to the floor (\"none\": the simulation and pipeline "
+                "themselves) in quadrature, max(0, median_alone^2 - median_none^2), over the sum "
+                "for all sources. The floor and the sources added in quadrature give %.4g mm / "
+                "%.4g deg, beside all sources together: %.4g mm / %.4g deg (close when the "
+                "sources are independent).\n",
                 t.rss_median_mm, t.rss_median_deg, t.all.median_mm, t.all.median_deg);
   out += buf;
   return out;

@@ -33,15 +33,20 @@ std::string Fmt(double x) {
   return buf;
 }
 
-// A gnuplot single-quoted string.
-std::string GpQuote(const std::string& s) {
+// `s` in single quotes, each quote inside replaced by `escaped` ('' for gnuplot, '\'' for sh).
+std::string SingleQuoted(const std::string& s, const std::string& escaped) {
   std::string out = "'";
   for (char c : s) {
-    if (c == '\'') out += "''";
-    else out += c;
+    if (c == '\'') {
+      out += escaped;
+    } else {
+      out += c;
+    }
   }
   return out + "'";
 }
+
+std::string GpQuote(const std::string& s) { return SingleQuoted(s, "''"); }
 
 // A data-file token: double-quoted, without quotes or whitespace inside.
 std::string DataToken(const std::string& s) {
@@ -50,14 +55,7 @@ std::string DataToken(const std::string& s) {
   return out + "\"";
 }
 
-std::string ShellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'') out += "'\\''";
-    else out += c;
-  }
-  return out + "'";
-}
+std::string ShellQuote(const std::string& s) { return SingleQuoted(s, "'\\''"); }
 
 const char* kTerminal =
     "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) { set terminal pngcairo size 900,520 noenhanced } "

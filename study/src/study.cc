@@ -433,6 +433,7 @@ FinishedStudy FinishStudy(const std::string& dir, const ReportOptions& report) {
   }
   WriteFileAtomic((fs::path(dir) / "summary.json").string(), s.dump(2) + "\n");
   WriteReport(dir, in, rows, fin.points, report);
+  fin.rows = std::move(rows);
   return fin;
 }
 

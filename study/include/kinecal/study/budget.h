@@ -36,8 +36,9 @@ std::string BudgetScenario(const std::string& yaml_text, const std::string& poin
 /// Whether the scenario turns the source on at all (a source it does not have contributes 0).
 bool ScenarioHasSource(const std::string& yaml_text, const ErrorSource& source);
 
-/// One source's contribution: its errors alone and its share of the sum of squares of all the
-/// sources' medians (sources assumed independent, adding in quadrature).
+/// One source's contribution: its errors alone and its share of the error the sources add to the
+/// floor ("none") in quadrature: excess_i = max(0, median_i^2 - median_none^2) (0 for a source
+/// the scenario lacks), share_i = excess_i / sum_j excess_j.
 struct BudgetLine {
   std::string source;
   bool present = true;
@@ -48,8 +49,8 @@ struct BudgetLine {
 struct BudgetTable {
   std::vector<BudgetLine> sources;  ///< in ErrorSources() order
   BudgetLine none, all;             ///< every source off / all on (share: none)
-  /// sqrt(sum of the sources' squared medians), beside all.median: close if the sources add in
-  /// quadrature.
+  /// sqrt(median_none^2 + sum_i excess_i), beside all.median: close if the sources are
+  /// independent and add in quadrature.
   double rss_median_mm = 0, rss_median_deg = 0;
 };
 
