@@ -1,5 +1,6 @@
 #include "kinecal/study/study.h"
 
+#include <malloc.h>
 #include <sys/resource.h>
 #include <yaml-cpp/yaml.h>
 
@@ -327,6 +328,10 @@ StudyOutcome RunStudy(const StudySpec& spec, const StudyOptions& options) {
       if (k >= pending.size()) return;
       const auto t0 = Clock::now();
       TrialRow row = RunTrial(plan, pending[k].first, pending[k].second);
+      // A trial allocates tens of MB (logs, trajectories) in its thread's malloc arena; hand the
+      // freed pages back so that memory stays flat in the number of trials (glibc fragments
+      // otherwise). Counted as study machinery below.
+      malloc_trim(0);
       const auto t1 = Clock::now();
       std::lock_guard<std::mutex> lock(mutex);
       try {
@@ -342,7 +347,7 @@ StudyOutcome RunStudy(const StudySpec& spec, const StudyOptions& options) {
       // The trial's own time is RunExperiment's; the rest (scenario copy, row, write, progress)
       // is the study's machinery.
       const double trial_s = Seconds(t0, t1);
-      const double experiment = std::min(trial_s, row.trial_wall_s);
+      const double experiment = std::min(trial_s, row.trial_wall_s);  // the rest: trim, row
       experiment_s += experiment;
       machinery_s += (trial_s - experiment) + Seconds(t1, t2);
       ++out.run;

@@ -13,6 +13,7 @@
 #include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
 #include "kinecal/study/seed.h"
+#include "h5_testing.h"
 #include "study_testing.h"
 
 namespace kinecal::study {
@@ -57,6 +58,9 @@ TEST(Study, SameResultsWithOneAndTwoJobsAndFailedTrialsAreRows) {
   EXPECT_TRUE(one.finished.complete);
   EXPECT_EQ(Comparable(dir + "/j1"), Comparable(dir + "/j2"));
   EXPECT_EQ(ReadFile(dir + "/j1/summary.json"), ReadFile(dir + "/j2/summary.json"));
+  const auto h5_one = testing::ReadTrialsH5(dir + "/j1/results.h5", {"sim_wall_s", "trial_wall_s"});
+  EXPECT_EQ(h5_one.size(), 2u + 1u + 3u + kNumberColumns);  // point, trial, key, seed/status/message
+  EXPECT_EQ(h5_one, testing::ReadTrialsH5(dir + "/j2/results.h5", {"sim_wall_s", "trial_wall_s"}));
   const std::vector<TrialRow>& rows = one.finished.rows;
   ASSERT_EQ(rows.size(), 4u);
   const std::uint64_t seed = PlanStudy(Spec(scenario)).seed;
@@ -121,6 +125,8 @@ TEST(Study, ShardsMergeIntoTheUnshardedStudy) {
   EXPECT_TRUE(merged.complete);
   EXPECT_EQ(Comparable(dir + "/merged"), Comparable(dir + "/whole"));
   EXPECT_EQ(ReadFile(dir + "/merged/summary.json"), ReadFile(dir + "/whole/summary.json"));
+  EXPECT_EQ(testing::ReadTrialsH5(dir + "/merged/results.h5", {"sim_wall_s", "trial_wall_s"}),
+            testing::ReadTrialsH5(dir + "/whole/results.h5", {"sim_wall_s", "trial_wall_s"}));
   // One shard alone is incomplete; a shard of another study is refused.
   EXPECT_FALSE(MergeStudies({dir + "/shard0"}, dir + "/half", report).complete);
   EXPECT_THROW(MergeStudies({dir + "/shard0", dir + "/shard0"}, dir + "/twice", report), InputError);
