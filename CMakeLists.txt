@@ -13,6 +13,7 @@ option(KINECAL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(KINECAL_BUILD_SIM "Build the MuJoCo simulator (sim/)" ON)
 option(KINECAL_BUILD_TESTS "Build the tests" ON)
 option(KINECAL_BUILD_BENCH "Build the benchmarks" ON)
+option(KINECAL_WITH_MPI "kinecal montecarlo across MPI ranks (needs an MPI, e.g. OpenMPI)" OFF)
 
 # Warnings for our own targets only.
 add_library(kinecal_warnings INTERFACE)

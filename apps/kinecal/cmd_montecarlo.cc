@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <thread>
@@ -17,8 +18,51 @@
 #include "kinecal/study/compare.h"
 #include "kinecal/study/study.h"
 
+#ifdef KINECAL_HAVE_MPI
+#include <mpi.h>
+#endif
+
 namespace kinecal::cli {
 namespace {
+
+namespace fs = std::filesystem;
+
+#ifdef KINECAL_HAVE_MPI
+// MPI_Init / MPI_Finalize around one montecarlo command (a process started without mpirun is a
+// world of one rank).
+class MpiSession {
+ public:
+  MpiSession() {
+    MPI_Init(nullptr, nullptr);
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+    MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  }
+  ~MpiSession() { MPI_Finalize(); }
+  MpiSession(const MpiSession&) = delete;
+  MpiSession& operator=(const MpiSession&) = delete;
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+
+ private:
+  int rank_ = 0, size_ = 1;
+};
+
+int AllMax(int x) {
+  int y = x;
+  MPI_Allreduce(&x, &y, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  return y;
+}
+
+int FromRoot(int x) {
+  MPI_Bcast(&x, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  return x;
+}
+#endif
+
+// Rank r's shard directory under an MPI study's DIR.
+std::string RankDir(const std::string& out, int rank, int size) {
+  return (fs::path(out) / "ranks" / ("rank-" + std::to_string(rank) + "-of-" + std::to_string(size))).string();
+}
 
 void ParseShard(const std::string& arg, int* index, int* count) {
   const std::size_t slash = arg.find('/');
@@ -55,16 +99,39 @@ study::ReportOptions ReportOptionsFrom(bool no_plots, const std::string& gnuplot
   return r;
 }
 
+struct MontecarloArgs {
+  std::string scenario, out, shard, compare, write_baseline, gnuplot = "gnuplot";
+  std::vector<std::string> sweeps, sets;
+  int trials = 0, jobs = 0;
+  bool budget = false, no_plots = false, quiet = false;
+};
+
+// The end of a study: the per-point summary, --write-baseline, --compare; the exit code.
+int Conclude(const MontecarloArgs& args, const study::StudySpec& spec,
+             const study::FinishedStudy& finished, const study::Baseline& baseline) {
+  PrintSummary(finished);
+  const std::string name = finished.summary.at("scenario").get<std::string>();
+  if (!args.write_baseline.empty()) {
+    WriteFileAtomic(args.write_baseline,
+                    study::BaselineJson(name, spec.trials, spec.sets, study::Tolerance{},
+                                        finished.points)
+                            .dump(2) +
+                        "\n");
+    std::printf("baseline written to %s\n", args.write_baseline.c_str());
+  }
+  if (!args.compare.empty()) {
+    const study::Comparison c = study::CompareWithBaseline(baseline, name, spec.trials, spec.sets,
+                                                           finished.points, args.compare);
+    std::printf("Comparison with %s:\n%s", args.compare.c_str(), c.report.c_str());
+    if (!c.ok()) return kExitRegression;
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 RunFn AddMontecarloCommand(CLI::App& app) {
-  struct Args {
-    std::string scenario, out, shard, compare, write_baseline, gnuplot = "gnuplot";
-    std::vector<std::string> sweeps, sets;
-    int trials = 0, jobs = 0;
-    bool budget = false, no_plots = false, quiet = false;
-  };
-  auto args = std::make_shared<Args>();
+  auto args = std::make_shared<MontecarloArgs>();
   CLI::App* sub = app.add_subcommand(
       "montecarlo", "Monte Carlo study: many simulated experiments, optionally over a grid of scenario keys");
   sub->add_option("scenario", args->scenario, "scenario YAML file")->required();
@@ -113,28 +180,71 @@ RunFn AddMontecarloCommand(CLI::App& app) {
       study::CheckBaselineMatches(baseline, study::PlanStudy(spec).scenario_name, spec.trials,
                                   spec.sets, args->compare);
     }
-    const study::StudyOutcome out = study::RunStudy(spec, options);
-    PrintSummary(out.finished);
-    std::printf("%zu trials run (%zu failed), %zu already done; %.2f trials/s with %d jobs; "
-                "results in %s\n",
-                out.run, out.failed, out.skipped, out.timing.trials_per_s, options.jobs,
-                args->out.c_str());
-    const std::string name = out.finished.summary.at("scenario").get<std::string>();
-    if (!args->write_baseline.empty()) {
-      WriteFileAtomic(args->write_baseline,
-                      study::BaselineJson(name, spec.trials, spec.sets, study::Tolerance{},
-                                          out.finished.points)
-                              .dump(2) +
-                          "\n");
-      std::printf("baseline written to %s\n", args->write_baseline.c_str());
+    int rank = 0, size = 1;
+#ifdef KINECAL_HAVE_MPI
+    MpiSession mpi;
+    rank = mpi.rank();
+    size = mpi.size();
+#endif
+    if (size > 1) {
+      // Under mpirun each rank runs shard rank/size into its own directory; rank 0 merges.
+      if (!args->shard.empty()) {
+        throw InputError("--shard", 0, "", "cannot be combined with several MPI ranks");
+      }
+      spec.shard_index = rank;
+      spec.shard_count = size;
+      options.out_dir = RankDir(args->out, rank, size);
+      if (rank != 0) options.progress = nullptr;
     }
-    if (!args->compare.empty()) {
-      const study::Comparison c = study::CompareWithBaseline(
-          baseline, name, spec.trials, spec.sets, out.finished.points, args->compare);
-      std::printf("Comparison with %s:\n%s", args->compare.c_str(), c.report.c_str());
-      if (!c.ok()) return int{kExitRegression};
+    study::FinishedStudy finished;
+    int code = kExitOk;
+    std::string error;
+    try {
+      const study::StudyOutcome out = study::RunStudy(spec, options);
+      finished = out.finished;
+      std::printf("%s%zu trials run (%zu failed), %zu already done; %.2f trials/s with %d jobs; "
+                  "results in %s\n",
+                  size > 1 ? ("rank " + std::to_string(rank) + ": ").c_str() : "", out.run,
+                  out.failed, out.skipped, out.timing.trials_per_s, options.jobs,
+                  options.out_dir.c_str());
+    } catch (const InputError& e) {
+      if (size == 1) throw;
+      code = kExitBadInput;
+      error = e.what();
+    } catch (const std::exception& e) {
+      if (size == 1) throw;
+      code = kExitFailure;
+      error = std::string("kinecal: error: ") + e.what();
     }
-    return int{kExitOk};
+#ifdef KINECAL_HAVE_MPI
+    if (size > 1) {
+      const int worst = AllMax(code);
+      const int root_code = FromRoot(code);
+      // One message per distinct failure: rank 0's, or a failing rank's when rank 0 was fine.
+      if (code != kExitOk && (rank == 0 || root_code == kExitOk)) {
+        std::fprintf(stderr, "rank %d: %s\n", rank, error.c_str());
+      }
+      if (worst != kExitOk) return worst;
+      if (rank == 0) {
+        std::vector<std::string> dirs;
+        for (int r = 0; r < size; ++r) dirs.push_back(RankDir(args->out, r, size));
+        try {
+          finished = study::MergeStudies(dirs, args->out, options.report);
+          std::printf("merged %d ranks into %s\n", size, args->out.c_str());
+          code = Conclude(*args, spec, finished, baseline);
+        } catch (const InputError& e) {
+          std::fprintf(stderr, "%s\n", e.what());
+          code = kExitBadInput;
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "kinecal: error: %s\n", e.what());
+          code = kExitFailure;
+        }
+      }
+      return FromRoot(code);
+    }
+#endif
+    (void)code;  // read by the MPI path only
+    return Conclude(*args, spec, finished, baseline);
   };
 }
 

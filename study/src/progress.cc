@@ -80,7 +80,8 @@ void ProgressPrinter::Print(bool force) {
   const double since = state_.elapsed_s - last_print_s_;
   if (tty_) {
     if (!force && since < kBarInterval && state_.skipped + state_.done < state_.total) return;
-    std::fprintf(out_, "\r%s", ProgressBar(state_, kBarWidth).c_str());
+    // "\033[K" clears what a longer previous bar left at the end of the line.
+    std::fprintf(out_, "\r%s\033[K", ProgressBar(state_, kBarWidth).c_str());
   } else {
     const std::size_t step = std::max<std::size_t>(
         1, static_cast<std::size_t>(kPlainLineFraction * static_cast<double>(state_.total)));
