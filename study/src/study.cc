@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -30,6 +31,13 @@ using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
+}
+
+// CPU time of the calling thread [s].
+double ThreadCpuSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 const char* StatusName(sim::ExperimentStatus s) {
@@ -275,6 +283,8 @@ nlohmann::json ToJson(const StudyTiming& t) {
           {"experiment_s", t.experiment_s},
           {"machinery_s", t.machinery_s},
           {"overhead_fraction", t.overhead_fraction},
+          {"trials_cpu_s", t.trials_cpu_s},
+          {"cpu_per_wall", t.cpu_per_wall},
           {"setup_s", t.setup_s},
           {"finish_s", t.finish_s},
           {"max_rss_kb", t.max_rss_kb}};
@@ -320,14 +330,16 @@ StudyOutcome RunStudy(const StudySpec& spec, const StudyOptions& options) {
 
   std::atomic<std::size_t> next{0};
   std::mutex mutex;  // guards log, progress, out.failed, the timing sums and first_error
-  double experiment_s = 0, machinery_s = 0;
+  double experiment_s = 0, machinery_s = 0, cpu_s = 0;
   std::string first_error;
   auto worker = [&]() {
     for (;;) {
       const std::size_t k = next.fetch_add(1);
       if (k >= pending.size()) return;
       const auto t0 = Clock::now();
+      const double cpu0 = ThreadCpuSeconds();
       TrialRow row = RunTrial(plan, pending[k].first, pending[k].second);
+      const double cpu = ThreadCpuSeconds() - cpu0;
       // A trial allocates tens of MB (logs, trajectories) in its thread's malloc arena; hand the
       // freed pages back so that memory stays flat in the number of trials (glibc fragments
       // otherwise). Counted as study machinery below.
@@ -350,6 +362,7 @@ StudyOutcome RunStudy(const StudySpec& spec, const StudyOptions& options) {
       const double experiment = std::min(trial_s, row.trial_wall_s);  // the rest: trim, row
       experiment_s += experiment;
       machinery_s += (trial_s - experiment) + Seconds(t1, t2);
+      cpu_s += cpu;
       ++out.run;
     }
   };
@@ -371,6 +384,8 @@ StudyOutcome RunStudy(const StudySpec& spec, const StudyOptions& options) {
   tm.experiment_s = experiment_s;
   tm.machinery_s = machinery_s;
   tm.overhead_fraction = experiment_s > 0 ? machinery_s / experiment_s : 0;
+  tm.trials_cpu_s = cpu_s;
+  tm.cpu_per_wall = tm.trials_wall_s > 0 ? cpu_s / tm.trials_wall_s : 0;
   tm.finish_s = Seconds(t_finish, t_end);
   tm.wall_s = Seconds(t_start, t_end);
   tm.max_rss_kb = MaxRssKb();

@@ -86,6 +86,10 @@ struct StudyTiming {
   double experiment_s = 0;     ///< sum over trials of RunExperiment's time
   double machinery_s = 0;      ///< sum over trials of the study's own per-trial work
   double overhead_fraction = 0;  ///< machinery_s / experiment_s
+  /// CPU time the worker threads spent in trials, and its ratio to trials_wall_s: about --jobs
+  /// when the cores are free, less on a machine shared with other work (which then also bounds
+  /// the speed-up of more jobs).
+  double trials_cpu_s = 0, cpu_per_wall = 0;
   double setup_s = 0, finish_s = 0;  ///< planning / writing results, summary and report
   long max_rss_kb = 0;         ///< peak resident memory of the process
 };
