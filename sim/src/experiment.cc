@@ -171,10 +171,10 @@ std::string DescribeExperiment(const ExperimentReport& r) {
   const nlohmann::json stats = SimStatsJson(r.sim, true);
   std::snprintf(buf, sizeof buf,
                 "Simulated %s (seed %llu): %.1f s of motion, closure error %.2f um while "
-                "guiding, %.2f um at rest; %.2f s wall (%.0f steps/s)\n",
+                "guiding, %.2f um at rest; %.2f s wall, %.2f s CPU (%.0f steps/s)\n",
                 r.sim.scenario.name.c_str(), static_cast<unsigned long long>(r.sim.scenario.seed),
                 stats["simulated_time_s"].get<double>(), stats["closure_moving_mm"].get<double>() * 1e3,
-                stats["closure_rest_mm"].get<double>() * 1e3, r.sim.wall_time_s,
+                stats["closure_rest_mm"].get<double>() * 1e3, r.sim.wall_time_s, r.sim.cpu_time_s,
                 stats["steps_per_s"].get<double>());
   out += buf;
   if (r.status == ExperimentStatus::kBadScenario || r.status == ExperimentStatus::kDiverged) {

@@ -89,6 +89,7 @@ nlohmann::json SimStatsJson(const SimulationResult& r, bool with_wall_time) {
                       {"evaluation", SessionStatsJson(r.evaluation)}};
   if (with_wall_time) {
     j["wall_time_s"] = r.wall_time_s;
+    j["cpu_time_s"] = r.cpu_time_s;
     j["planning_wall_s"] = r.planning_wall_s;
     j["stepping_wall_s"] = r.stepping_wall_s;
     j["steps_per_s"] =

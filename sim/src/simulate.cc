@@ -1,6 +1,7 @@
 #include "kinecal/sim/simulate.h"
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -206,6 +207,7 @@ bool RunSession(Cell& cell, const Scenario& s, const std::vector<PlannedTarget>&
 
 SimulationResult Simulate(const Scenario& scenario, const SimulateOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   SimulationResult result;
   result.scenario = scenario;
   Cell cell = BuildCell(scenario);
@@ -244,6 +246,7 @@ SimulationResult Simulate(const Scenario& scenario, const SimulateOptions& optio
   }
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  result.cpu_time_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   return result;
 }
 

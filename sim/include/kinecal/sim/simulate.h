@@ -77,6 +77,7 @@ struct SimulationResult {
   double wall_time_s = 0.0;           ///< excluded from every file (not reproducible)
   double planning_wall_s = 0.0;       ///< of which planning the operator's targets
   double stepping_wall_s = 0.0;       ///< of which running the sessions
+  double cpu_time_s = 0.0;            ///< process CPU time of the whole simulation (not in files)
   long steps = 0;
   std::string mjcf;
 };
