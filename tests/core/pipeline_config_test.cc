@@ -24,26 +24,14 @@ void ExpectConfigError(const std::string& yaml, int line, const std::string& fie
   }
 }
 
-TEST(PipelineConfigTest, EmptyFileGivesTheDefaults) {
-  const PipelineConfig c = ParsePipelineConfig("# all defaults\n", "config.yaml");
-  const PipelineConfig d;
-  EXPECT_EQ(c.merge.max_gap_s, d.merge.max_gap_s);
-  EXPECT_EQ(c.stationary.max_speed_rad_s, d.stationary.max_speed_rad_s);
-  EXPECT_EQ(c.clustering.radius_rad, d.clustering.radius_rad);
-  EXPECT_EQ(c.solve.min_samples, kDefaultMinPoses);
-  EXPECT_TRUE(c.robot1_calibration.empty());
-}
-
-// docs/pipeline.yaml lists every key with its default: it must parse to exactly the defaults.
-TEST(PipelineConfigTest, TheDocumentedDefaultsFileIsTheDefaults) {
-  const PipelineConfig c = LoadPipelineConfig(testing::SourcePath("docs/pipeline.yaml"));
-  const PipelineConfig d;
+void ExpectSameConfig(const PipelineConfig& c, const PipelineConfig& d) {
   EXPECT_EQ(c.merge.timeline, d.merge.timeline);
   EXPECT_EQ(c.merge.max_gap_s, d.merge.max_gap_s);
   EXPECT_EQ(c.stationary.enabled, d.stationary.enabled);
   EXPECT_EQ(c.stationary.velocity_window_s, d.stationary.velocity_window_s);
   EXPECT_EQ(c.stationary.max_speed_rad_s, d.stationary.max_speed_rad_s);
   EXPECT_EQ(c.stationary.min_dwell_s, d.stationary.min_dwell_s);
+  EXPECT_EQ(c.stationary.max_gap_s, d.stationary.max_gap_s);
   EXPECT_EQ(c.clustering.radius_rad, d.clustering.radius_rad);
   EXPECT_EQ(c.clustering.merge_returns, d.clustering.merge_returns);
   EXPECT_EQ(c.clustering.min_samples, d.clustering.min_samples);
@@ -51,7 +39,18 @@ TEST(PipelineConfigTest, TheDocumentedDefaultsFileIsTheDefaults) {
   EXPECT_EQ(c.solve.min_axis_spread, d.solve.min_axis_spread);
   EXPECT_EQ(c.solve.min_rotation_rad, d.solve.min_rotation_rad);
   EXPECT_EQ(c.solve.max_iterations, d.solve.max_iterations);
-  EXPECT_TRUE(c.robot1_calibration.empty());
+  EXPECT_EQ(c.robot1_calibration, d.robot1_calibration);
+  EXPECT_EQ(c.robot2_calibration, d.robot2_calibration);
+}
+
+TEST(PipelineConfigTest, EmptyFileGivesTheDefaults) {
+  ExpectSameConfig(ParsePipelineConfig("# all defaults\n", "config.yaml"), PipelineConfig());
+  EXPECT_EQ(PipelineConfig().solve.min_samples, kDefaultMinPoses);
+}
+
+// docs/pipeline.yaml lists every key with its default: it must parse to exactly the defaults.
+TEST(PipelineConfigTest, TheDocumentedDefaultsFileIsTheDefaults) {
+  ExpectSameConfig(LoadPipelineConfig(testing::SourcePath("docs/pipeline.yaml")), PipelineConfig());
 }
 
 TEST(PipelineConfigTest, ReadsEveryKey) {
