@@ -73,11 +73,16 @@ Eigen::MatrixXd RelativeAxes(const std::vector<PlannedTarget>& targets) {
   return axes;
 }
 
+// Plans the calibration session of a built cell from the scenario's seed, as Simulate does.
+PlanResult PlanCalibration(const Scenario& s, const Cell& cell) {
+  Rng rng(s.seed, "targets/calibration");
+  return PlanSession(MakePlanningCell(cell, s), s.op, s.op.calibration, cell.home, rng);
+}
+
 TEST(PlanSession, TargetsAreReachableWithinLimitsCollisionFreeAndSpread) {
   const Scenario s = testing::ShortScenario("paper_ur10_pair", 37, 21);
-  Cell cell = BuildCell(s);
-  Rng rng(s.seed, "targets/calibration");
-  const PlanResult plan = PlanSession(MakePlanningCell(cell, s), s.op, s.op.calibration, cell.home, rng);
+  const Cell cell = BuildCell(s);
+  const PlanResult plan = PlanCalibration(s, cell);
   ASSERT_TRUE(plan.ok) << plan.message;
   ASSERT_EQ(plan.targets.size(), 37u);
   for (const PlannedTarget& t : plan.targets) {
@@ -94,9 +99,8 @@ TEST(PlanSession, TargetsAreReachableWithinLimitsCollisionFreeAndSpread) {
 
 TEST(PlanSession, SingleAxisScriptIsDegenerate) {
   const Scenario s = testing::ShortScenario("degenerate_planar", 8, 4);
-  Cell cell = BuildCell(s);
-  Rng rng(s.seed, "targets/calibration");
-  const PlanResult plan = PlanSession(MakePlanningCell(cell, s), s.op, s.op.calibration, cell.home, rng);
+  const Cell cell = BuildCell(s);
+  const PlanResult plan = PlanCalibration(s, cell);
   ASSERT_TRUE(plan.ok) << plan.message;
   const Eigen::Vector3d sv = Eigen::JacobiSVD<Eigen::MatrixXd>(RelativeAxes(plan.targets)).singularValues();
   EXPECT_LT(sv[1] / sv[0], 1e-9);
