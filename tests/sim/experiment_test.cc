@@ -50,6 +50,34 @@ TEST(Experiment, PaperScenarioErrorAndSpread) {
   EXPECT_NE(DescribeExperiment(r).find("paper"), std::string::npos);
 }
 
+// The shipped scenarios at full size (37 + 21 poses; ~1.2 s CPU each).
+TEST(Experiment, FullIdealScenarioWithinFloors) {
+  const ExperimentReport r = RunExperiment(LoadScenario(testing::ScenarioPath("ideal")), {});
+  ASSERT_EQ(r.status, ExperimentStatus::kOk) << r.message;
+  EXPECT_LT(r.error_T_M1_M2.translation_mm, 0.01);
+  EXPECT_LT(r.error_T_M1_M2.rotation_deg, 0.001);
+  EXPECT_GE(r.calibration.counts.used, 30);
+  EXPECT_GE(r.evaluation.stats.samples, 18);
+}
+
+// Floors of the paper scenario (seed 2018): a millimetre-level true error (independent model:
+// 0.97 mm), the paper's statistic smaller than that error, closure within the weld floors.
+TEST(Experiment, FullPaperScenarioAgainstItsFloors) {
+  const ExperimentReport r =
+      RunExperiment(LoadScenario(testing::ScenarioPath("paper_ur10_pair")), {});
+  ASSERT_EQ(r.status, ExperimentStatus::kOk) << r.message;
+  EXPECT_GE(r.calibration.counts.used, 30);
+  EXPECT_GE(r.evaluation.stats.samples, 18);
+  EXPECT_GT(r.error_T_M1_M2.translation_mm, 0.3);
+  EXPECT_LT(r.error_T_M1_M2.translation_mm, 3.0);
+  EXPECT_LT(r.error_T_M1_M2.rotation_deg, 0.3);
+  EXPECT_GT(r.ratio_translation, 1.0);
+  EXPECT_LT(r.sim.calibration.max_closure_moving_m, 5e-6);
+  EXPECT_LT(r.sim.calibration.max_closure_rest_m, 1e-6);
+  RecordProperty("error_mm", std::to_string(r.error_T_M1_M2.translation_mm));
+  RecordProperty("spread_mm", std::to_string(r.spread_translation_mm));
+}
+
 TEST(Experiment, SingleAxisScriptIsDegenerate) {
   const Scenario s = EndToEnd("degenerate_planar", 8, 4);
   const ExperimentReport r = RunExperiment(s, {});
