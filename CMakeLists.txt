@@ -42,7 +42,7 @@ add_subdirectory(core)
 
 if(KINECAL_BUILD_SIM)
   find_package(mujoco 2.2 QUIET)
-  if(mujoco_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/src)
+  if(mujoco_FOUND)
     # Debian's libmujoco-dev 2.2.2 config lists /usr/include/libqhull_r/, which the package does
     # not install; drop include directories that do not exist.
     get_target_property(_mj_includes mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
