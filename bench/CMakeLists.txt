@@ -18,3 +18,12 @@ if(KINECAL_BENCH_OPENCV)
     target_include_directories(solver_bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   endif()
 endif()
+
+# Benchmarks (Google Benchmark).
+if(KINECAL_BUILD_SIM)
+  add_executable(sim_bench sim_bench.cc)
+  target_link_libraries(sim_bench PRIVATE kinecal::sim mujoco::mujoco benchmark::benchmark kinecal_warnings)
+  target_compile_definitions(sim_bench PRIVATE KINECAL_SOURCE_DIR="${KINECAL_SOURCE_DIR}")
+  # The bare loop uses sim's private MuJoCo loader, to run the very same model.
+  target_include_directories(sim_bench PRIVATE ${PROJECT_SOURCE_DIR}/sim/src)
+endif()
