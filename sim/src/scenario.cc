@@ -353,7 +353,7 @@ Scenario ParseScenario(const std::string& yaml, const std::string& source_name,
   const Reader r(source_name, base_dir);
   r.CheckKeys(root, "",
               {"name", "description", "seed", "robots", "coupler", "operator", "physics",
-               "pipeline", "method"});
+               "pipeline", "method", "cameras"});
   Scenario s;
   s.source = source_name;
   s.text = yaml;
@@ -550,6 +550,8 @@ std::string ScenarioToYaml(const Scenario& s, const std::array<DhDeltas, 2>& tru
   e << YAML::EndMap;
   if (!s.pipeline_yaml.empty()) e << YAML::Key << "pipeline" << YAML::Value << YAML::Load(s.pipeline_yaml);
   if (!s.method.empty()) e << YAML::Key << "method" << YAML::Value << s.method;
+  // The `cameras:` section belongs to the renderer (kinecal::render); carried through unchanged.
+  if (src.IsMap() && src["cameras"]) e << YAML::Key << "cameras" << YAML::Value << src["cameras"];
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
 }

@@ -107,6 +107,14 @@ bool RunSession(Cell& cell, const Scenario& s, const std::vector<PlannedTarget>&
   std::array<Eigen::VectorXd, 2> q_now = q_prev;
   for (int r = 0; r < 2; ++r) sim.SetJointTorques(r, cell.controllers[r]->Torque(q_now[r]));
   const long traj_every = std::max(1L, std::lround(1.0 / (options.trajectory_rate_hz * dt)));
+  const bool frames = options.on_frame && options.frame_rate_hz > 0.0;
+  const long frame_every = frames ? std::max(1L, std::lround(1.0 / (options.frame_rate_hz * dt))) : 0;
+  int current_target = 0;
+  auto notify = [&](const SessionObserver& observer, int pose) {
+    const Eigen::VectorXd q1 = sim.q(0), q2 = sim.q(1);
+    observer(SessionState{&name, pose, sim.time(), &q1, &q2});
+  };
+  if (frames) notify(options.on_frame, current_target);
 
   auto fail = [&](const std::string& what) {
     std::ostringstream msg;
@@ -160,12 +168,14 @@ bool RunSession(Cell& cell, const Scenario& s, const std::vector<PlannedTarget>&
     if (options.record_trajectory && sim.steps() % traj_every == 0) {
       out->trajectory.push_back({sim.time(), sim.q(0), sim.q(1)});
     }
+    if (frames && sim.steps() % frame_every == 0) notify(options.on_frame, current_target);
     return true;
   };
 
   const long move_steps = std::lround((op.move_s + op.hold_s) / dt);
   const long dwell_steps = std::lround(op.dwell_s / dt);
   for (std::size_t n = 0; n < targets.size(); ++n) {
+    current_target = static_cast<int>(n);
     const Pose T_start = sim.T_W_E(0);
     const PosePath path(T_start, targets[n].T_W_E1, op.move_s);
     const double t_move = sim.time();
@@ -192,7 +202,10 @@ bool RunSession(Cell& cell, const Scenario& s, const std::vector<PlannedTarget>&
       }
     }
     interval.end_s = sim.time();
-    if (interval.start_s >= 0.0) out->stationary.push_back(interval);
+    if (interval.start_s >= 0.0) {
+      out->stationary.push_back(interval);
+      if (options.on_stationary) notify(options.on_stationary, current_target);
+    }
   }
   for (int r = 0; r < 2; ++r) {
     out->packets[r] = streams[r].packets();

@@ -41,7 +41,7 @@ bool ToShape(const urdf::Geometry& g, const Pose& origin, LinkShape* out) {
   }
 }
 
-LinkData ReadLink(const urdf::Link& link, const std::string& path) {
+LinkData ReadLink(const urdf::Link& link, const std::string& path, ShapeSource source) {
   LinkData out;
   out.name = link.name;
   if (link.inertial) {
@@ -54,7 +54,9 @@ LinkData ReadLink(const urdf::Link& link, const std::string& path) {
     const Eigen::Matrix3d& R = T_link_inertial.rotation();
     out.inertia = R * I * R.transpose();
   }
-  const bool use_collisions = !link.collision_array.empty();
+  const bool use_collisions = source == ShapeSource::kCollision
+                                  ? !link.collision_array.empty()
+                                  : link.visual_array.empty();
   const std::size_t n = use_collisions ? link.collision_array.size() : link.visual_array.size();
   for (std::size_t i = 0; i < n; ++i) {
     const urdf::GeometrySharedPtr g =
@@ -74,7 +76,8 @@ LinkData ReadLink(const urdf::Link& link, const std::string& path) {
 
 }  // namespace
 
-std::vector<LinkData> ReadChainLinks(const std::string& urdf_path, const RobotModel& model) {
+std::vector<LinkData> ReadChainLinks(const std::string& urdf_path, const RobotModel& model,
+                                     ShapeSource source) {
   const urdf::ModelInterfaceSharedPtr urdf_model = urdf::parseURDF(ReadFile(urdf_path));
   if (!urdf_model) throw InputError(urdf_path, 0, "", "not a valid URDF");
   std::vector<LinkData> out;
@@ -83,7 +86,7 @@ std::vector<LinkData> ReadChainLinks(const std::string& urdf_path, const RobotMo
   for (const std::string& name : names) {
     const urdf::LinkConstSharedPtr link = urdf_model->getLink(name);
     if (!link) throw InputError(urdf_path, 0, "link", "link '" + name + "' not found");
-    out.push_back(ReadLink(*link, urdf_path));
+    out.push_back(ReadLink(*link, urdf_path, source));
   }
   return out;
 }

@@ -20,12 +20,18 @@ struct LinkData {
   double mass = 0.0;                 ///< 0: no inertial
   Eigen::Vector3d com = Eigen::Vector3d::Zero();           ///< in the link frame
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();       ///< about the CoM, in the link frame
-  std::vector<LinkShape> shapes;     ///< collision geometry (visuals if there is none)
+  std::vector<LinkShape> shapes;     ///< collision geometry (visuals if there is none), or the
+                                     ///< visuals when read with ShapeSource::kVisual
 };
+
+/// Which URDF geometry becomes LinkData::shapes: collision shapes for physics and planning, the
+/// (often longer) visual shapes for rendering (kinecal::render).
+enum class ShapeSource { kCollision, kVisual };
 
 /// The root link followed by each moving joint's child link of `model`, read from `urdf_path`.
 /// Inertia tensors are rotated from the URDF inertial frame into the link frame (I = R I' R^T).
 /// Throws InputError naming the file and link on an unreadable file or unsupported geometry.
-std::vector<LinkData> ReadChainLinks(const std::string& urdf_path, const RobotModel& model);
+std::vector<LinkData> ReadChainLinks(const std::string& urdf_path, const RobotModel& model,
+                                     ShapeSource source = ShapeSource::kCollision);
 
 }  // namespace kinecal::sim

@@ -103,6 +103,8 @@ struct Scenario {
   PhysicsSpec physics;
   std::string pipeline_yaml;        ///< the `pipeline:` section as YAML text ("" if absent)
   std::string method;               ///< the `method:` field ("" if absent)
+                                    ///< (a `cameras:` section is accepted but read from `text`
+                                    ///< by kinecal::render, not here)
   std::string text;                 ///< the YAML text it was parsed from (poses in the resolved
                                     ///< copy keep their written form, so they parse bit-exactly)
 };

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -81,9 +82,27 @@ struct SimulationResult {
   std::string mjcf;
 };
 
+/// The true state of a running session, as handed to SimulateOptions' observers.
+struct SessionState {
+  const std::string* session = nullptr;  ///< "calibration" or "evaluation"
+  int pose = 0;                          ///< index of the target being approached or held
+  double t = 0.0;                        ///< simulated time [s] since the session started
+  const Eigen::VectorXd* q1 = nullptr;   ///< true joint values of robot 1 [rad]
+  const Eigen::VectorXd* q2 = nullptr;   ///< and of robot 2
+};
+/// Called synchronously from the stepping loop; it must not keep the pointers.
+using SessionObserver = std::function<void(const SessionState&)>;
+
 struct SimulateOptions {
   bool record_trajectory = true;
   double trajectory_rate_hz = 125.0;
+  /// Called once per stationary pose, at the end of its dwell (released, at rest), with `pose`
+  /// the target index. Empty: not called.
+  SessionObserver on_stationary;
+  /// Called every 1 / frame_rate_hz of simulated time (and at the session start), with `pose`
+  /// the target being approached or held. Used for frame sequences of the motion.
+  SessionObserver on_frame;
+  double frame_rate_hz = 0.0;  ///< 0: on_frame is never called
 };
 
 /// Runs both sessions. Problems of the run itself (planning, divergence) come back as status and

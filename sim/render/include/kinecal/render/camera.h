@@ -1,0 +1,47 @@
+// Cameras of the cell, named in the scenario's `cameras:` section:
+//
+//   cameras:
+//     front:   {lookat_m: [0.7, 0, 0.45], distance_m: 3.4, azimuth_deg: 90, elevation_deg: -12}
+//     coupler: {lookat_body: r1_coupler, distance_m: 0.5, azimuth_deg: 60, elevation_deg: -20}
+//
+// Each is an orbit camera in the world frame W (MuJoCo's free camera): it looks at `lookat_m`
+// (or at the origin of the named body of the generated scene, wherever that body is) from
+// `distance_m` away; azimuth is about +z from +x, elevation from the xy plane (negative looks
+// down), so azimuth 90 looks along +y. `fovy_deg` is the vertical field of view (default 45).
+// A camera named "default" always exists unless the scenario defines its own: it looks at the
+// centre of the cell (midway between the bases, half the home height) from across the line
+// between the bases, far enough to see both arms.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "kinecal/sim/scenario.h"
+
+namespace kinecal::render {
+
+/// One orbit camera. Angles in rad, lengths in m.
+struct CameraSpec {
+  std::string name;
+  Eigen::Vector3d lookat_W = Eigen::Vector3d::Zero();  ///< used when lookat_body is empty
+  std::string lookat_body;                              ///< body name in the generated scene
+  double distance_m = 3.0;
+  double azimuth_rad = 0.0;
+  double elevation_rad = 0.0;
+  double fovy_rad = 0.785398163397448;  ///< 45 degrees
+};
+
+/// The camera looking at the centre of the cell (see the file comment), named "default".
+CameraSpec DefaultCamera(const sim::Scenario& scenario);
+
+/// The default camera followed by the scenario's cameras in file order (a scenario camera named
+/// "default" replaces the built-in one). Reads the `cameras:` section of scenario.text; throws
+/// InputError with file:line and the field for a malformed entry or an unknown key.
+std::vector<CameraSpec> ScenarioCameras(const sim::Scenario& scenario);
+
+/// The camera called `name`. Throws RenderError(kUnknownCamera) listing the available names.
+const CameraSpec& FindCamera(const std::vector<CameraSpec>& cameras, const std::string& name);
+
+}  // namespace kinecal::render

@@ -1,0 +1,81 @@
+// Offscreen pictures of the simulated cell through MuJoCo's renderer in an OSMesa context: no GPU
+// and no display needed (Mesa's llvmpipe rasterises on the CPU). Only this library touches
+// OpenGL; a simulation that takes no pictures never creates a context.
+//
+// What is drawn: both arms with the URDF visual shapes (UR light grey with light blue joint
+// caps), the coupler halves, a checkered floor at z = 0, and the base frames M_i and flange frames
+// E_i as axes (x red, y green, z blue). Kinematics come from the generated MJCF scene, so the
+// picture shows the TRUE robots of the cell at the given joint values.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "kinecal/render/camera.h"
+#include "kinecal/render/image.h"
+#include "kinecal/sim/scenario.h"
+#include "kinecal/sim/simulate.h"
+
+namespace kinecal::render {
+
+/// Settings fixed for the lifetime of a renderer (they size the GL buffers).
+struct RenderOptions {
+  int width = 640;           ///< pixels
+  int height = 480;          ///< pixels
+  int samples = 4;           ///< multisampling (anti-aliasing) of the offscreen buffer; 0 = off
+  bool draw_frames = true;   ///< base and flange axes
+  double base_axis_m = 0.25;    ///< axis length at the bases M_i
+  double flange_axis_m = 0.10;  ///< axis length at the flanges E_i
+};
+
+/// Text drawn in the top-left corner; empty fields are left out.
+struct Overlay {
+  std::string session;  ///< e.g. "calibration"
+  int pose = -1;        ///< target index; < 0: none
+  double time_s = -1.0; ///< simulated time; < 0: none
+  std::string camera;   ///< camera name; empty: none
+};
+
+/// The text line of an overlay ("calibration  pose 3  t 7.250 s  [front]").
+std::string OverlayText(const Overlay& overlay);
+
+/// Renders one cell. Owns its OSMesa context, MuJoCo's render context and a render-only copy of
+/// the scene; not thread-safe (one thread at a time may use a renderer; several renderers in one
+/// thread are fine, each makes its context current before it draws).
+class CellRenderer {
+ public:
+  /// Builds the renderer for the cell that sim::BuildCell made from `scenario`: cell.mjcf for the
+  /// kinematics, cell.truth and the scenario's URDF files for the visual shapes.
+  /// Throws RenderError: kNoOsMesa / kContext when no GL context or offscreen buffer of the asked
+  /// size can be made (the message says which), kModel when the scene cannot be decorated.
+  /// Throws std::invalid_argument for a size outside 1..kMaxImageSide.
+  CellRenderer(const sim::Scenario& scenario, const sim::Cell& cell, const RenderOptions& options);
+  ~CellRenderer();
+  CellRenderer(const CellRenderer&) = delete;
+  CellRenderer& operator=(const CellRenderer&) = delete;
+
+  /// Largest accepted width or height.
+  static constexpr int kMaxImageSide = 4096;
+
+  /// Puts the arms at joint values q1, q2 [rad] (forward kinematics only, no physics).
+  /// Throws std::invalid_argument if a vector has the wrong size.
+  void SetJointPositions(const Eigen::VectorXd& q1, const Eigen::VectorXd& q2);
+
+  /// The picture from `camera` at the current joint values, with `overlay` text if non-empty.
+  /// Throws RenderError(kModel) if the camera tracks a body the scene does not have.
+  Image Render(const CameraSpec& camera, const Overlay& overlay = {});
+
+  /// Which pixels show the arms or the coupler (non-black) and which do not (black): the same
+  /// view without floor, axes, lights or overlay, through MuJoCo's segmentation rendering.
+  Image RenderSilhouette(const CameraSpec& camera);
+
+  const RenderOptions& options() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace kinecal::render

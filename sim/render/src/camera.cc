@@ -1,0 +1,134 @@
+#include "kinecal/render/camera.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "kinecal/input_error.h"
+#include "kinecal/render/render_error.h"
+
+namespace kinecal::render {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+constexpr double kDefaultFovyDeg = 45.0;
+// The default camera: looks across the line between the bases from slightly above, and stands
+// back far enough that both arms (reach ~1.3 m around each base) fit the vertical field of view.
+constexpr double kDefaultElevationDeg = -18.0;
+constexpr double kDefaultArmReach_m = 1.0;
+constexpr double kDefaultFitMargin = 1.15;
+constexpr double kMinDistance_m = 1e-3;
+
+const char* const kCameraKeys[] = {"lookat_m", "lookat_body", "distance_m", "azimuth_deg",
+                                   "elevation_deg", "fovy_deg"};
+
+[[noreturn]] void Fail(const sim::Scenario& s, const YAML::Node& at, const std::string& field,
+                       const std::string& what) {
+  throw InputError(s.source, at.IsDefined() ? at.Mark().line + 1 : 0, field, field + ": " + what);
+}
+
+double Number(const sim::Scenario& s, const YAML::Node& n, const std::string& field) {
+  try {
+    return n.as<double>();
+  } catch (const YAML::Exception&) {
+    Fail(s, n, field, "expected a number");
+  }
+}
+
+CameraSpec ReadCamera(const sim::Scenario& s, const std::string& name, const YAML::Node& n,
+                      const std::string& path) {
+  if (!n.IsMap()) Fail(s, n, path, "expected a map of camera settings");
+  for (const auto& kv : n) {
+    const std::string key = kv.first.as<std::string>();
+    if (std::find(std::begin(kCameraKeys), std::end(kCameraKeys), key) == std::end(kCameraKeys)) {
+      Fail(s, kv.first, path + "." + key,
+           "unknown key (use lookat_m or lookat_body, distance_m, azimuth_deg, elevation_deg, "
+           "fovy_deg)");
+    }
+  }
+  CameraSpec c;
+  c.name = name;
+  const YAML::Node lookat = n["lookat_m"], body = n["lookat_body"];
+  if (lookat.IsDefined() == body.IsDefined()) {
+    Fail(s, n, path, "give exactly one of lookat_m and lookat_body");
+  }
+  if (lookat.IsDefined()) {
+    if (!lookat.IsSequence() || lookat.size() != 3) Fail(s, lookat, path + ".lookat_m", "expected [x, y, z]");
+    for (int i = 0; i < 3; ++i) c.lookat_W[i] = Number(s, lookat[i], path + ".lookat_m");
+  } else {
+    c.lookat_body = body.as<std::string>();
+  }
+  const YAML::Node distance = n["distance_m"];
+  if (!distance.IsDefined()) Fail(s, n, path + ".distance_m", "missing");
+  c.distance_m = Number(s, distance, path + ".distance_m");
+  if (!(c.distance_m >= kMinDistance_m)) Fail(s, distance, path + ".distance_m", "must be positive");
+  if (n["azimuth_deg"]) c.azimuth_rad = Number(s, n["azimuth_deg"], path + ".azimuth_deg") * kDegToRad;
+  if (n["elevation_deg"]) {
+    const double e = Number(s, n["elevation_deg"], path + ".elevation_deg");
+    if (!(std::abs(e) < 90.0)) Fail(s, n["elevation_deg"], path + ".elevation_deg", "must be in (-90, 90)");
+    c.elevation_rad = e * kDegToRad;
+  }
+  const double fovy = n["fovy_deg"] ? Number(s, n["fovy_deg"], path + ".fovy_deg") : kDefaultFovyDeg;
+  if (!(fovy > 0.0 && fovy < 180.0)) Fail(s, n["fovy_deg"], path + ".fovy_deg", "must be in (0, 180)");
+  c.fovy_rad = fovy * kDegToRad;
+  return c;
+}
+
+}  // namespace
+
+CameraSpec DefaultCamera(const sim::Scenario& s) {
+  const Eigen::Vector3d p1 = s.robots[0].T_W_M.translation(), p2 = s.robots[1].T_W_M.translation();
+  const double home_z = s.op.T_W_E1_home.translation().z();
+  CameraSpec c;
+  c.name = "default";
+  c.lookat_W = 0.5 * (p1 + p2);
+  c.lookat_W.z() += 0.5 * home_z;
+  const Eigen::Vector3d across = p2 - p1;
+  // Look perpendicular to the base line, from its -y side for bases along +x.
+  const double line_azimuth = across.head<2>().norm() > kMinDistance_m
+                                  ? std::atan2(across.y(), across.x())
+                                  : 0.0;
+  c.azimuth_rad = line_azimuth + 0.5 * M_PI;
+  c.elevation_rad = kDefaultElevationDeg * kDegToRad;
+  c.fovy_rad = kDefaultFovyDeg * kDegToRad;
+  const double half_extent = 0.5 * across.norm() + kDefaultArmReach_m;
+  // Fit the half extent horizontally at a 4:3 aspect (the tighter direction is vertical).
+  c.distance_m = kDefaultFitMargin * half_extent / std::tan(0.5 * c.fovy_rad) * 0.75;
+  return c;
+}
+
+std::vector<CameraSpec> ScenarioCameras(const sim::Scenario& s) {
+  std::vector<CameraSpec> cameras{DefaultCamera(s)};
+  YAML::Node root;
+  try {
+    root = YAML::Load(s.text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(s.source, e.mark.line + 1, "", e.msg);
+  }
+  const YAML::Node section = root.IsMap() ? root["cameras"] : YAML::Node();
+  if (!section.IsDefined() || section.IsNull()) return cameras;
+  if (!section.IsMap()) Fail(s, section, "cameras", "expected a map from camera name to settings");
+  for (const auto& kv : section) {
+    const std::string name = kv.first.as<std::string>();
+    CameraSpec c = ReadCamera(s, name, kv.second, "cameras." + name);
+    if (name == "default") {
+      cameras[0] = c;
+    } else {
+      cameras.push_back(c);
+    }
+  }
+  return cameras;
+}
+
+const CameraSpec& FindCamera(const std::vector<CameraSpec>& cameras, const std::string& name) {
+  for (const CameraSpec& c : cameras) {
+    if (c.name == name) return c;
+  }
+  std::string names;
+  for (const CameraSpec& c : cameras) names += (names.empty() ? "" : ", ") + c.name;
+  throw RenderError(RenderErrorKind::kUnknownCamera,
+                    "unknown camera '" + name + "' (this scenario has: " + names + ")");
+}
+
+}  // namespace kinecal::render

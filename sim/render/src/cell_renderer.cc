@@ -1,0 +1,375 @@
+#include "kinecal/render/cell_renderer.h"
+
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "kinecal/render/render_error.h"
+#include "mj_convert.h"
+#include "osmesa_context.h"
+#include "scene_decor.h"
+#include "urdf_links.h"
+
+namespace kinecal::render {
+namespace {
+
+// The prefixes sim::BuildCell gives robot 1 and robot 2 (kinecal/sim/scene.h).
+const char* const kPrefixes[2] = {"r1_", "r2_"};
+// Scene capacity: the model's own geoms plus our visual shapes, caps and axes.
+constexpr int kMaxSceneGeoms = 2000;
+constexpr double kRadToDeg = 180.0 / M_PI;
+// Joint caps: the outer part of each housing end, slightly wider so they do not z-fight.
+constexpr double kCapFraction = 0.22;
+constexpr double kCapRadiusScale = 1.02;
+constexpr double kCapOverhang_m = 0.001;
+// Axis arrows: shaft width relative to their length.
+constexpr double kAxisWidthRatio = 0.06;
+
+// MuJoCo reports fatal errors through mju_error, which exits the process unless a handler is
+// installed. While this guard lives, an error becomes RenderError (thrown from the handler; the
+// x86-64 C ABI carries unwind tables, and only mjr_makeContext runs under it).
+class ScopedMujocoErrorToException {
+ public:
+  ScopedMujocoErrorToException() : previous_(mju_user_error) { mju_user_error = &Throw; }
+  ~ScopedMujocoErrorToException() { mju_user_error = previous_; }
+  ScopedMujocoErrorToException(const ScopedMujocoErrorToException&) = delete;
+  ScopedMujocoErrorToException& operator=(const ScopedMujocoErrorToException&) = delete;
+
+ private:
+  static void Throw(const char* message) {
+    throw RenderError(RenderErrorKind::kContext, std::string("MuJoCo renderer: ") + message);
+  }
+  void (*previous_)(const char*);
+};
+
+struct MjrContextDeleter {
+  void operator()(mjrContext* con) const {
+    mjr_freeContext(con);
+    delete con;
+  }
+};
+struct MjvSceneDeleter {
+  void operator()(mjvScene* scn) const {
+    mjv_freeScene(scn);
+    delete scn;
+  }
+};
+
+// A URDF visual shape attached to a body of the render model.
+struct VisualShape {
+  int body = -1;
+  Eigen::Matrix3d R_body_geom;
+  Eigen::Vector3d p_body_geom;
+  int type = mjGEOM_CYLINDER;
+  mjtNum size[3] = {0, 0, 0};  // scene convention: cylinder (r, r, half length), box half sizes
+  std::array<float, 4> rgba{};
+  bool caps = false;
+};
+
+int BodyId(const mjModel* m, const std::string& name) {
+  const int id = mj_name2id(m, mjOBJ_BODY, name.c_str());
+  if (id < 0) throw RenderError(RenderErrorKind::kModel, "the scene has no body '" + name + "'");
+  return id;
+}
+
+void ToMjMat(const Eigen::Matrix3d& R, mjtNum* row_major) {
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) row_major[3 * r + c] = R(r, c);
+  }
+}
+
+}  // namespace
+
+std::string OverlayText(const Overlay& o) {
+  std::ostringstream out;
+  const char* sep = "";
+  if (!o.session.empty()) {
+    out << o.session;
+    sep = "  ";
+  }
+  if (o.pose >= 0) {
+    out << sep << "pose " << o.pose;
+    sep = "  ";
+  }
+  if (o.time_s >= 0.0) {
+    char t[32];
+    std::snprintf(t, sizeof t, "t %.3f s", o.time_s);
+    out << sep << t;
+    sep = "  ";
+  }
+  if (!o.camera.empty()) out << sep << "[" << o.camera << "]";
+  return out.str();
+}
+
+struct CellRenderer::Impl {
+  RenderOptions options;
+  OsMesaContext gl;
+  sim::MjModelPtr model;
+  sim::MjDataPtr data;
+  std::unique_ptr<mjvScene, MjvSceneDeleter> scene;
+  std::unique_ptr<mjrContext, MjrContextDeleter> context;
+  mjvOption vopt;
+  std::array<std::vector<int>, 2> qpos_adr;
+  std::vector<VisualShape> shapes;
+  std::array<int, 2> base_body{}, flange_body{};
+
+  Impl(const sim::Scenario& scenario, const sim::Cell& cell, const RenderOptions& o)
+      : options(o), gl(o.width, o.height) {
+    DecorSpec decor;
+    decor.width = o.width;
+    decor.height = o.height;
+    decor.samples = o.samples;
+    try {
+      model = sim::LoadMjcfFromString(DecorateMjcf(cell.mjcf, decor), "kinecal_render.xml");
+    } catch (const std::exception& e) {
+      throw RenderError(RenderErrorKind::kModel,
+                        std::string("MuJoCo rejected the decorated scene: ") + e.what());
+    }
+    mjModel* m = model.get();
+    data.reset(mj_makeData(m));
+    for (int i = 0; i < 2; ++i) AddRobot(scenario.robots[i].urdf_path, cell.truth[i], i);
+    mjv_defaultOption(&vopt);
+    for (int g = 0; g < mjNGROUP; ++g) vopt.geomgroup[g] = g != kHiddenGroup;
+    scene.reset(new mjvScene);
+    mjv_defaultScene(scene.get());
+    mjv_makeScene(m, scene.get(), kMaxSceneGeoms);
+    scene->flags[mjRND_SHADOW] = 1;
+    context.reset(new mjrContext);
+    mjr_defaultContext(context.get());
+    {
+      ScopedMujocoErrorToException guard;
+      mjr_makeContext(m, context.get(), mjFONTSCALE_150);
+    }
+    mjr_setBuffer(mjFB_OFFSCREEN, context.get());
+    if (context->currentBuffer != mjFB_OFFSCREEN) {
+      throw RenderError(RenderErrorKind::kContext,
+                        "MuJoCo could not use its offscreen buffer (no framebuffer objects in "
+                        "this GL context: " + std::string(OsMesaContext::RendererName()) + ")");
+    }
+    if (context->offWidth != o.width || context->offHeight != o.height) {
+      throw RenderError(RenderErrorKind::kContext,
+                        "the offscreen buffer is " + std::to_string(context->offWidth) + "x" +
+                            std::to_string(context->offHeight) + ", not the asked " +
+                            std::to_string(o.width) + "x" + std::to_string(o.height));
+    }
+    mj_forward(m, data.get());
+  }
+
+  // Hides the physics shapes of robot i's links (their URDF visuals replace them), colours its
+  // coupler half, and collects the visual shapes and frame bodies.
+  void AddRobot(const std::string& urdf_path, const RobotModel& robot, int i) {
+    mjModel* m = model.get();
+    const std::string prefix = kPrefixes[i];
+    const std::vector<sim::LinkData> links =
+        sim::ReadChainLinks(urdf_path, robot, sim::ShapeSource::kVisual);
+    const int coupler = mj_name2id(m, mjOBJ_BODY, (prefix + "coupler").c_str());
+    for (int g = 0; g < m->ngeom; ++g) {
+      const int b = m->geom_bodyid[g];
+      const std::string body = mj_id2name(m, mjOBJ_BODY, b) ? mj_id2name(m, mjOBJ_BODY, b) : "";
+      if (body.rfind(prefix, 0) != 0) continue;
+      if (b == coupler) {
+        const std::array<float, 4> c = RoleColor(ShapeRole::kCoupler);
+        for (int k = 0; k < 4; ++k) m->geom_rgba[4 * g + k] = c[k];
+      } else {
+        m->geom_group[g] = kHiddenGroup;
+      }
+    }
+    for (std::size_t l = 0; l < links.size(); ++l) {
+      const int body = BodyId(m, prefix + links[l].name);
+      for (const sim::LinkShape& s : links[l].shapes) {
+        VisualShape v;
+        v.body = body;
+        v.R_body_geom = s.T_link_geom.rotation();
+        v.p_body_geom = s.T_link_geom.translation();
+        switch (s.type) {
+          case sim::LinkShape::Type::kCylinder:
+            v.type = mjGEOM_CYLINDER;
+            v.size[0] = v.size[1] = s.size[0];
+            v.size[2] = 0.5 * s.size[1];
+            break;
+          case sim::LinkShape::Type::kBox:
+            v.type = mjGEOM_BOX;
+            for (int k = 0; k < 3; ++k) v.size[k] = 0.5 * s.size[k];
+            break;
+          case sim::LinkShape::Type::kSphere:
+            v.type = mjGEOM_SPHERE;
+            v.size[0] = v.size[1] = v.size[2] = s.size[0];
+            break;
+        }
+        const ShapeRole role =
+            ClassifyShape(s, static_cast<int>(l), static_cast<int>(links.size()));
+        v.rgba = RoleColor(role);
+        v.caps = role == ShapeRole::kHousing;
+        shapes.push_back(v);
+      }
+    }
+    base_body[i] = BodyId(m, prefix + robot.root_link());
+    flange_body[i] = BodyId(m, prefix + "tool0");
+    for (const JointInfo& j : robot.joints()) {
+      const int id = mj_name2id(m, mjOBJ_JOINT, (prefix + j.name).c_str());
+      if (id < 0) throw RenderError(RenderErrorKind::kModel, "the scene has no joint '" + prefix + j.name + "'");
+      qpos_adr[i].push_back(m->jnt_qposadr[id]);
+    }
+  }
+
+  mjvGeom* NewGeom() {
+    mjvScene* scn = scene.get();
+    if (scn->ngeom >= scn->maxgeom) return nullptr;
+    mjvGeom* g = &scn->geoms[scn->ngeom];
+    g->segid = scn->ngeom;
+    ++scn->ngeom;
+    return g;
+  }
+
+  void AddGeom(int type, const mjtNum size[3], const Eigen::Vector3d& p_W,
+               const Eigen::Matrix3d& R_W, const std::array<float, 4>& rgba) {
+    mjvGeom* g = NewGeom();
+    if (g == nullptr) return;
+    mjtNum mat[9];
+    ToMjMat(R_W, mat);
+    mjv_initGeom(g, type, size, p_W.data(), mat, rgba.data());
+    const int segid = g->segid;
+    g->category = mjCAT_STATIC;
+    g->objtype = mjOBJ_UNKNOWN;
+    g->specular = 0.35f;
+    g->shininess = 0.5f;
+    g->segid = segid;
+  }
+
+  void AddShapes() {
+    const mjData* d = data.get();
+    for (const VisualShape& v : shapes) {
+      const Eigen::Matrix3d R_W_b = sim::MatFromMj(d->xmat + 9 * v.body);
+      const Eigen::Vector3d p_W_b = sim::VecFromMj(d->xpos + 3 * v.body);
+      const Eigen::Matrix3d R_W_g = R_W_b * v.R_body_geom;
+      const Eigen::Vector3d p_W_g = p_W_b + R_W_b * v.p_body_geom;
+      AddGeom(v.type, v.size, p_W_g, R_W_g, v.rgba);
+      if (!v.caps) continue;
+      const double half = v.size[2];
+      const double cap_half = 0.5 * (kCapFraction * 2.0 * half + kCapOverhang_m);
+      const mjtNum cap_size[3] = {kCapRadiusScale * v.size[0], kCapRadiusScale * v.size[0],
+                                  cap_half};
+      for (const double side : {-1.0, 1.0}) {
+        const Eigen::Vector3d centre =
+            p_W_g + R_W_g.col(2) * side * (half + kCapOverhang_m - cap_half);
+        AddGeom(mjGEOM_CYLINDER, cap_size, centre, R_W_g, JointCapColor());
+      }
+    }
+  }
+
+  void AddAxes(int body, double length) {
+    const mjData* d = data.get();
+    const Eigen::Matrix3d R = sim::MatFromMj(d->xmat + 9 * body);
+    const Eigen::Vector3d p = sim::VecFromMj(d->xpos + 3 * body);
+    for (int k = 0; k < 3; ++k) {
+      std::array<float, 4> rgba{0.1f, 0.1f, 0.1f, 1.0f};
+      rgba[k] = 0.9f;
+      mjvGeom* g = NewGeom();
+      if (g == nullptr) return;
+      const int segid = g->segid;
+      const mjtNum zero[3] = {0, 0, 0};
+      mjv_initGeom(g, mjGEOM_ARROW, zero, zero, nullptr, rgba.data());
+      const Eigen::Vector3d tip = p + length * R.col(k);
+      mjv_makeConnector(g, mjGEOM_ARROW, kAxisWidthRatio * length, p.x(), p.y(), p.z(), tip.x(),
+                        tip.y(), tip.z());
+      g->category = mjCAT_DECOR;
+      g->segid = segid;
+    }
+  }
+
+  Image Draw(const CameraSpec& camera, bool silhouette, const std::string& text) {
+    gl.MakeCurrent();
+    mjModel* m = model.get();
+    mjData* d = data.get();
+    mjrContext* con = context.get();
+    mjr_setBuffer(mjFB_OFFSCREEN, con);
+    if (con->currentBuffer != mjFB_OFFSCREEN) {
+      throw RenderError(RenderErrorKind::kContext, "MuJoCo fell back from its offscreen buffer");
+    }
+    mjvCamera cam;
+    mjv_defaultCamera(&cam);
+    cam.type = mjCAMERA_FREE;
+    if (camera.lookat_body.empty()) {
+      for (int k = 0; k < 3; ++k) cam.lookat[k] = camera.lookat_W[k];
+    } else {
+      const int body = mj_name2id(m, mjOBJ_BODY, camera.lookat_body.c_str());
+      if (body < 0) {
+        throw RenderError(RenderErrorKind::kModel, "camera '" + camera.name +
+                                                       "': the scene has no body '" +
+                                                       camera.lookat_body + "'");
+      }
+      for (int k = 0; k < 3; ++k) cam.lookat[k] = d->xpos[3 * body + k];
+    }
+    cam.distance = camera.distance_m;
+    cam.azimuth = camera.azimuth_rad * kRadToDeg;
+    cam.elevation = camera.elevation_rad * kRadToDeg;
+    m->vis.global.fovy = static_cast<float>(camera.fovy_rad * kRadToDeg);
+
+    mjvOption opt = vopt;
+    if (silhouette) opt.geomgroup[kFloorGroup] = 0;
+    mjvScene* scn = scene.get();
+    mjv_updateScene(m, d, &opt, nullptr, &cam, mjCAT_ALL, scn);
+    AddShapes();
+    if (options.draw_frames && !silhouette) {
+      for (int i = 0; i < 2; ++i) {
+        AddAxes(base_body[i], options.base_axis_m);
+        AddAxes(flange_body[i], options.flange_axis_m);
+      }
+    }
+    scn->flags[mjRND_SEGMENT] = silhouette;
+    scn->flags[mjRND_IDCOLOR] = silhouette;
+    scn->flags[mjRND_SKYBOX] = !silhouette;
+    scn->flags[mjRND_SHADOW] = !silhouette;
+    const mjrRect viewport{0, 0, options.width, options.height};
+    mjr_render(viewport, scn, con);
+    if (!text.empty()) mjr_overlay(mjFONT_SHADOW, mjGRID_TOPLEFT, viewport, text.c_str(), nullptr, con);
+    Image image(options.width, options.height);
+    mjr_readPixels(image.rgb.data(), nullptr, viewport, con);
+    FlipRows(&image);
+    return image;
+  }
+};
+
+CellRenderer::CellRenderer(const sim::Scenario& scenario, const sim::Cell& cell,
+                           const RenderOptions& options) {
+  if (options.width < 1 || options.height < 1 || options.width > kMaxImageSide ||
+      options.height > kMaxImageSide) {
+    throw std::invalid_argument("image size " + std::to_string(options.width) + "x" +
+                                std::to_string(options.height) + " is outside 1.." +
+                                std::to_string(kMaxImageSide));
+  }
+  impl_ = std::make_unique<Impl>(scenario, cell, options);
+}
+
+CellRenderer::~CellRenderer() = default;
+
+void CellRenderer::SetJointPositions(const Eigen::VectorXd& q1, const Eigen::VectorXd& q2) {
+  const Eigen::VectorXd* q[2] = {&q1, &q2};
+  for (int i = 0; i < 2; ++i) {
+    const std::vector<int>& adr = impl_->qpos_adr[i];
+    if (q[i]->size() != static_cast<Eigen::Index>(adr.size())) {
+      throw std::invalid_argument("robot " + std::to_string(i + 1) + ": expected " +
+                                  std::to_string(adr.size()) + " joint values, got " +
+                                  std::to_string(q[i]->size()));
+    }
+    for (std::size_t j = 0; j < adr.size(); ++j) impl_->data->qpos[adr[j]] = (*q[i])[j];
+  }
+  mj_kinematics(impl_->model.get(), impl_->data.get());
+  mj_camlight(impl_->model.get(), impl_->data.get());
+}
+
+Image CellRenderer::Render(const CameraSpec& camera, const Overlay& overlay) {
+  return impl_->Draw(camera, false, OverlayText(overlay));
+}
+
+Image CellRenderer::RenderSilhouette(const CameraSpec& camera) {
+  return impl_->Draw(camera, true, "");
+}
+
+const RenderOptions& CellRenderer::options() const { return impl_->options; }
+
+}  // namespace kinecal::render

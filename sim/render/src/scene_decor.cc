@@ -1,0 +1,99 @@
+#include "scene_decor.h"
+
+#include <sstream>
+
+#include "kinecal/render/render_error.h"
+
+namespace kinecal::render {
+namespace {
+
+// A shape counts as sitting on the link origin when it is within this of it (URDF origins are
+// written to 1e-12; the shipped housings are exactly at the origin).
+constexpr double kOnOrigin_m = 1e-6;
+constexpr double kAlignedCos = 1.0 - 1e-9;
+constexpr int kFloorTextureSide = 512;
+constexpr double kFloorTileRepeat = 6.0;  // checker repeats over the floor half size
+constexpr int kShadowMapSide = 2048;
+
+// Universal Robots CB3 colours (approximate): light grey aluminium with light blue joint caps.
+constexpr std::array<float, 4> kUrGrey{0.80f, 0.81f, 0.82f, 1.0f};
+constexpr std::array<float, 4> kUrTubeGrey{0.74f, 0.75f, 0.77f, 1.0f};
+constexpr std::array<float, 4> kUrBaseGrey{0.58f, 0.59f, 0.61f, 1.0f};
+constexpr std::array<float, 4> kFlangeMetal{0.50f, 0.51f, 0.53f, 1.0f};
+constexpr std::array<float, 4> kUrCapBlue{0.42f, 0.64f, 0.86f, 1.0f};
+constexpr std::array<float, 4> kCouplerDark{0.20f, 0.21f, 0.24f, 1.0f};
+
+}  // namespace
+
+std::string DecorateMjcf(const std::string& mjcf, const DecorSpec& spec) {
+  const std::string worldbody = "<worldbody>";
+  const std::size_t at = mjcf.find(worldbody);
+  if (at == std::string::npos) {
+    throw RenderError(RenderErrorKind::kModel, "the generated scene has no <worldbody>");
+  }
+  if (mjcf.find("<visual>") != std::string::npos) {
+    throw RenderError(RenderErrorKind::kModel,
+                      "the generated scene already has a <visual> section; the renderer adds its "
+                      "own");
+  }
+  std::ostringstream head, body;
+  head << "<visual>\n"
+       << "    <global offwidth=\"" << spec.width << "\" offheight=\"" << spec.height << "\"/>\n"
+       << "    <quality offsamples=\"" << spec.samples << "\" shadowsize=\"" << kShadowMapSide
+       << "\"/>\n"
+       << "    <headlight ambient=\"0.30 0.30 0.30\" diffuse=\"0.45 0.45 0.45\" "
+          "specular=\"0.05 0.05 0.05\"/>\n"
+       << "    <map znear=\"0.01\" zfar=\"50\" shadowclip=\"4\"/>\n"
+       << "  </visual>\n"
+       << "  <asset>\n"
+       << "    <texture name=\"kinecal_sky\" type=\"skybox\" builtin=\"gradient\" "
+          "rgb1=\"0.86 0.90 0.95\" rgb2=\"0.55 0.62 0.72\" width=\"256\" height=\"256\"/>\n"
+       << "    <texture name=\"kinecal_checker\" type=\"2d\" builtin=\"checker\" "
+          "rgb1=\"0.78 0.78 0.76\" rgb2=\"0.66 0.66 0.64\" width=\""
+       << kFloorTextureSide << "\" height=\"" << kFloorTextureSide << "\"/>\n"
+       << "    <material name=\"kinecal_floor\" texture=\"kinecal_checker\" texrepeat=\""
+       << kFloorTileRepeat << " " << kFloorTileRepeat << "\" reflectance=\"0.05\"/>\n"
+       << "  </asset>\n  ";
+  body << "\n    <light name=\"kinecal_key\" directional=\"true\" castshadow=\"true\" "
+          "pos=\"0.7 -2 4\" dir=\"0.15 0.45 -1\" diffuse=\"0.55 0.55 0.55\" "
+          "specular=\"0.2 0.2 0.2\"/>\n"
+       << "    <geom name=\"" << kFloorGeom << "\" type=\"plane\" size=\""
+       << spec.floor_half_size_m << " " << spec.floor_half_size_m
+       << " 0.05\" material=\"kinecal_floor\" group=\"" << kFloorGroup
+       << "\" contype=\"0\" conaffinity=\"0\"/>";
+  std::string out = mjcf;
+  out.insert(at + worldbody.size(), body.str());
+  out.insert(at, head.str());
+  return out;
+}
+
+ShapeRole ClassifyShape(const sim::LinkShape& shape, int link_index, int links) {
+  if (link_index == 0) return ShapeRole::kBase;
+  const bool cylinder = shape.type == sim::LinkShape::Type::kCylinder;
+  const Eigen::Vector3d z_link = shape.T_link_geom.rotation().col(2);
+  const bool on_axis = cylinder && z_link.z() > kAlignedCos &&
+                       shape.T_link_geom.translation().head<2>().norm() < kOnOrigin_m;
+  if (on_axis && shape.T_link_geom.translation().norm() < kOnOrigin_m) return ShapeRole::kHousing;
+  if (on_axis && link_index == links - 1) return ShapeRole::kFlange;
+  return ShapeRole::kTube;
+}
+
+std::array<float, 4> RoleColor(ShapeRole role) {
+  switch (role) {
+    case ShapeRole::kBase:
+      return kUrBaseGrey;
+    case ShapeRole::kHousing:
+      return kUrGrey;
+    case ShapeRole::kTube:
+      return kUrTubeGrey;
+    case ShapeRole::kFlange:
+      return kFlangeMetal;
+    case ShapeRole::kCoupler:
+      return kCouplerDark;
+  }
+  return kUrGrey;
+}
+
+std::array<float, 4> JointCapColor() { return kUrCapBlue; }
+
+}  // namespace kinecal::render
