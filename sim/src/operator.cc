@@ -1,10 +1,9 @@
 #include "kinecal/sim/operator.h"
 
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 
-#include "kinecal/sim/ik.h"
+#include "kinecal/sim/reach.h"
 
 namespace kinecal::sim {
 namespace {
@@ -19,17 +18,6 @@ Eigen::Vector3d Clamp(const Eigen::Vector3d& v, double max_norm, bool* saturated
   if (n <= max_norm) return v;
   *saturated = true;
   return v * (max_norm / n);
-}
-
-double MinSingular(const RobotModel& model, const Eigen::VectorXd& q) {
-  const std::vector<Pose> links = model.FkAll(q);
-  Eigen::MatrixXd J(6, model.dof());
-  const Eigen::Vector3d p_tip = links.back().translation();
-  for (int i = 0; i < model.dof(); ++i) {
-    const Eigen::Vector3d axis = links[i].rotation() * model.joints()[i].axis;
-    J.col(i) << axis.cross(p_tip - links[i].translation()), axis;
-  }
-  return Eigen::JacobiSVD<Eigen::MatrixXd>(J).singularValues().minCoeff();
 }
 
 // Why a move from `from` to T_W_E1 is not possible, or "" when it is; fills `to`.
@@ -53,8 +41,8 @@ std::string CheckMove(const PlanningCell& cell, const OperatorSpec& op, const Pl
       !WithinLimits(*cell.true_models[1], q2, op.joint_limit_margin_rad)) {
     return "joint limits";
   }
-  if (MinSingular(*cell.true_models[0], q1) < kMinSingularValue ||
-      MinSingular(*cell.true_models[1], q2) < kMinSingularValue) {
+  if (MinSingularValue(*cell.true_models[0], q1) < kMinSingularValue ||
+      MinSingularValue(*cell.true_models[1], q2) < kMinSingularValue) {
     return "near a singular configuration";
   }
   const CollisionReport c = cell.sim->Collisions(q1, q2);
@@ -138,10 +126,10 @@ HandWrench ComputeHandWrench(const OperatorSpec& op, const Frame& desired,
 
 bool SolvePair(const PlanningCell& cell, const Pose& T_W_E1, const Eigen::VectorXd& seed1,
                const Eigen::VectorXd& seed2, Eigen::VectorXd* q1, Eigen::VectorXd* q2) {
-  const IkResult r1 = SolveIk(*cell.true_models[0], cell.T_W_M[0].inverse() * T_W_E1, seed1);
+  const kinecal::IkResult r1 = kinecal::SolveIk(*cell.true_models[0], cell.T_W_M[0].inverse() * T_W_E1, seed1);
   if (!r1.converged) return false;
-  const IkResult r2 =
-      SolveIk(*cell.true_models[1], cell.T_W_M[1].inverse() * T_W_E1 * cell.T_E1_E2, seed2);
+  const kinecal::IkResult r2 =
+      kinecal::SolveIk(*cell.true_models[1], cell.T_W_M[1].inverse() * T_W_E1 * cell.T_E1_E2, seed2);
   if (!r2.converged) return false;
   *q1 = r1.q;
   *q2 = r2.q;

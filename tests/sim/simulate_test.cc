@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "kinecal/sim/ik.h"
+#include "kinecal/sim/reach.h"
 #include "kinecal/sim/outputs.h"
 #include "sim_testing.h"
 

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "testing/kinecal_testing.h"
+#include "kinecal_testing.h"
 
 namespace kinecal::sim {
 namespace {
