@@ -47,3 +47,9 @@ operator:
   move_s: 1.2
   hold_s: 0.2
   dwell_s: 0.8
+# Cameras for `kinecal render` and `--snapshots` (sim/render/include/kinecal/render/camera.h):
+# orbit cameras in the world frame; azimuth 90 looks along +y, negative elevation looks down.
+cameras:
+  front: {lookat_m: [0.7, 0, 0.5], distance_m: 2.5, azimuth_deg: 90, elevation_deg: -10}
+  top: {lookat_m: [0.7, 0, 0.2], distance_m: 3.2, azimuth_deg: 90, elevation_deg: -89}
+  coupler: {lookat_body: r1_coupler, distance_m: 0.5, azimuth_deg: 130, elevation_deg: -25}

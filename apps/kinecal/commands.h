@@ -26,6 +26,7 @@ RunFn AddFkCommand(CLI::App& app);
 #ifdef KINECAL_HAVE_SIM
 RunFn AddSimulateCommand(CLI::App& app);
 RunFn AddRunCommand(CLI::App& app);
+RunFn AddRenderCommand(CLI::App& app);
 #endif
 
 }  // namespace kinecal::cli

@@ -9,6 +9,7 @@ add_library(kinecal_render
   src/osmesa_context.cc
   src/scene_decor.cc
   src/cell_renderer.cc
+  src/snapshots.cc
 )
 add_library(kinecal::render ALIAS kinecal_render)
 target_include_directories(kinecal_render
@@ -16,4 +17,4 @@ target_include_directories(kinecal_render
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/sim/src)
 target_link_libraries(kinecal_render
   PUBLIC kinecal::sim
-  PRIVATE mujoco::mujoco kinecal::osmesa PNG::PNG yaml-cpp kinecal_warnings)
+  PRIVATE mujoco::mujoco kinecal::osmesa PNG::PNG yaml-cpp Threads::Threads kinecal_warnings)

@@ -217,6 +217,19 @@ bool RunSession(Cell& cell, const Scenario& s, const std::vector<PlannedTarget>&
   return true;
 }
 
+PlanResult PlanScenarioSession(const Cell& cell, const Scenario& scenario,
+                               const std::string& session) {
+  const SessionSpec* spec = session == "calibration"  ? &scenario.op.calibration
+                            : session == "evaluation" ? &scenario.op.evaluation
+                                                      : nullptr;
+  if (spec == nullptr) {
+    throw std::invalid_argument("unknown session '" + session +
+                                "' (use calibration or evaluation)");
+  }
+  Rng rng(scenario.seed, "targets/" + session);
+  return PlanSession(MakePlanningCell(cell, scenario), scenario.op, *spec, cell.home, rng);
+}
+
 SimulationResult Simulate(const Scenario& scenario, const SimulateOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   SimulationResult result;
@@ -226,18 +239,14 @@ SimulationResult Simulate(const Scenario& scenario, const SimulateOptions& optio
   result.mjcf = cell.mjcf;
   result.T_M1_M2 = scenario.robots[0].T_W_M.inverse() * scenario.robots[1].T_W_M;
   result.T_E1_E2 = scenario.coupler.T_E1_E2;
-  const PlanningCell planning = MakePlanningCell(cell, scenario);
   struct Job {
-    const SessionSpec* spec;
     const char* name;
     SessionResult* out;
   };
-  const Job jobs[2] = {{&scenario.op.calibration, "calibration", &result.calibration},
-                       {&scenario.op.evaluation, "evaluation", &result.evaluation}};
+  const Job jobs[2] = {{"calibration", &result.calibration}, {"evaluation", &result.evaluation}};
   for (const Job& job : jobs) {
-    Rng rng(scenario.seed, std::string("targets/") + job.name);
     const auto plan_start = std::chrono::steady_clock::now();
-    const PlanResult plan = PlanSession(planning, scenario.op, *job.spec, cell.home, rng);
+    const PlanResult plan = PlanScenarioSession(cell, scenario, job.name);
     const auto run_start = std::chrono::steady_clock::now();
     result.planning_wall_s += std::chrono::duration<double>(run_start - plan_start).count();
     if (!plan.ok) {

@@ -14,10 +14,10 @@ namespace {
 constexpr double kDegToRad = M_PI / 180.0;
 constexpr double kDefaultFovyDeg = 45.0;
 // The default camera: looks across the line between the bases from slightly above, and stands
-// back far enough that both arms (reach ~1.3 m around each base) fit the vertical field of view.
-constexpr double kDefaultElevationDeg = -18.0;
-constexpr double kDefaultArmReach_m = 1.0;
-constexpr double kDefaultFitMargin = 1.15;
+// back far enough that both arms fit the horizontal field of view of a 4:3 picture.
+constexpr double kDefaultElevationDeg = -15.0;
+constexpr double kDefaultArmReach_m = 0.45;  // how far an arm sticks out beyond its base
+constexpr double kDefaultFitMargin = 1.1;
 constexpr double kMinDistance_m = 1e-3;
 
 const char* const kCameraKeys[] = {"lookat_m", "lookat_body", "distance_m", "azimuth_deg",
@@ -25,7 +25,7 @@ const char* const kCameraKeys[] = {"lookat_m", "lookat_body", "distance_m", "azi
 
 [[noreturn]] void Fail(const sim::Scenario& s, const YAML::Node& at, const std::string& field,
                        const std::string& what) {
-  throw InputError(s.source, at.IsDefined() ? at.Mark().line + 1 : 0, field, field + ": " + what);
+  throw InputError(s.source, at.IsDefined() ? at.Mark().line + 1 : 0, field, what);
 }
 
 double Number(const sim::Scenario& s, const YAML::Node& n, const std::string& field) {

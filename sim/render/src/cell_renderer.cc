@@ -27,7 +27,7 @@ constexpr double kCapFraction = 0.22;
 constexpr double kCapRadiusScale = 1.02;
 constexpr double kCapOverhang_m = 0.001;
 // Axis arrows: shaft width relative to their length.
-constexpr double kAxisWidthRatio = 0.06;
+constexpr double kAxisWidthRatio = 0.05;
 
 // MuJoCo reports fatal errors through mju_error, which exits the process unless a handler is
 // installed. While this guard lives, an error becomes RenderError (thrown from the handler; the
@@ -65,7 +65,7 @@ struct VisualShape {
   Eigen::Matrix3d R_body_geom;
   Eigen::Vector3d p_body_geom;
   int type = mjGEOM_CYLINDER;
-  mjtNum size[3] = {0, 0, 0};  // scene convention: cylinder (r, r, half length), box half sizes
+  mjtNum size[3] = {0, 0, 0};  // as mjModel.geom_size: cylinder (r, half length), box half sizes
   std::array<float, 4> rgba{};
   bool caps = false;
 };
@@ -137,7 +137,6 @@ struct CellRenderer::Impl {
     scene.reset(new mjvScene);
     mjv_defaultScene(scene.get());
     mjv_makeScene(m, scene.get(), kMaxSceneGeoms);
-    scene->flags[mjRND_SHADOW] = 1;
     context.reset(new mjrContext);
     mjr_defaultContext(context.get());
     {
@@ -188,8 +187,8 @@ struct CellRenderer::Impl {
         switch (s.type) {
           case sim::LinkShape::Type::kCylinder:
             v.type = mjGEOM_CYLINDER;
-            v.size[0] = v.size[1] = s.size[0];
-            v.size[2] = 0.5 * s.size[1];
+            v.size[0] = s.size[0];
+            v.size[1] = 0.5 * s.size[1];
             break;
           case sim::LinkShape::Type::kBox:
             v.type = mjGEOM_BOX;
@@ -249,10 +248,9 @@ struct CellRenderer::Impl {
       const Eigen::Vector3d p_W_g = p_W_b + R_W_b * v.p_body_geom;
       AddGeom(v.type, v.size, p_W_g, R_W_g, v.rgba);
       if (!v.caps) continue;
-      const double half = v.size[2];
+      const double half = v.size[1];
       const double cap_half = 0.5 * (kCapFraction * 2.0 * half + kCapOverhang_m);
-      const mjtNum cap_size[3] = {kCapRadiusScale * v.size[0], kCapRadiusScale * v.size[0],
-                                  cap_half};
+      const mjtNum cap_size[3] = {kCapRadiusScale * v.size[0], cap_half, 0.0};
       for (const double side : {-1.0, 1.0}) {
         const Eigen::Vector3d centre =
             p_W_g + R_W_g.col(2) * side * (half + kCapOverhang_m - cap_half);

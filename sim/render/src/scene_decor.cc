@@ -52,9 +52,9 @@ std::string DecorateMjcf(const std::string& mjcf, const DecorSpec& spec) {
           "rgb1=\"0.78 0.78 0.76\" rgb2=\"0.66 0.66 0.64\" width=\""
        << kFloorTextureSide << "\" height=\"" << kFloorTextureSide << "\"/>\n"
        << "    <material name=\"kinecal_floor\" texture=\"kinecal_checker\" texrepeat=\""
-       << kFloorTileRepeat << " " << kFloorTileRepeat << "\" reflectance=\"0.05\"/>\n"
+       << kFloorTileRepeat << " " << kFloorTileRepeat << "\"/>\n"
        << "  </asset>\n  ";
-  body << "\n    <light name=\"kinecal_key\" directional=\"true\" castshadow=\"true\" "
+  body << "\n    <light name=\"kinecal_key\" directional=\"true\" castshadow=\"false\" "
           "pos=\"0.7 -2 4\" dir=\"0.15 0.45 -1\" diffuse=\"0.55 0.55 0.55\" "
           "specular=\"0.2 0.2 0.2\"/>\n"
        << "    <geom name=\"" << kFloorGeom << "\" type=\"plane\" size=\""

@@ -105,6 +105,12 @@ struct SimulateOptions {
   double frame_rate_hz = 0.0;  ///< 0: on_frame is never called
 };
 
+/// Plans the targets of session `session` ("calibration" or "evaluation") of a built cell exactly
+/// as Simulate does (same random stream), so that a caller can rerun part of a session. Throws
+/// std::invalid_argument for another session name.
+PlanResult PlanScenarioSession(const Cell& cell, const Scenario& scenario,
+                               const std::string& session);
+
 /// Runs both sessions. Problems of the run itself (planning, divergence) come back as status and
 /// message; bad input throws InputError.
 SimulationResult Simulate(const Scenario& scenario, const SimulateOptions& options = {});

@@ -26,7 +26,7 @@ struct RenderOptions {
   int height = 480;          ///< pixels
   int samples = 4;           ///< multisampling (anti-aliasing) of the offscreen buffer; 0 = off
   bool draw_frames = true;   ///< base and flange axes
-  double base_axis_m = 0.25;    ///< axis length at the bases M_i
+  double base_axis_m = 0.35;    ///< axis length at the bases M_i
   double flange_axis_m = 0.10;  ///< axis length at the flanges E_i
 };
 

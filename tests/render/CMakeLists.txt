@@ -1,0 +1,12 @@
+# Render tests: one file per sim/render/src file, label `render` (ctest -L render). They draw
+# small pictures (160x120) in an OSMesa context: headless, no GPU needed.
+foreach(name image png_io camera cell_renderer snapshots)
+  kinecal_test(${name}_test ${name}_test.cc LIBS kinecal::render kinecal::sim LABELS render)
+endforeach()
+# Tests of the renderer's private files (they see sim's and render's src/).
+foreach(name osmesa_context scene_decor)
+  kinecal_test(${name}_test ${name}_test.cc LIBS kinecal::render kinecal::sim mujoco::mujoco
+               kinecal::osmesa LABELS render)
+  target_include_directories(${name}_test PRIVATE ${PROJECT_SOURCE_DIR}/sim/render/src
+                             ${PROJECT_SOURCE_DIR}/sim/src)
+endforeach()

@@ -1,0 +1,127 @@
+#include "kinecal/render/cell_renderer.h"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include "kinecal/render/png_io.h"
+#include "kinecal/render/render_error.h"
+#include "render_testing.h"
+
+namespace kinecal::render {
+namespace {
+
+using testing::PaperCell;
+
+// Tolerances of the comparison with the committed references (tests/render/data, made by
+// scripts/render-references --tests). The renderer is deterministic on one machine; these allow
+// for another Mesa version or CPU (rasterisation and anti-aliasing differ at edges).
+constexpr double kMaxMeanAbsDifference = 6.0;  // grey levels of 255
+constexpr double kMinSilhouetteIoU = 0.9;
+// A picture of the cell has structure: sky, checker floor, arms.
+constexpr double kMinGreyStdDev = 10.0;
+
+const CameraSpec& Camera(const PaperCell& c, const std::string& name) {
+  static std::vector<CameraSpec> cams;
+  cams = ScenarioCameras(c.scenario);
+  return FindCamera(cams, name);
+}
+
+std::size_t Count(const std::vector<bool>& mask) {
+  std::size_t n = 0;
+  for (bool b : mask) n += b;
+  return n;
+}
+
+TEST(CellRenderer, PictureIsNeitherBlankNorUniform) {
+  PaperCell c;
+  const Image im = c.renderer->Render(DefaultCamera(c.scenario));
+  ASSERT_EQ(im.width, testing::kTestWidth);
+  ASSERT_EQ(im.height, testing::kTestHeight);
+  EXPECT_GT(GreyStdDev(im), kMinGreyStdDev);
+  EXPECT_GT(Count(NonBlackMask(im)), im.rgb.size() / 3 * 9 / 10);  // sky and floor everywhere
+}
+
+TEST(CellRenderer, ArmsCoverTheRegionOfTheReference) {
+  PaperCell c;
+  const CameraSpec& front = Camera(c, "front");
+  const Image silhouette = c.renderer->RenderSilhouette(front);
+  const Image ref_silhouette = ReadPng(testing::DataPath("paper_front_silhouette_160x120.png"));
+  const std::vector<bool> mask = NonBlackMask(silhouette);
+  // The arms are a sizeable part of the view, not a speck and not everything.
+  EXPECT_GT(Count(mask), mask.size() / 50);
+  EXPECT_LT(Count(mask), mask.size() / 2);
+  EXPECT_GE(MaskIoU(mask, NonBlackMask(ref_silhouette)), kMinSilhouetteIoU);
+  const Image im = c.renderer->Render(front);
+  EXPECT_LE(MeanAbsDifference(im, ReadPng(testing::DataPath("paper_front_160x120.png"))),
+            kMaxMeanAbsDifference);
+}
+
+TEST(CellRenderer, SameStateGivesIdenticalPixels) {
+  PaperCell c;
+  const CameraSpec& front = Camera(c, "front");
+  const Image a = c.renderer->Render(front);
+  (void)c.renderer->Render(Camera(c, "top"));  // something else in between
+  c.renderer->SetJointPositions(c.cell.home.q1, c.cell.home.q2);
+  const Image b = c.renderer->Render(front);
+  EXPECT_EQ(a.rgb, b.rgb);
+}
+
+TEST(CellRenderer, DifferentCamerasAndPosesGiveDifferentPictures) {
+  PaperCell c;
+  const Image front = c.renderer->Render(Camera(c, "front"));
+  const Image top = c.renderer->Render(Camera(c, "top"));
+  const Image coupler = c.renderer->Render(Camera(c, "coupler"));
+  EXPECT_GT(MeanAbsDifference(front, top), kMaxMeanAbsDifference);
+  EXPECT_GT(MeanAbsDifference(front, coupler), kMaxMeanAbsDifference);
+  EXPECT_GT(MeanAbsDifference(top, coupler), kMaxMeanAbsDifference);
+  // Moving the arms changes the picture; the silhouette follows them.
+  Eigen::VectorXd q1 = c.cell.home.q1;
+  q1[0] += 0.5;
+  c.renderer->SetJointPositions(q1, c.cell.home.q2);
+  const std::vector<bool> moved = NonBlackMask(c.renderer->RenderSilhouette(Camera(c, "front")));
+  c.renderer->SetJointPositions(c.cell.home.q1, c.cell.home.q2);
+  const std::vector<bool> home = NonBlackMask(c.renderer->RenderSilhouette(Camera(c, "front")));
+  EXPECT_LT(MaskIoU(moved, home), 0.9);
+}
+
+TEST(CellRenderer, OverlayDrawsTextInTheTopLeftCornerOnly) {
+  PaperCell c;
+  const CameraSpec cam = DefaultCamera(c.scenario);
+  const Image plain = c.renderer->Render(cam);
+  const Image text = c.renderer->Render(cam, Overlay{"calibration", 3, 7.25, "default"});
+  bool changed_top_left = false, changed_elsewhere = false;
+  for (int y = 0; y < plain.height; ++y) {
+    for (int x = 0; x < plain.width; ++x) {
+      const bool diff = plain.Pixel(x, y)[0] != text.Pixel(x, y)[0] ||
+                        plain.Pixel(x, y)[1] != text.Pixel(x, y)[1] ||
+                        plain.Pixel(x, y)[2] != text.Pixel(x, y)[2];
+      (y < plain.height / 3 ? changed_top_left : changed_elsewhere) |= diff;
+    }
+  }
+  EXPECT_TRUE(changed_top_left);
+  EXPECT_FALSE(changed_elsewhere);
+  EXPECT_EQ(OverlayText({"calibration", 3, 7.25, "front"}), "calibration  pose 3  t 7.250 s  [front]");
+  EXPECT_EQ(OverlayText({}), "");
+}
+
+TEST(CellRenderer, BadInputsThrow) {
+  PaperCell c;
+  EXPECT_THROW(c.renderer->SetJointPositions(Eigen::VectorXd::Zero(5), c.cell.home.q2),
+               std::invalid_argument);
+  CameraSpec cam = DefaultCamera(c.scenario);
+  cam.lookat_body = "no_such_body";
+  try {
+    c.renderer->Render(cam);
+    FAIL() << "expected RenderError";
+  } catch (const RenderError& e) {
+    EXPECT_EQ(e.kind(), RenderErrorKind::kModel);
+    EXPECT_NE(std::string(e.what()).find("no_such_body"), std::string::npos);
+  }
+  RenderOptions too_big;
+  too_big.width = CellRenderer::kMaxImageSide + 1;
+  EXPECT_THROW(CellRenderer(c.scenario, c.cell, too_big), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace kinecal::render

@@ -1,0 +1,73 @@
+#include "kinecal/render/snapshots.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "kinecal/render/png_io.h"
+#include "render_testing.h"
+
+namespace kinecal::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The paper scenario shortened to a few poses (like tests/sim's ShortScenario).
+sim::Scenario ShortPaper() {
+  sim::Scenario s = sim::LoadScenario(testing::PaperScenarioPath());
+  s.op.calibration.poses = 2;
+  s.op.evaluation.poses = 1;
+  s.op.move_s = 0.6;
+  s.op.hold_s = 0.1;
+  s.op.dwell_s = 0.4;
+  return s;
+}
+
+TEST(Snapshots, FileNames) {
+  EXPECT_EQ(SnapshotFileName("calibration", 3, "front"), "calibration_pose03_front.png");
+  EXPECT_EQ(SnapshotFileName("evaluation", 20, "top"), "evaluation_pose20_top.png");
+}
+
+TEST(Snapshots, OnePictureAtEveryStationaryPoseAndAFrameSequence) {
+  const sim::Scenario s = ShortPaper();
+  const sim::Cell cell = sim::BuildCell(s);
+  SnapshotOptions o;
+  o.dir = ::testing::TempDir() + "/snapshots_test";
+  fs::remove_all(o.dir);
+  o.cameras = {DefaultCamera(s)};
+  o.render.width = testing::kTestWidth;
+  o.render.height = testing::kTestHeight;
+  o.render.samples = 0;
+  constexpr double kFps = 2.0;
+  o.frame_rate_hz = kFps;
+  setenv("PATH", "/nonexistent", 1);  // no ffmpeg: frames only, and a note saying so
+  SnapshotRecorder recorder(s, cell, o);
+  sim::SimulateOptions options;
+  options.record_trajectory = false;
+  recorder.Attach(&options);
+  const sim::SimulationResult result = sim::Simulate(s, options);
+  ASSERT_EQ(result.status, sim::SimStatus::kOk) << result.message;
+  const SnapshotSummary summary = recorder.Finish();
+  const int stationary =
+      static_cast<int>(result.calibration.stationary.size() + result.evaluation.stationary.size());
+  EXPECT_EQ(stationary, 3);
+  EXPECT_EQ(summary.snapshots, stationary);
+  for (const sim::StationaryInterval& i : result.calibration.stationary) {
+    const Image im =
+        ReadPng(o.dir + "/snapshots/" + SnapshotFileName("calibration", i.target, "default"));
+    EXPECT_EQ(im.width, testing::kTestWidth);
+  }
+  EXPECT_TRUE(fs::exists(o.dir + "/snapshots/" + SnapshotFileName("evaluation", 0, "default")));
+  // Frames at the session start and every 1 / kFps of simulated time after it.
+  const int expected_frames = static_cast<int>(result.calibration.sim_time_s * kFps + 1e-9) + 1 +
+                              static_cast<int>(result.evaluation.sim_time_s * kFps + 1e-9) + 1;
+  EXPECT_EQ(summary.frames, expected_frames);
+  EXPECT_TRUE(fs::exists(o.dir + "/frames/calibration/default/frame_00000.png"));
+  EXPECT_TRUE(summary.videos.empty());
+  EXPECT_NE(summary.video_note.find("ffmpeg"), std::string::npos);
+  EXPECT_EQ(FindFfmpeg(), "");
+}
+
+}  // namespace
+}  // namespace kinecal::render
