@@ -27,3 +27,9 @@ if(KINECAL_BUILD_SIM)
   # The bare loop uses sim's private MuJoCo loader, to run the very same model.
   target_include_directories(sim_bench PRIVATE ${PROJECT_SOURCE_DIR}/sim/src)
 endif()
+
+if(TARGET kinecal_render)
+  add_executable(render_bench render_bench.cc)
+  target_link_libraries(render_bench PRIVATE kinecal::render kinecal::sim benchmark::benchmark kinecal_warnings)
+  target_compile_definitions(render_bench PRIVATE KINECAL_SOURCE_DIR="${KINECAL_SOURCE_DIR}")
+endif()

@@ -37,6 +37,8 @@ RunFn AddSimulateCommand(CLI::App& app) {
                   "a PNG frame sequence of the motion at FPS frames per simulated second "
                   "(DIR/frames/; an MP4 too when ffmpeg is installed)")
       ->check(CLI::PositiveNumber);
+  // Snapshots favour speed: no anti-aliasing unless asked for (--msaa 4, as `kinecal render`).
+  args->render.msaa = 0;
   AddRenderArgs(sub, &args->render);
   return [args]() {
     sim::Scenario scenario = sim::LoadScenario(args->scenario);

@@ -4,6 +4,8 @@
 
 #include <filesystem>
 
+#include <yaml-cpp/yaml.h>
+
 #include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
 #include "sim_testing.h"
@@ -107,6 +109,11 @@ TEST(Scenario, ResolvedYamlRoundTrips) {
   EXPECT_EQ(r.robots[1].T_W_M.rotation(), s.robots[1].T_W_M.rotation());
   const std::string again = ScenarioToYaml(r, {d, d});
   EXPECT_EQ(again.substr(again.find("\nseed")), yaml.substr(yaml.find("\nseed")));
+  // The renderer's cameras: section is carried through unchanged.
+  const YAML::Node cameras = YAML::Load(r.text)["cameras"];
+  ASSERT_TRUE(cameras.IsMap());
+  EXPECT_TRUE(cameras["front"].IsMap());
+  EXPECT_EQ(cameras["coupler"]["lookat_body"].as<std::string>(), "r1_coupler");
 }
 
 }  // namespace

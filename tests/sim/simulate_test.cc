@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+#include <utility>
+#include <vector>
+
 #include "kinecal/sim/reach.h"
 #include "kinecal/sim/outputs.h"
 #include "sim_testing.h"
@@ -131,6 +135,48 @@ TEST(Simulate, DeviationsAreDrawnFromTheSeed) {
   EXPECT_LT(std::sqrt(sum2 / 6), 1e-3);
   EXPECT_GT(std::sqrt(sum2 / 6), 3e-5);
   EXPECT_TRUE(TrueDeltas(testing::ShortScenario("ideal"), 0, 6).empty());
+}
+
+// The observers kinecal::render uses for --snapshots and --frames.
+TEST(Simulate, ObserversSeeEveryStationaryPoseAndFramesAtTheirRate) {
+  const Scenario s = testing::ShortScenario("ideal", 3, 2);
+  constexpr double kFps = 4.0;
+  std::vector<std::pair<std::string, int>> stationary;
+  std::map<std::string, int> frames;
+  SimulateOptions options;
+  options.on_stationary = [&](const SessionState& st) {
+    EXPECT_EQ(st.q1->size(), 6);
+    EXPECT_EQ(st.q2->size(), 6);
+    stationary.emplace_back(*st.session, st.pose);
+  };
+  options.frame_rate_hz = kFps;
+  options.on_frame = [&](const SessionState& st) { ++frames[*st.session]; };
+  const SimulationResult r = Simulate(s, options);
+  ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
+  std::vector<std::pair<std::string, int>> expected;
+  for (const StationaryInterval& i : r.calibration.stationary) expected.emplace_back("calibration", i.target);
+  for (const StationaryInterval& i : r.evaluation.stationary) expected.emplace_back("evaluation", i.target);
+  EXPECT_EQ(stationary, expected);
+  // One at the session start, then one every 1 / kFps of simulated time.
+  EXPECT_EQ(frames["calibration"], static_cast<int>(r.calibration.sim_time_s * kFps + 1e-9) + 1);
+  EXPECT_EQ(frames["evaluation"], static_cast<int>(r.evaluation.sim_time_s * kFps + 1e-9) + 1);
+  // Observers do not change the run.
+  const SimulationResult plain = Simulate(s);
+  EXPECT_EQ(plain.calibration.packets[0].size(), r.calibration.packets[0].size());
+  EXPECT_EQ(plain.calibration.trajectory.back().q1, r.calibration.trajectory.back().q1);
+}
+
+TEST(Simulate, PlanScenarioSessionPlansWhatSimulateRuns) {
+  const Scenario s = testing::ShortScenario("ideal", 3, 2);
+  const Cell cell = BuildCell(s);
+  const PlanResult plan = PlanScenarioSession(cell, s, "evaluation");
+  ASSERT_TRUE(plan.ok) << plan.message;
+  const SimulationResult r = Simulate(s);
+  ASSERT_EQ(plan.targets.size(), r.evaluation.targets.size());
+  for (std::size_t i = 0; i < plan.targets.size(); ++i) {
+    EXPECT_EQ(plan.targets[i].q1, r.evaluation.targets[i].q1);
+  }
+  EXPECT_THROW(PlanScenarioSession(cell, s, "warm-up"), std::invalid_argument);
 }
 
 }  // namespace

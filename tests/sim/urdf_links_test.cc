@@ -29,5 +29,19 @@ TEST(UrdfLinks, InertiaIsRotatedIntoTheLinkFrame) {
   for (std::size_t i = 1; i < links.size(); ++i) EXPECT_FALSE(links[i].shapes.empty()) << links[i].name;
 }
 
+// Rendering reads the visual shapes: the upper arm's visual tube spans the link (a2 = 0.612 m),
+// its collision tube is shorter so that planning sees no contact at the joints.
+TEST(UrdfLinks, VisualShapesOnRequest) {
+  const std::string path = kinecal::testing::SourcePath("models/ur10/ur10.urdf");
+  const RobotModel model = RobotModel::FromUrdfFile(path);
+  const std::vector<LinkData> collision = ReadChainLinks(path, model);
+  const std::vector<LinkData> visual = ReadChainLinks(path, model, ShapeSource::kVisual);
+  ASSERT_EQ(visual.size(), collision.size());
+  ASSERT_EQ(visual[2].shapes.size(), 2u);
+  EXPECT_NEAR(visual[2].shapes[1].size[1], 0.612, 1e-12);
+  EXPECT_LT(collision[2].shapes[1].size[1], 0.612);
+  EXPECT_EQ(visual[2].mass, collision[2].mass);
+}
+
 }  // namespace
 }  // namespace kinecal::sim

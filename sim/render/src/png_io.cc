@@ -14,8 +14,8 @@
 namespace kinecal::render {
 namespace {
 
-// zlib level: 3 writes a 640x480 cell picture several times faster than the default 6 and only
-// slightly larger (the pictures are mostly flat colour).
+// zlib level 3 with the SUB row filter only: a 640x480 cell picture in ~3 ms instead of ~11 ms
+// with libpng's defaults (level 6, adaptive filter choice), for a slightly larger file.
 constexpr int kCompressionLevel = 3;
 
 // libpng reports errors through a callback that must not return; we leave through
@@ -63,6 +63,7 @@ bool EncodePng(const Image& image, std::string* out, PngErrorState* errors) {
   }
   png_set_write_fn(png, out, AppendBytes, FlushNothing);
   png_set_compression_level(png, kCompressionLevel);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
   png_set_IHDR(png, info, static_cast<png_uint_32>(image.width),
                static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);

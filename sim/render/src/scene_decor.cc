@@ -14,6 +14,11 @@ constexpr double kAlignedCos = 1.0 - 1e-9;
 constexpr int kFloorTextureSide = 512;
 constexpr double kFloorTileRepeat = 6.0;  // checker repeats over the floor half size
 constexpr int kShadowMapSide = 2048;
+// Tessellation of cylinders and spheres. llvmpipe's time per picture is mostly vertex work:
+// MuJoCo's default (28 slices, 16 stacks) costs 1.5x more than this at 640x480, and 20 slices
+// still look round in the coupler close-up.
+constexpr int kNumSlices = 20;
+constexpr int kNumStacks = 2;
 
 // Universal Robots CB3 colours (approximate): light grey aluminium with light blue joint caps.
 constexpr std::array<float, 4> kUrGrey{0.80f, 0.81f, 0.82f, 1.0f};
@@ -39,7 +44,8 @@ std::string DecorateMjcf(const std::string& mjcf, const DecorSpec& spec) {
   std::ostringstream head, body;
   head << "<visual>\n"
        << "    <global offwidth=\"" << spec.width << "\" offheight=\"" << spec.height << "\"/>\n"
-       << "    <quality offsamples=\"" << spec.samples << "\" shadowsize=\"" << kShadowMapSide
+       << "    <quality offsamples=\"" << spec.samples << "\" numslices=\"" << kNumSlices
+       << "\" numstacks=\"" << kNumStacks << "\" shadowsize=\"" << kShadowMapSide
        << "\"/>\n"
        << "    <headlight ambient=\"0.30 0.30 0.30\" diffuse=\"0.45 0.45 0.45\" "
           "specular=\"0.05 0.05 0.05\"/>\n"

@@ -106,6 +106,17 @@ struct SnapshotRecorder::Impl {
       ready->set_exception(std::current_exception());
       return;
     }
+    // llvmpipe compiles its shaders on the first draw (~0.3-0.5 s): do that now, while the
+    // stepping thread plans and runs the first moves, not when the first snapshot is due.
+    try {
+      for (const CameraSpec& camera : options.cameras) {
+        (void)renderer->Render(camera, options.overlay ? Overlay{"warm-up", 0, 0.0, camera.name}
+                                                       : Overlay{});
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!error) error = std::current_exception();
+    }
     for (;;) {
       Job job;
       {

@@ -1,0 +1,115 @@
+// Offscreen rendering speed (issue 5):
+//   build/bench/render_bench [--benchmark_filter=...]
+// Floors: a 640x480 snapshot (default options: 4x MSAA, axes, overlay) < 150 ms on this machine
+// kind; `--snapshots` adds < 20 % to a run of the paper scenario. `kinecal run` does not exist
+// yet (it needs the pipeline), so the second floor is measured on Simulate, the part of `run`
+// that takes the pictures: both variants run in the same iteration, so machine load hits them
+// alike, and the counters report the ratio.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <filesystem>
+
+#include "kinecal/render/cell_renderer.h"
+#include "kinecal/render/png_io.h"
+#include "kinecal/render/snapshots.h"
+#include "kinecal/sim/simulate.h"
+
+namespace kinecal::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string PaperPath() { return std::string(KINECAL_SOURCE_DIR) + "/scenarios/paper_ur10_pair.yaml"; }
+
+double Seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+struct Paper {
+  sim::Scenario scenario = sim::LoadScenario(PaperPath());
+  sim::Cell cell = sim::BuildCell(scenario);
+};
+
+// Render + read back of one 640x480 picture, after a warm-up frame (llvmpipe compiles its
+// shaders on the first draw; that one-off cost is reported by BM_FirstFrame).
+void BM_Snapshot640x480(benchmark::State& state) {
+  Paper p;
+  RenderOptions o;
+  o.samples = static_cast<int>(state.range(0));
+  CellRenderer r(p.scenario, p.cell, o);
+  r.SetJointPositions(p.cell.home.q1, p.cell.home.q2);
+  const CameraSpec cam = DefaultCamera(p.scenario);
+  const Overlay overlay{"calibration", 3, 7.25, cam.name};
+  benchmark::DoNotOptimize(r.Render(cam, overlay).rgb.data());
+  for (auto _ : state) benchmark::DoNotOptimize(r.Render(cam, overlay).rgb.data());
+}
+BENCHMARK(BM_Snapshot640x480)->Arg(4)->Arg(0)->ArgName("msaa")->Unit(benchmark::kMillisecond);
+
+void BM_WritePng640x480(benchmark::State& state) {
+  Paper p;
+  CellRenderer r(p.scenario, p.cell, RenderOptions{});
+  r.SetJointPositions(p.cell.home.q1, p.cell.home.q2);
+  const Image im = r.Render(DefaultCamera(p.scenario));
+  const std::string path = (fs::temp_directory_path() / "kinecal_render_bench.png").string();
+  for (auto _ : state) WritePng(path, im);
+  fs::remove(path);
+}
+BENCHMARK(BM_WritePng640x480)->Unit(benchmark::kMillisecond);
+
+void BM_FirstFrame(benchmark::State& state) {
+  Paper p;
+  for (auto _ : state) {
+    CellRenderer r(p.scenario, p.cell, RenderOptions{});
+    r.SetJointPositions(p.cell.home.q1, p.cell.home.q2);
+    benchmark::DoNotOptimize(r.Render(DefaultCamera(p.scenario)).rgb.data());
+  }
+}
+BENCHMARK(BM_FirstFrame)->Iterations(2)->Unit(benchmark::kMillisecond);
+
+// The paper scenario simulated without and with --snapshots (one 640x480 PNG per stationary
+// pose from the default camera), both in each iteration. range(0): MSAA samples.
+void BM_PaperSimulateSnapshotOverhead(benchmark::State& state) {
+  const sim::Scenario scenario = sim::LoadScenario(PaperPath());
+  const std::string dir = (fs::temp_directory_path() / "kinecal_render_bench_snapshots").string();
+  double plain_s = 0.0, pictures_s = 0.0;
+  int snapshots = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    sim::SimulateOptions plain;
+    benchmark::DoNotOptimize(sim::Simulate(scenario, plain).steps);
+    const auto t1 = std::chrono::steady_clock::now();
+    {
+      // What `kinecal simulate --snapshots` does: its own cell for the renderer, then the run.
+      const sim::Cell cell = sim::BuildCell(scenario);
+      SnapshotOptions so;
+      so.dir = dir;
+      so.cameras = {DefaultCamera(scenario)};
+      so.render.samples = static_cast<int>(state.range(0));
+      SnapshotRecorder recorder(scenario, cell, so);
+      sim::SimulateOptions options;
+      recorder.Attach(&options);
+      benchmark::DoNotOptimize(sim::Simulate(scenario, options).steps);
+      snapshots = recorder.Finish().snapshots;
+    }
+    const auto t2 = std::chrono::steady_clock::now();
+    plain_s += Seconds(t0, t1);
+    pictures_s += Seconds(t1, t2);
+  }
+  fs::remove_all(dir);
+  state.counters["plain_s"] = plain_s / state.iterations();
+  state.counters["snapshots_s"] = pictures_s / state.iterations();
+  state.counters["overhead_pct"] = 100.0 * (pictures_s / plain_s - 1.0);
+  state.counters["snapshots"] = snapshots;
+}
+BENCHMARK(BM_PaperSimulateSnapshotOverhead)
+    ->Arg(4)
+    ->Arg(0)
+    ->ArgName("msaa")
+    ->Iterations(2)
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace kinecal::render
+
+BENCHMARK_MAIN();
