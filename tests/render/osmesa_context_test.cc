@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "kinecal/render/render_error.h"
+
 namespace kinecal::render {
 namespace {
 
@@ -20,6 +22,17 @@ TEST(OsMesaContext, TwoContextsCanTakeTurns) {
   a.MakeCurrent();
   b.MakeCurrent();
   a.MakeCurrent();
+}
+
+// OSMesa's GL_FALSE becomes a typed error that names the size.
+TEST(OsMesaContext, ImpossibleSizeIsAContextError) {
+  try {
+    OsMesaContext context(0, 8);
+    FAIL() << "expected RenderError";
+  } catch (const RenderError& e) {
+    EXPECT_EQ(e.kind(), RenderErrorKind::kContext);
+    EXPECT_NE(std::string(e.what()).find("0x8"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

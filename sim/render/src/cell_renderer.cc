@@ -28,6 +28,9 @@ constexpr double kCapRadiusScale = 1.02;
 constexpr double kCapOverhang_m = 0.001;
 // Axis arrows: shaft width relative to their length.
 constexpr double kAxisWidthRatio = 0.05;
+// Satin aluminium look of the robot shapes (MuJoCo material units, 0..1).
+constexpr float kShapeSpecular = 0.35f;
+constexpr float kShapeShininess = 0.5f;
 
 // MuJoCo reports fatal errors through mju_error, which exits the process unless a handler is
 // installed. While this guard lives, an error becomes RenderError (thrown from the handler; the
@@ -234,8 +237,8 @@ struct CellRenderer::Impl {
     const int segid = g->segid;
     g->category = mjCAT_STATIC;
     g->objtype = mjOBJ_UNKNOWN;
-    g->specular = 0.35f;
-    g->shininess = 0.5f;
+    g->specular = kShapeSpecular;
+    g->shininess = kShapeShininess;
     g->segid = segid;
   }
 
