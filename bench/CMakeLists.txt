@@ -19,7 +19,14 @@ if(KINECAL_BENCH_OPENCV)
   endif()
 endif()
 
-# Benchmarks (Google Benchmark).
+# The calibration pipeline on 10-minute synthetic logs (issue 3's speed floors).
+add_executable(pipeline_bench pipeline_bench.cc ${PROJECT_SOURCE_DIR}/tests/testing/synthetic_session.cc)
+target_link_libraries(pipeline_bench PRIVATE kinecal::core benchmark::benchmark kinecal_warnings GTest::gtest)
+target_include_directories(pipeline_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/testing)
+target_compile_definitions(pipeline_bench PRIVATE
+  KINECAL_SOURCE_DIR="${KINECAL_SOURCE_DIR}" KINECAL_SHARED_DIR="${KINECAL_SHARED_DIR}")
+
+# Simulator: harness vs bare mj_step side by side, and the paper scenario end to end.
 if(KINECAL_BUILD_SIM)
   add_executable(sim_bench sim_bench.cc)
   target_link_libraries(sim_bench PRIVATE kinecal::sim mujoco::mujoco benchmark::benchmark kinecal_warnings)
@@ -28,6 +35,7 @@ if(KINECAL_BUILD_SIM)
   target_include_directories(sim_bench PRIVATE ${PROJECT_SOURCE_DIR}/sim/src)
 endif()
 
+# Offscreen rendering: one 640x480 snapshot, and what --snapshots adds to the paper scenario.
 if(TARGET kinecal_render)
   add_executable(render_bench render_bench.cc)
   target_link_libraries(render_bench PRIVATE kinecal::render kinecal::sim benchmark::benchmark kinecal_warnings)

@@ -1,9 +1,8 @@
 // Offscreen rendering speed (issue 5):
 //   build/bench/render_bench [--benchmark_filter=...]
 // Floors: a 640x480 snapshot (default options: 4x MSAA, axes, overlay) < 150 ms on this machine
-// kind; `--snapshots` adds < 20 % to a run of the paper scenario. `kinecal run` does not exist
-// yet (it needs the pipeline), so the second floor is measured on Simulate, the part of `run`
-// that takes the pictures: both variants run in the same iteration, so machine load hits them
+// kind; `--snapshots` adds < 20 % to `kinecal run` of the paper scenario (RunExperiment: simulate,
+// calibrate, evaluate). Both variants run in the same iteration, so machine load hits them
 // alike, and the counters report the ratio.
 #include <benchmark/benchmark.h>
 
@@ -13,6 +12,7 @@
 #include "kinecal/render/cell_renderer.h"
 #include "kinecal/render/png_io.h"
 #include "kinecal/render/snapshots.h"
+#include "kinecal/sim/experiment.h"
 #include "kinecal/sim/simulate.h"
 
 namespace kinecal::render {
@@ -67,29 +67,31 @@ void BM_FirstFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_FirstFrame)->Iterations(2)->Unit(benchmark::kMillisecond);
 
-// The paper scenario simulated without and with --snapshots (one 640x480 PNG per stationary
-// pose from the default camera), both in each iteration. range(0): MSAA samples.
-void BM_PaperSimulateSnapshotOverhead(benchmark::State& state) {
+// `kinecal run` of the paper scenario without and with --snapshots (one 640x480 PNG per
+// stationary pose from the default camera), both in each iteration. range(0): MSAA samples.
+void BM_PaperRunSnapshotOverhead(benchmark::State& state) {
   const sim::Scenario scenario = sim::LoadScenario(PaperPath());
-  const std::string dir = (fs::temp_directory_path() / "kinecal_render_bench_snapshots").string();
+  const std::string dir = (fs::temp_directory_path() / "kinecal_render_bench_run").string();
   double plain_s = 0.0, pictures_s = 0.0;
   int snapshots = 0;
   for (auto _ : state) {
+    sim::ExperimentOptions plain;
+    plain.out_dir = dir + "/plain";
     const auto t0 = std::chrono::steady_clock::now();
-    sim::SimulateOptions plain;
-    benchmark::DoNotOptimize(sim::Simulate(scenario, plain).steps);
+    benchmark::DoNotOptimize(sim::RunExperiment(scenario, plain).status);
     const auto t1 = std::chrono::steady_clock::now();
     {
-      // What `kinecal simulate --snapshots` does: its own cell for the renderer, then the run.
+      // What `kinecal run --snapshots` does: its own cell for the renderer, then the run.
       const sim::Cell cell = sim::BuildCell(scenario);
       SnapshotOptions so;
-      so.dir = dir;
+      so.dir = dir + "/pictures";
       so.cameras = {DefaultCamera(scenario)};
       so.render.samples = static_cast<int>(state.range(0));
       SnapshotRecorder recorder(scenario, cell, so);
-      sim::SimulateOptions options;
-      recorder.Attach(&options);
-      benchmark::DoNotOptimize(sim::Simulate(scenario, options).steps);
+      sim::ExperimentOptions options;
+      options.out_dir = so.dir;
+      recorder.Attach(&options.simulate);
+      benchmark::DoNotOptimize(sim::RunExperiment(scenario, options).status);
       snapshots = recorder.Finish().snapshots;
     }
     const auto t2 = std::chrono::steady_clock::now();
@@ -102,9 +104,9 @@ void BM_PaperSimulateSnapshotOverhead(benchmark::State& state) {
   state.counters["overhead_pct"] = 100.0 * (pictures_s / plain_s - 1.0);
   state.counters["snapshots"] = snapshots;
 }
-BENCHMARK(BM_PaperSimulateSnapshotOverhead)
-    ->Arg(4)
+BENCHMARK(BM_PaperRunSnapshotOverhead)
     ->Arg(0)
+    ->Arg(4)
     ->ArgName("msaa")
     ->Iterations(2)
     ->Unit(benchmark::kMillisecond);

@@ -47,6 +47,8 @@ operator:
   move_s: 1.2
   hold_s: 0.2
   dwell_s: 0.8
+pipeline:
+  stationary: {min_dwell_s: 0.5}
 # Cameras for `kinecal render` and `--snapshots` (sim/render/include/kinecal/render/camera.h):
 # orbit cameras in the world frame; azimuth 90 looks along +y, negative elevation looks down.
 cameras:

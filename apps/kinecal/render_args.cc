@@ -1,8 +1,15 @@
 #include "render_args.h"
 
 #include <cstdio>
+#include <iostream>
 
+#include "commands.h"
 #include "kinecal/input_error.h"
+
+#ifdef KINECAL_HAVE_RENDER
+#include "kinecal/render/render_error.h"
+#include "kinecal/render/snapshots.h"
+#endif
 
 namespace kinecal::cli {
 
@@ -18,6 +25,75 @@ void AddRenderArgs(CLI::App* sub, RenderArgs* args) {
       ->capture_default_str();
   sub->add_flag("--no-overlay", args->no_overlay, "no session / pose / time text in the picture");
   sub->add_flag("--no-axes", args->no_axes, "do not draw the base and flange frames");
+}
+
+void AddPictureArgs(CLI::App* sub, PictureArgs* args) {
+  sub->add_flag("--snapshots", args->snapshots,
+                "a PNG at every stationary pose (DIR/snapshots/<session>_pose<KK>_<camera>.png)");
+  sub->add_option("--frames", args->frames_fps,
+                  "a PNG frame sequence of the motion at FPS frames per simulated second "
+                  "(DIR/frames/; an MP4 too when ffmpeg is installed)")
+      ->check(CLI::PositiveNumber);
+  // Snapshots favour speed: no anti-aliasing unless asked for (--msaa 4, as `kinecal render`).
+  args->render.msaa = 0;
+  AddRenderArgs(sub, &args->render);
+}
+
+struct PictureSession::Impl {
+#ifdef KINECAL_HAVE_RENDER
+  std::unique_ptr<render::SnapshotRecorder> recorder;
+  render::RenderOptions options;
+#endif
+};
+
+PictureSession::PictureSession() : impl_(std::make_unique<Impl>()) {}
+PictureSession::~PictureSession() = default;
+
+int PictureSession::Start(const std::string& command, const sim::Scenario& scenario,
+                          const PictureArgs& args, const std::string& out_dir,
+                          sim::SimulateOptions* options) {
+  if (!args.snapshots && args.frames_fps <= 0.0) return kExitOk;
+#ifdef KINECAL_HAVE_RENDER
+  render::SnapshotOptions so;
+  so.dir = out_dir;
+  so.render = ToRenderOptions(args.render);
+  so.overlay = !args.render.no_overlay;
+  so.stationary = args.snapshots;
+  so.frame_rate_hz = args.frames_fps;
+  try {
+    so.cameras = SelectCameras(scenario, args.render, "default");
+    // The renderer's own cell: the same scene text Simulate builds from the scenario.
+    const sim::Cell cell = sim::BuildCell(scenario);
+    impl_->recorder = std::make_unique<render::SnapshotRecorder>(scenario, cell, so);
+  } catch (const render::RenderError& e) {
+    std::cerr << command << ": " << e.what() << "\n";
+    return e.kind() == render::RenderErrorKind::kUnknownCamera ? kExitBadInput : kExitFailure;
+  }
+  impl_->options = so.render;
+  impl_->recorder->Attach(options);
+  return kExitOk;
+#else
+  (void)scenario;
+  (void)out_dir;
+  (void)options;
+  std::cerr << command << ": --snapshots / --frames: " << kNoRenderSupport << "\n";
+  return kExitFailure;
+#endif
+}
+
+void PictureSession::Finish(std::ostream& out) {
+#ifdef KINECAL_HAVE_RENDER
+  if (!impl_->recorder) return;
+  const render::SnapshotSummary pics = impl_->recorder->Finish();
+  impl_->recorder.reset();
+  out << "pictures: " << pics.snapshots << " snapshots, " << pics.frames << " frames ("
+      << impl_->options.width << "x" << impl_->options.height << "; render thread "
+      << pics.render_wall_s << " s)\n";
+  for (const std::string& v : pics.videos) out << "video: " << v << "\n";
+  if (!pics.video_note.empty()) out << "note: " << pics.video_note << "\n";
+#else
+  (void)out;
+#endif
 }
 
 #ifdef KINECAL_HAVE_RENDER

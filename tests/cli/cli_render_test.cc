@@ -5,7 +5,9 @@
 #include <filesystem>
 
 #include "cli_run.h"
+#include "kinecal/atomic_file.h"
 #include "kinecal/render/png_io.h"
+#include "kinecal/sim/simulate.h"
 #include "kinecal_testing.h"
 
 namespace kinecal {
@@ -42,6 +44,35 @@ TEST(CliRender, StationaryPoseKAndSilhouette) {
   r = RunKinecalCli("render " + kPaper + " --out " + out + " --size 64x48 --camera front --silhouette");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::exists(out + "/front_silhouette.png"));
+}
+
+// The paper scenario with 3 + 3 short poses (3 is the least a session may have), resolved (absolute paths) into a temporary file.
+std::string ShortPaper(const std::string& name) {
+  sim::Scenario s = sim::LoadScenario(kPaper);
+  s.op.calibration.poses = 3;
+  s.op.evaluation.poses = 3;
+  s.op.move_s = 0.6;
+  s.op.hold_s = 0.1;
+  s.op.dwell_s = 0.6;
+  const std::string path = ::testing::TempDir() + "/" + name + ".yaml";
+  WriteFileAtomic(path, sim::ScenarioToYaml(s, {sim::TrueDeltas(s, 0, 6), sim::TrueDeltas(s, 1, 6)}));
+  return path;
+}
+
+TEST(CliRender, SimulateAndRunTakeSnapshotsAtEveryStationaryPose) {
+  const std::string scenario = ShortPaper("cli_render_short");
+  for (const std::string command : {"simulate", "run"}) {
+    const std::string out = OutDir("cli_render_" + command);
+    const auto r = RunKinecalCli(command + " " + scenario + " --out " + out +
+                                 " --snapshots --size 64x48 --camera coupler --camera front");
+    // `run` may find 3 poses too few to calibrate (exit 3); the pictures are taken regardless.
+    ASSERT_TRUE(r.exit_code == 0 || (command == "run" && r.exit_code == 3)) << r.output;
+    EXPECT_NE(r.output.find("pictures: 6 snapshots"), std::string::npos) << r.output;
+    for (const char* cam : {"coupler", "front"}) {
+      EXPECT_TRUE(fs::exists(out + "/snapshots/calibration_pose02_" + cam + ".png")) << command;
+      EXPECT_TRUE(fs::exists(out + "/snapshots/evaluation_pose02_" + cam + ".png")) << command;
+    }
+  }
 }
 
 TEST(CliRender, BadInputExitsWithTwoAndSaysWhy) {
