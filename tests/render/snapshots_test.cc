@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 #include "kinecal/render/png_io.h"
 #include "render_testing.h"
@@ -67,6 +68,48 @@ TEST(Snapshots, OnePictureAtEveryStationaryPoseAndAFrameSequence) {
   EXPECT_TRUE(summary.videos.empty());
   EXPECT_NE(summary.video_note.find("ffmpeg"), std::string::npos);
   EXPECT_EQ(FindFfmpeg(), "");
+}
+
+// With an ffmpeg on PATH the frame sequences become MP4s: a stand-in ffmpeg that records its
+// arguments and writes the output file checks the call without needing the real one.
+TEST(Snapshots, FrameSequencesAreEncodedWhenFfmpegIsOnPath) {
+  const std::string bin = ::testing::TempDir() + "/snapshots_fake_bin";
+  fs::create_directories(bin);
+  const std::string fake = bin + "/ffmpeg";
+  std::ofstream(fake) << "#!/bin/sh\necho \"$@\" > \"$(dirname \"$0\")/args\"\n"
+                         "for last in \"$@\"; do :; done\necho mp4 > \"$last\"\n";
+  fs::permissions(fake, fs::perms::owner_all);
+  setenv("PATH", (bin + ":/usr/bin:/bin").c_str(), 1);
+  EXPECT_EQ(FindFfmpeg(), fake);
+
+  const sim::Scenario s = ShortPaper();
+  const sim::Cell cell = sim::BuildCell(s);
+  SnapshotOptions o;
+  o.dir = ::testing::TempDir() + "/snapshots_video_test";
+  fs::remove_all(o.dir);
+  o.cameras = {DefaultCamera(s)};
+  o.render.width = testing::kTestWidth;
+  o.render.height = testing::kTestHeight;
+  o.render.samples = 0;
+  o.stationary = false;
+  o.frame_rate_hz = 1.0;
+  SnapshotRecorder recorder(s, cell, o);
+  sim::SimulateOptions options;
+  options.record_trajectory = false;
+  recorder.Attach(&options);
+  ASSERT_EQ(sim::Simulate(s, options).status, sim::SimStatus::kOk);
+  const SnapshotSummary summary = recorder.Finish();
+  EXPECT_EQ(summary.snapshots, 0);
+  EXPECT_FALSE(fs::exists(o.dir + "/snapshots"));
+  ASSERT_EQ(summary.videos.size(), 2u) << summary.video_note;
+  EXPECT_EQ(summary.videos[0], o.dir + "/frames/calibration_default.mp4");
+  EXPECT_TRUE(fs::exists(summary.videos[1]));
+  std::ifstream args(bin + "/args");
+  std::string line;
+  std::getline(args, line);
+  EXPECT_NE(line.find("-framerate 1 -i " + o.dir + "/frames/evaluation/default/frame_%05d.png"),
+            std::string::npos)
+      << line;
 }
 
 }  // namespace

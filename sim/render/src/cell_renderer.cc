@@ -161,6 +161,18 @@ struct CellRenderer::Impl {
     mj_forward(m, data.get());
   }
 
+  // mjr_freeContext deletes GL objects of the current context: make ours current first (another
+  // renderer in this thread may have drawn since).
+  ~Impl() {
+    try {
+      gl.MakeCurrent();
+    } catch (const RenderError&) {
+      // Nothing sensible to do in a destructor; the context goes away with OSMesa's below.
+    }
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
   // Hides the physics shapes of robot i's links (their URDF visuals replace them), colours its
   // coupler half, and collects the visual shapes and frame bodies.
   void AddRobot(const std::string& urdf_path, const RobotModel& robot, int i) {
