@@ -25,6 +25,18 @@ sim::Scenario ShortPaper() {
   return s;
 }
 
+// Small pictures from the default camera into a fresh temporary directory.
+SnapshotOptions SmallPictures(const sim::Scenario& s, const std::string& dir_name) {
+  SnapshotOptions o;
+  o.dir = ::testing::TempDir() + "/" + dir_name;
+  fs::remove_all(o.dir);
+  o.cameras = {DefaultCamera(s)};
+  o.render.width = testing::kTestWidth;
+  o.render.height = testing::kTestHeight;
+  o.render.samples = 0;
+  return o;
+}
+
 TEST(Snapshots, FileNames) {
   EXPECT_EQ(SnapshotFileName("calibration", 3, "front"), "calibration_pose03_front.png");
   EXPECT_EQ(SnapshotFileName("evaluation", 20, "top"), "evaluation_pose20_top.png");
@@ -33,13 +45,7 @@ TEST(Snapshots, FileNames) {
 TEST(Snapshots, OnePictureAtEveryStationaryPoseAndAFrameSequence) {
   const sim::Scenario s = ShortPaper();
   const sim::Cell cell = sim::BuildCell(s);
-  SnapshotOptions o;
-  o.dir = ::testing::TempDir() + "/snapshots_test";
-  fs::remove_all(o.dir);
-  o.cameras = {DefaultCamera(s)};
-  o.render.width = testing::kTestWidth;
-  o.render.height = testing::kTestHeight;
-  o.render.samples = 0;
+  SnapshotOptions o = SmallPictures(s, "snapshots_test");
   constexpr double kFps = 2.0;
   o.frame_rate_hz = kFps;
   setenv("PATH", "/nonexistent", 1);  // no ffmpeg: frames only, and a note saying so
@@ -84,13 +90,7 @@ TEST(Snapshots, FrameSequencesAreEncodedWhenFfmpegIsOnPath) {
 
   const sim::Scenario s = ShortPaper();
   const sim::Cell cell = sim::BuildCell(s);
-  SnapshotOptions o;
-  o.dir = ::testing::TempDir() + "/snapshots_video_test";
-  fs::remove_all(o.dir);
-  o.cameras = {DefaultCamera(s)};
-  o.render.width = testing::kTestWidth;
-  o.render.height = testing::kTestHeight;
-  o.render.samples = 0;
+  SnapshotOptions o = SmallPictures(s, "snapshots_video_test");
   o.stationary = false;
   o.frame_rate_hz = 1.0;
   SnapshotRecorder recorder(s, cell, o);
