@@ -21,10 +21,8 @@ constexpr double kMinSilhouetteIoU = 0.9;
 // A picture of the cell has structure: sky, checker floor, arms.
 constexpr double kMinGreyStdDev = 10.0;
 
-const CameraSpec& Camera(const PaperCell& c, const std::string& name) {
-  static std::vector<CameraSpec> cams;
-  cams = ScenarioCameras(c.scenario);
-  return FindCamera(cams, name);
+CameraSpec Camera(const PaperCell& c, const std::string& name) {
+  return FindCamera(ScenarioCameras(c.scenario), name);
 }
 
 std::size_t Count(const std::vector<bool>& mask) {
@@ -44,7 +42,7 @@ TEST(CellRenderer, PictureIsNeitherBlankNorUniform) {
 
 TEST(CellRenderer, ArmsCoverTheRegionOfTheReference) {
   PaperCell c;
-  const CameraSpec& front = Camera(c, "front");
+  const CameraSpec front = Camera(c, "front");
   const Image silhouette = c.renderer->RenderSilhouette(front);
   const Image ref_silhouette = ReadPng(testing::DataPath("paper_front_silhouette_160x120.png"));
   const std::vector<bool> mask = NonBlackMask(silhouette);
@@ -59,7 +57,7 @@ TEST(CellRenderer, ArmsCoverTheRegionOfTheReference) {
 
 TEST(CellRenderer, SameStateGivesIdenticalPixels) {
   PaperCell c;
-  const CameraSpec& front = Camera(c, "front");
+  const CameraSpec front = Camera(c, "front");
   const Image a = c.renderer->Render(front);
   (void)c.renderer->Render(Camera(c, "top"));  // something else in between
   c.renderer->SetJointPositions(c.cell.home.q1, c.cell.home.q2);

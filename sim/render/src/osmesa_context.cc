@@ -16,6 +16,13 @@ constexpr int kBytesPerPixel = 4;  // OSMESA_RGBA, GL_UNSIGNED_BYTE
 
 }  // namespace
 
+// Mesa keeps a few hundred bytes of per-process state (dispatch tables, the llvmpipe screen)
+// until exit and never frees them, even after OSMesaDestroyContext. Under LeakSanitizer that
+// would fail every program that renders; suppress leaks allocated inside libOSMesa only.
+#if defined(__SANITIZE_ADDRESS__)
+extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so\n"; }
+#endif
+
 void OsMesaContext::Deleter::operator()(void* context) const {
   OSMesaDestroyContext(static_cast<OSMesaContext>(context));
 }
