@@ -1,6 +1,7 @@
 #include "kinecal/sim/simulate.h"
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -21,7 +22,7 @@ const char* const kPrefixes[2] = {"r1_", "r2_"};
 SceneRobot MakeSceneRobot(const Scenario& s, int i, const RobotModel& model, double coupler_mass) {
   const RobotSpec& r = s.robots[i];
   SceneRobot out{kPrefixes[i], model, r.urdf_path, r.T_W_M, r.damping, r.frictionloss,
-                 r.armature, coupler_mass, s.coupler.half_length_m[i], s.coupler.radius_m};
+                 r.armature, coupler_mass, s.coupler.part_length_m[i], s.coupler.radius_m};
   return out;
 }
 
@@ -79,7 +80,7 @@ Cell BuildCell(const Scenario& s) {
         s.robots[i].T_W_M.rotation().transpose() * Eigen::Vector3d(0, 0, -s.physics.gravity_m_s2);
     cell.controllers[i] = std::make_unique<GravityController>(BuildControllerMjcf(c, g_M));
   }
-  cell.grip_E1 = Eigen::Vector3d(0, 0, s.coupler.half_length_m[0]);
+  cell.grip_E1 = Eigen::Vector3d(0, 0, s.coupler.part_length_m[0]);
   // Home: both arms from their seeds, robot 2 closing the chain through the true coupler.
   const PlanningCell planning = MakePlanningCell(cell, s);
   cell.home.T_W_E1 = s.op.T_W_E1_home;
@@ -232,6 +233,7 @@ PlanResult PlanScenarioSession(const Cell& cell, const Scenario& scenario,
 
 SimulationResult Simulate(const Scenario& scenario, const SimulateOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   SimulationResult result;
   result.scenario = scenario;
   Cell cell = BuildCell(scenario);
@@ -266,6 +268,7 @@ SimulationResult Simulate(const Scenario& scenario, const SimulateOptions& optio
   }
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  result.cpu_time_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   return result;
 }
 
