@@ -49,3 +49,9 @@ operator:
   dwell_s: 0.8
 pipeline:
   stationary: {min_dwell_s: 0.5}
+# Cameras for `kinecal render` and `--snapshots` (sim/render/include/kinecal/render/camera.h):
+# orbit cameras in the world frame; azimuth 90 looks along +y, negative elevation looks down.
+cameras:
+  front: {lookat_m: [0.7, 0, 0.5], distance_m: 2.5, azimuth_deg: 90, elevation_deg: -10}
+  top: {lookat_m: [0.7, 0, 0.2], distance_m: 3.2, azimuth_deg: 90, elevation_deg: -89}
+  coupler: {lookat_body: r1_coupler, distance_m: 0.5, azimuth_deg: 130, elevation_deg: -25}

@@ -1,10 +1,12 @@
-// kinecal simulate SCENARIO.yaml --out DIR [--seed N]
+// kinecal simulate SCENARIO.yaml --out DIR [--seed N] [--snapshots] [--frames FPS] [render options]
 #include <iostream>
+#include <memory>
 
 #include "commands.h"
 #include "kinecal/sim/outputs.h"
 #include "kinecal/sim/scenario.h"
 #include "kinecal/sim/simulate.h"
+#include "render_args.h"
 
 namespace kinecal::cli {
 
@@ -13,6 +15,7 @@ RunFn AddSimulateCommand(CLI::App& app) {
     std::string scenario, out;
     std::uint64_t seed = 0;
     bool has_seed = false;
+    PictureArgs pictures;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
@@ -21,16 +24,24 @@ RunFn AddSimulateCommand(CLI::App& app) {
   sub->add_option("--out", args->out, "output directory")->required();
   sub->add_option("--seed", args->seed, "seed (overrides the scenario's)")
       ->each([args](const std::string&) { args->has_seed = true; });
+  AddPictureArgs(sub, &args->pictures);
   return [args]() {
     sim::Scenario scenario = sim::LoadScenario(args->scenario);
     if (args->has_seed) scenario.seed = args->seed;
-    const sim::SimulationResult result = sim::Simulate(scenario);
+    sim::SimulateOptions options;
+    PictureSession pictures;  // only --snapshots / --frames touch OpenGL
+    if (const int code = pictures.Start("kinecal simulate", scenario, args->pictures, args->out,
+                                        &options)) {
+      return code;
+    }
+    const sim::SimulationResult result = sim::Simulate(scenario, options);
     if (result.status != sim::SimStatus::kOk) {
       std::cerr << "kinecal simulate: " << args->scenario << ": " << result.message << "\n";
       // A script the arms cannot follow is a problem of the scenario; divergence of the physics.
       return int{result.status == sim::SimStatus::kDiverged ? kExitDiverged : kExitBadInput};
     }
     sim::WriteSimulationOutputs(result, args->out);
+    pictures.Finish(std::cout);
     const nlohmann::json stats = sim::SimStatsJson(result, true);
     std::cout << "simulated " << scenario.name << " (seed " << scenario.seed << "): "
               << stats["simulated_time_s"].get<double>() << " s in "

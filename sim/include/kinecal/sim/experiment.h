@@ -55,6 +55,8 @@ struct ExperimentOptions {
   /// Where to write the simulation's files ("" = nowhere); the logs are read back from there as
   /// `kinecal calibrate` would.
   std::string out_dir;
+  /// Passed to Simulate: observers of the running sessions (e.g. `--snapshots` pictures).
+  SimulateOptions simulate;
 };
 
 /// Runs the experiment. Throws InputError for a bad scenario or pipeline section.

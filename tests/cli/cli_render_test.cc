@@ -1,0 +1,96 @@
+// End-to-end tests of `kinecal render` and `kinecal simulate --snapshots`: files, exit codes,
+// messages.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "cli_run.h"
+#include "kinecal/atomic_file.h"
+#include "kinecal/render/png_io.h"
+#include "kinecal/sim/simulate.h"
+#include "kinecal_testing.h"
+
+namespace kinecal {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::RunKinecalCli;
+
+const std::string kPaper = testing::SourcePath("scenarios/paper_ur10_pair.yaml");
+
+std::string OutDir(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "/" + name;
+  fs::remove_all(dir);
+  return dir;
+}
+
+TEST(CliRender, OnePngPerCameraAtTheStartPose) {
+  const std::string out = OutDir("cli_render_all");
+  const auto r = RunKinecalCli("render " + kPaper + " --out " + out + " --size 96x72 --msaa 0");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* cam : {"default", "front", "top", "coupler"}) {
+    const render::Image im = render::ReadPng(out + "/" + cam + ".png");
+    EXPECT_EQ(im.width, 96) << cam;
+    EXPECT_EQ(im.height, 72) << cam;
+  }
+}
+
+TEST(CliRender, StationaryPoseKAndSilhouette) {
+  const std::string out = OutDir("cli_render_pose");
+  auto r = RunKinecalCli("render " + kPaper + " --out " + out +
+                         " --size 64x48 --msaa 0 --camera coupler --pose 1 --session evaluation");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out + "/evaluation_pose01_coupler.png"));
+  r = RunKinecalCli("render " + kPaper + " --out " + out + " --size 64x48 --camera front --silhouette");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out + "/front_silhouette.png"));
+}
+
+// The paper scenario with 3 + 3 short poses (3 is the least a session may have), resolved (absolute paths) into a temporary file.
+std::string ShortPaper(const std::string& name) {
+  sim::Scenario s = sim::LoadScenario(kPaper);
+  s.op.calibration.poses = 3;
+  s.op.evaluation.poses = 3;
+  s.op.move_s = 0.6;
+  s.op.hold_s = 0.1;
+  s.op.dwell_s = 0.6;
+  const std::string path = ::testing::TempDir() + "/" + name + ".yaml";
+  WriteFileAtomic(path, sim::ScenarioToYaml(s, {sim::TrueDeltas(s, 0, 6), sim::TrueDeltas(s, 1, 6)}));
+  return path;
+}
+
+TEST(CliRender, SimulateAndRunTakeSnapshotsAtEveryStationaryPose) {
+  const std::string scenario = ShortPaper("cli_render_short");
+  for (const std::string command : {"simulate", "run"}) {
+    const std::string out = OutDir("cli_render_" + command);
+    const auto r = RunKinecalCli(command + " " + scenario + " --out " + out +
+                                 " --snapshots --size 64x48 --camera coupler --camera front");
+    // `run` may find 3 poses too few to calibrate (exit 3); the pictures are taken regardless.
+    ASSERT_TRUE(r.exit_code == 0 || (command == "run" && r.exit_code == 3)) << r.output;
+    EXPECT_NE(r.output.find("pictures: 6 snapshots"), std::string::npos) << r.output;
+    for (const char* cam : {"coupler", "front"}) {
+      EXPECT_TRUE(fs::exists(out + "/snapshots/calibration_pose02_" + cam + ".png")) << command;
+      EXPECT_TRUE(fs::exists(out + "/snapshots/evaluation_pose02_" + cam + ".png")) << command;
+    }
+  }
+}
+
+TEST(CliRender, BadInputExitsWithTwoAndSaysWhy) {
+  const std::string out = OutDir("cli_render_bad");
+  auto r = RunKinecalCli("render " + kPaper + " --out " + out + " --camera side");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("unknown camera 'side'"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out + "/side.png"));
+  r = RunKinecalCli("render " + kPaper + " --out " + out + " --size 640");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--size"), std::string::npos) << r.output;
+  r = RunKinecalCli("render " + kPaper + " --out " + out + " --pose 37");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("poses 0..36"), std::string::npos) << r.output;
+  r = RunKinecalCli("simulate " + kPaper + " --out " + out + " --snapshots --camera side");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("unknown camera 'side'"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace kinecal
