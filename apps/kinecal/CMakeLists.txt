@@ -1,12 +1,17 @@
 set(KINECAL_CLI_SOURCES main.cc common.cc cmd_solve.cc cmd_fk.cc cmd_calibrate.cc)
 if(KINECAL_BUILD_SIM)
-  list(APPEND KINECAL_CLI_SOURCES cmd_simulate.cc cmd_run.cc cmd_montecarlo.cc)
+  list(APPEND KINECAL_CLI_SOURCES cmd_simulate.cc cmd_run.cc cmd_render.cc render_args.cc
+       cmd_montecarlo.cc)
 endif()
 add_executable(kinecal ${KINECAL_CLI_SOURCES})
 target_link_libraries(kinecal PRIVATE kinecal::core CLI11::CLI11 kinecal_warnings)
 if(KINECAL_BUILD_SIM)
   target_link_libraries(kinecal PRIVATE kinecal::sim kinecal::study)
   target_compile_definitions(kinecal PRIVATE KINECAL_HAVE_SIM=1)
+endif()
+if(TARGET kinecal_render)
+  target_link_libraries(kinecal PRIVATE kinecal::render)
+  target_compile_definitions(kinecal PRIVATE KINECAL_HAVE_RENDER=1)
 endif()
 target_compile_definitions(kinecal PRIVATE KINECAL_SOURCE_DIR="${KINECAL_SOURCE_DIR}")
 

@@ -1,5 +1,6 @@
-// kinecal run SCENARIO.yaml --out DIR [--seed N] [--method NAME]: simulate, calibrate with the
-// scenario's filter config and method, evaluate, and compare with the truth.
+// kinecal run SCENARIO.yaml --out DIR [--seed N] [--method NAME] [--snapshots] [--frames FPS]:
+// simulate, calibrate with the scenario's filter config and method, evaluate, and compare with
+// the truth; optionally with pictures of the simulation (render_args.h).
 #include <filesystem>
 #include <iostream>
 
@@ -7,6 +8,7 @@
 #include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
 #include "kinecal/sim/experiment.h"
+#include "render_args.h"
 
 namespace kinecal::cli {
 
@@ -15,6 +17,7 @@ RunFn AddRunCommand(CLI::App& app) {
     std::string scenario, out, method;
     std::uint64_t seed = 0;
     bool has_seed = false;
+    PictureArgs pictures;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
@@ -24,6 +27,7 @@ RunFn AddRunCommand(CLI::App& app) {
   sub->add_option("--seed", args->seed, "seed (overrides the scenario's)")
       ->each([args](const std::string&) { args->has_seed = true; });
   sub->add_option("--method", args->method, "solver method (overrides the scenario's method:)");
+  AddPictureArgs(sub, &args->pictures);
   return [args]() {
     sim::Scenario scenario = sim::LoadScenario(args->scenario);
     if (args->has_seed) scenario.seed = args->seed;
@@ -35,7 +39,13 @@ RunFn AddRunCommand(CLI::App& app) {
         throw InputError("--method", 0, "", "unknown method '" + args->method + "'");
       }
     }
+    PictureSession pictures;  // only --snapshots / --frames touch OpenGL
+    if (const int code = pictures.Start("kinecal run", scenario, args->pictures, args->out,
+                                        &options.simulate)) {
+      return code;
+    }
     const sim::ExperimentReport report = sim::RunExperiment(scenario, options);
+    pictures.Finish(std::cout);
     std::cout << sim::DescribeExperiment(report);
     using S = sim::ExperimentStatus;
     if (report.status == S::kBadScenario) {

@@ -37,6 +37,7 @@ RunFn AddSimulateCommand(CLI::App& app);
 RunFn AddRunCommand(CLI::App& app);
 RunFn AddMontecarloCommand(CLI::App& app);
 RunFn AddMergeCommand(CLI::App& app);
+RunFn AddRenderCommand(CLI::App& app);
 #endif
 
 }  // namespace kinecal::cli

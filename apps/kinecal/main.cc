@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   add(AddRunCommand(app));
   add(AddMontecarloCommand(app));
   add(AddMergeCommand(app));
+  add(AddRenderCommand(app));
 #endif
   try {
     app.parse(argc, argv);

@@ -67,7 +67,7 @@ ExperimentReport RunExperiment(const Scenario& scenario, const ExperimentOptions
   ExperimentReport rep;
   const PipelineConfig config = ScenarioPipelineConfig(scenario);
   rep.method = ScenarioMethod(scenario, options);
-  rep.sim = Simulate(scenario);
+  rep.sim = Simulate(scenario, options.simulate);
   if (rep.sim.status != SimStatus::kOk) {
     rep.status = rep.sim.status == SimStatus::kDiverged ? ExperimentStatus::kDiverged
                                                         : ExperimentStatus::kBadScenario;

@@ -109,6 +109,14 @@ bool RunSession(Cell& cell, const Scenario& s, const std::vector<PlannedTarget>&
   std::array<Eigen::VectorXd, 2> q_now = q_prev;
   for (int r = 0; r < 2; ++r) sim.SetJointTorques(r, cell.controllers[r]->Torque(q_now[r]));
   const long traj_every = std::max(1L, std::lround(1.0 / (options.trajectory_rate_hz * dt)));
+  const bool frames = options.on_frame && options.frame_rate_hz > 0.0;
+  const long frame_every = frames ? std::max(1L, std::lround(1.0 / (options.frame_rate_hz * dt))) : 0;
+  int current_target = 0;
+  auto notify = [&](const SessionObserver& observer, int pose) {
+    const Eigen::VectorXd q1 = sim.q(0), q2 = sim.q(1);
+    observer(SessionState{&name, pose, sim.time(), &q1, &q2});
+  };
+  if (frames) notify(options.on_frame, current_target);
 
   auto fail = [&](const std::string& what) {
     std::ostringstream msg;
@@ -162,12 +170,14 @@ bool RunSession(Cell& cell, const Scenario& s, const std::vector<PlannedTarget>&
     if (options.record_trajectory && sim.steps() % traj_every == 0) {
       out->trajectory.push_back({sim.time(), sim.q(0), sim.q(1)});
     }
+    if (frames && sim.steps() % frame_every == 0) notify(options.on_frame, current_target);
     return true;
   };
 
   const long move_steps = std::lround((op.move_s + op.hold_s) / dt);
   const long dwell_steps = std::lround(op.dwell_s / dt);
   for (std::size_t n = 0; n < targets.size(); ++n) {
+    current_target = static_cast<int>(n);
     const Pose T_start = sim.T_W_E(0);
     const PosePath path(T_start, targets[n].T_W_E1, op.move_s);
     const double t_move = sim.time();
@@ -194,7 +204,10 @@ bool RunSession(Cell& cell, const Scenario& s, const std::vector<PlannedTarget>&
       }
     }
     interval.end_s = sim.time();
-    if (interval.start_s >= 0.0) out->stationary.push_back(interval);
+    if (interval.start_s >= 0.0) {
+      out->stationary.push_back(interval);
+      if (options.on_stationary) notify(options.on_stationary, current_target);
+    }
   }
   for (int r = 0; r < 2; ++r) {
     out->packets[r] = streams[r].packets();
@@ -203,6 +216,19 @@ bool RunSession(Cell& cell, const Scenario& s, const std::vector<PlannedTarget>&
   out->sim_time_s = sim.time();
   out->steps = sim.steps();
   return true;
+}
+
+PlanResult PlanScenarioSession(const Cell& cell, const Scenario& scenario,
+                               const std::string& session) {
+  const SessionSpec* spec = session == "calibration"  ? &scenario.op.calibration
+                            : session == "evaluation" ? &scenario.op.evaluation
+                                                      : nullptr;
+  if (spec == nullptr) {
+    throw std::invalid_argument("unknown session '" + session +
+                                "' (use calibration or evaluation)");
+  }
+  Rng rng(scenario.seed, "targets/" + session);
+  return PlanSession(MakePlanningCell(cell, scenario), scenario.op, *spec, cell.home, rng);
 }
 
 SimulationResult Simulate(const Scenario& scenario, const SimulateOptions& options) {
@@ -215,18 +241,14 @@ SimulationResult Simulate(const Scenario& scenario, const SimulateOptions& optio
   result.mjcf = cell.mjcf;
   result.T_M1_M2 = scenario.robots[0].T_W_M.inverse() * scenario.robots[1].T_W_M;
   result.T_E1_E2 = scenario.coupler.T_E1_E2;
-  const PlanningCell planning = MakePlanningCell(cell, scenario);
   struct Job {
-    const SessionSpec* spec;
     const char* name;
     SessionResult* out;
   };
-  const Job jobs[2] = {{&scenario.op.calibration, "calibration", &result.calibration},
-                       {&scenario.op.evaluation, "evaluation", &result.evaluation}};
+  const Job jobs[2] = {{"calibration", &result.calibration}, {"evaluation", &result.evaluation}};
   for (const Job& job : jobs) {
-    Rng rng(scenario.seed, std::string("targets/") + job.name);
     const auto plan_start = std::chrono::steady_clock::now();
-    const PlanResult plan = PlanSession(planning, scenario.op, *job.spec, cell.home, rng);
+    const PlanResult plan = PlanScenarioSession(cell, scenario, job.name);
     const auto run_start = std::chrono::steady_clock::now();
     result.planning_wall_s += std::chrono::duration<double>(run_start - plan_start).count();
     if (!plan.ok) {
