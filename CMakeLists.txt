@@ -74,6 +74,8 @@ if(KINECAL_BUILD_SIM)
         set(KINECAL_BUILD_RENDER OFF)
       endif()
     endif()
+    # Training datasets (dataset/): after sim/render, so that --images can link it.
+    add_subdirectory(dataset)
   else()
     message(WARNING "MuJoCo not found (apt-get install libmujoco-dev): building core only")
     set(KINECAL_BUILD_SIM OFF)

@@ -8,7 +8,9 @@ add_library(kinecal_study
   src/seed.cc
   src/sweep.cc
   src/trial_table.cc
+  src/h5.cc
   src/results_h5.cc
+  src/parallel.cc
   src/summary.cc
   src/budget.cc
   src/compare.cc

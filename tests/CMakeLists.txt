@@ -17,7 +17,19 @@ function(kinecal_test name source)
   if(NOT KT_LABELS)
     set(KT_LABELS unit)
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${KT_LABELS}" DISCOVERY_TIMEOUT 60)
+  # gtest_discover_tests (CMake 3.25) passes a list-valued property on as separate words, so it
+  # gets the first label; a second include file, read after the discovered tests, sets them all.
+  list(GET KT_LABELS 0 first_label)
+  gtest_discover_tests(${name} PROPERTIES LABELS "${first_label}" DISCOVERY_TIMEOUT 60)
+  list(LENGTH KT_LABELS n_labels)
+  if(n_labels GREATER 1)
+    set(labels_file ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
+    file(WRITE ${labels_file}
+         "foreach(t IN LISTS ${name}_TESTS)\n"
+         "  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${KT_LABELS}\")\n"
+         "endforeach()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
+  endif()
 endfunction()
 
 add_subdirectory(testing)
@@ -26,6 +38,7 @@ if(KINECAL_BUILD_SIM)
   add_subdirectory(sim)
   add_subdirectory(study)
   add_subdirectory(regression)
+  add_subdirectory(dataset)
 endif()
 if(TARGET kinecal_render)
   add_subdirectory(render)

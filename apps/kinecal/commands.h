@@ -19,7 +19,8 @@ enum ExitCode : int {
   kExitDegenerate = 3,  ///< degenerate data (too few poses, rotation about one axis, ...)
   kExitDiverged = 4,    ///< the simulation diverged
   kExitRegression = 5,  ///< montecarlo --compare: a figure is worse than the baseline allows
-  kExitIncomplete = 6,  ///< merge: trials of the study are missing from the shards
+  kExitIncomplete = 6,  ///< merge: trials of the study are missing from the shards; dataset:
+                        ///< stopped before every episode was written (rerun to finish)
 };
 
 using RunFn = std::function<int()>;
@@ -38,6 +39,7 @@ RunFn AddRunCommand(CLI::App& app);
 RunFn AddMontecarloCommand(CLI::App& app);
 RunFn AddMergeCommand(CLI::App& app);
 RunFn AddRenderCommand(CLI::App& app);
+RunFn AddDatasetCommand(CLI::App& app);
 #endif
 
 }  // namespace kinecal::cli

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   add(AddMontecarloCommand(app));
   add(AddMergeCommand(app));
   add(AddRenderCommand(app));
+  add(AddDatasetCommand(app));
 #endif
   try {
     app.parse(argc, argv);

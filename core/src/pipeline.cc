@@ -45,7 +45,26 @@ SessionPoses PosesFromMerged(const MergedLog& merged, const RobotModel& r1, cons
   out.subsets = clusters.subsets;
   out.pairs.reserve(out.subsets.size());
   for (const PoseSubset& s : out.subsets) out.pairs.push_back({r1.Fk(s.q1), r2.Fk(s.q2)});
+  SampleLabels& labels = out.labels;
+  labels.t = merged.t;
+  labels.stationary.assign(merged.size(), 0);
+  for (const Dwell& d : dwells.dwells) {
+    for (std::size_t i = d.begin; i < d.end; ++i) labels.stationary[i] = 1;
+  }
+  labels.pose = clusters.sample_subset;
   return out;
+}
+
+// The index in `source` (strictly increasing) of each time of `merged`, a subsequence of it.
+std::vector<int> SourceIndices(const std::vector<double>& merged, const std::vector<double>& source) {
+  std::vector<int> index;
+  index.reserve(merged.size());
+  std::size_t j = 0;
+  for (const double t : merged) {
+    while (j < source.size() && source[j] < t) ++j;
+    index.push_back(j < source.size() && source[j] == t ? static_cast<int>(j) : -1);
+  }
+  return index;
 }
 
 // What to do when too few poses remain, from where the data were lost.
@@ -101,14 +120,20 @@ SessionPoses ExtractPoses(const JointLog& log1, const JointLog& log2, const Robo
   counts.raw_robot2 = static_cast<int>(log2.size());
   counts.dropped_gap = merged.dropped_gap;
   counts.dropped_outside = merged.dropped_outside;
-  return PosesFromMerged(merged.log, r1, r2, config, counts);
+  SessionPoses out = PosesFromMerged(merged.log, r1, r2, config, counts);
+  const JointLog& timeline = config.merge.timeline == MergeTimeline::kRobot1 ? log1 : log2;
+  out.labels.source_index = SourceIndices(out.labels.t, timeline.t);
+  return out;
 }
 
 SessionPoses ExtractPoses(const MergedLog& merged, const RobotModel& r1, const RobotModel& r2,
                           const PipelineConfig& config) {
   StageCounts counts;
   counts.raw_robot1 = counts.raw_robot2 = static_cast<int>(merged.size());
-  return PosesFromMerged(merged, r1, r2, config, counts);
+  SessionPoses out = PosesFromMerged(merged, r1, r2, config, counts);
+  out.labels.source_index.resize(merged.size());
+  for (std::size_t i = 0; i < merged.size(); ++i) out.labels.source_index[i] = static_cast<int>(i);
+  return out;
 }
 
 CalibrationReport RunCalibration(const JointLog& calib1, const JointLog& calib2,

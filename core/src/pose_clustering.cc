@@ -15,6 +15,7 @@ struct Accumulator {
   int samples = 0;
   int visits = 1;
   double t_first = 0.0;
+  std::size_t begin = 0, end = 0;  // a piece's samples: [begin, end) of the merged log
 
   Vector12d Mean() const { return origin + sum / static_cast<double>(samples); }
   void Add(const Vector12d& q) {
@@ -48,14 +49,18 @@ ClusterResult ClusterPoses(const MergedLog& log, const std::vector<Dwell>& dwell
         Accumulator piece;
         piece.origin = q;
         piece.t_first = log.t[i];
+        piece.begin = i;
         pieces.push_back(piece);
       }
       pieces.back().Add(q);
+      pieces.back().end = i + 1;
     }
   }
   // 2. Returns to an earlier pose: merge each piece into the nearest earlier subset within the
   // radius, if any.
   std::vector<Accumulator> subsets;
+  std::vector<int> subset_of_piece;
+  subset_of_piece.reserve(pieces.size());
   for (const Accumulator& piece : pieces) {
     int nearest = -1;
     double nearest_distance = options.radius_rad;
@@ -70,19 +75,24 @@ ClusterResult ClusterPoses(const MergedLog& log, const std::vector<Dwell>& dwell
       }
     }
     if (nearest < 0) {
+      subset_of_piece.push_back(static_cast<int>(subsets.size()));
       subsets.push_back(piece);
     } else {
+      subset_of_piece.push_back(nearest);
       subsets[nearest].Absorb(piece);
     }
   }
   // 3. Drop small subsets and average the rest.
   ClusterResult result;
   result.found = static_cast<int>(subsets.size());
-  for (const Accumulator& s : subsets) {
+  std::vector<int> kept_index(subsets.size(), -1);
+  for (std::size_t k = 0; k < subsets.size(); ++k) {
+    const Accumulator& s = subsets[k];
     if (s.samples < options.min_samples) {
       ++result.dropped_small;
       continue;
     }
+    kept_index[k] = static_cast<int>(result.subsets.size());
     PoseSubset pose;
     const Vector12d mean = s.Mean();
     pose.q1 = mean.head<kLogJoints>();
@@ -91,6 +101,12 @@ ClusterResult ClusterPoses(const MergedLog& log, const std::vector<Dwell>& dwell
     pose.visits = s.visits;
     pose.t_first = s.t_first;
     result.subsets.push_back(pose);
+  }
+  // 4. Which kept subset every sample went into.
+  result.sample_subset.assign(log.size(), -1);
+  for (std::size_t p = 0; p < pieces.size(); ++p) {
+    const int subset = kept_index[subset_of_piece[p]];
+    for (std::size_t i = pieces[p].begin; i < pieces[p].end; ++i) result.sample_subset[i] = subset;
   }
   return result;
 }

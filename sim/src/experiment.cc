@@ -24,6 +24,27 @@ TruthError Distance(const Pose& truth, const Pose& estimate) {
   return {e.translation_m * 1e3, e.rotation_rad * kRadToDeg};
 }
 
+Method ScenarioMethod(const Scenario& s, const ExperimentOptions& options) {
+  if (options.has_method) return options.method;
+  if (s.method.empty()) return DefaultMethod();
+  Method m;
+  if (!ParseMethod(s.method, &m)) {
+    throw InputError(s.source, 0, "method", "method: unknown method '" + s.method + "'");
+  }
+  return m;
+}
+
+JointLog LogOf(const SimulationResult& r, const std::string& session, int robot,
+               const std::string& out_dir) {
+  const SessionResult& s = session == "calib" ? r.calibration : r.evaluation;
+  if (!out_dir.empty()) return ReadRtdeLog(LogPath(out_dir, session, robot));
+  return SessionLog(s, robot);
+}
+
+double MaxOf(double a, double b, double c) { return std::max(a, std::max(b, c)); }
+
+}  // namespace
+
 PipelineConfig ScenarioPipelineConfig(const Scenario& s) {
   if (s.pipeline_yaml.empty()) return PipelineConfig();
   const std::string base = std::filesystem::path(s.source).parent_path().string();
@@ -39,26 +60,10 @@ PipelineConfig ScenarioPipelineConfig(const Scenario& s) {
   return ParsePipelineConfig(s.pipeline_yaml, s.source + " (pipeline)", base);
 }
 
-Method ScenarioMethod(const Scenario& s, const ExperimentOptions& options) {
-  if (options.has_method) return options.method;
-  if (s.method.empty()) return DefaultMethod();
-  Method m;
-  if (!ParseMethod(s.method, &m)) {
-    throw InputError(s.source, 0, "method", "method: unknown method '" + s.method + "'");
-  }
-  return m;
+JointLog SessionLog(const SessionResult& session, int robot) {
+  return ParseRtdeLog(RtdeCsv(session.packets[robot]),
+                      session.name + "_robot" + std::to_string(robot + 1));
 }
-
-JointLog LogOf(const SimulationResult& r, const std::string& session, int robot,
-               const std::string& out_dir) {
-  const SessionResult& s = session == "calib" ? r.calibration : r.evaluation;
-  if (!out_dir.empty()) return ReadRtdeLog(LogPath(out_dir, session, robot));
-  return ParseRtdeLog(RtdeCsv(s.packets[robot]), session + "_robot" + std::to_string(robot + 1));
-}
-
-double MaxOf(double a, double b, double c) { return std::max(a, std::max(b, c)); }
-
-}  // namespace
 
 CouplerComponents PaperTable1Mean() { return {-0.94, -0.92, 25.82, -179.95, -0.15, -1.10}; }
 CouplerComponents PaperTable1Std() { return {0.82, 0.52, 0.64, 0.04, 0.06, 0.11}; }

@@ -33,6 +33,7 @@ void EncoderStream::Sample(const Eigen::VectorXd& q_true) {
   Packet p;
   p.sample_time_s = next_sample_time_;
   p.controller_time_s = static_cast<double>(tick_) / spec_.rate_hz;
+  p.q_true = q_true;
   p.q.resize(dof_);
   for (int i = 0; i < dof_; ++i) {
     double q = q_true[i];

@@ -353,7 +353,7 @@ Scenario ParseScenario(const std::string& yaml, const std::string& source_name,
   const Reader r(source_name, base_dir);
   r.CheckKeys(root, "",
               {"name", "description", "seed", "robots", "coupler", "operator", "physics",
-               "pipeline", "method", "cameras"});
+               "pipeline", "method", "cameras", "dataset"});
   Scenario s;
   s.source = source_name;
   s.text = yaml;
@@ -381,6 +381,16 @@ Scenario ParseScenario(const std::string& yaml, const std::string& source_name,
   }
   s.method = r.String(root, "method", "", "");
   return s;
+}
+
+YAML::Node ScenarioSection(const Scenario& scenario, const std::string& key) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(scenario.text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(scenario.source, e.mark.line + 1, "", e.msg);
+  }
+  return root.IsMap() ? root[key] : YAML::Node(YAML::NodeType::Undefined);
 }
 
 Scenario LoadScenario(const std::string& path) {

@@ -1,46 +1,22 @@
 #include "kinecal/study/results_h5.h"
 
-#include <hdf5.h>
+#include "kinecal/study/h5.h"
 
-#include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 
 namespace kinecal::study {
 namespace {
 
-// Owns an hid_t and closes it with the matching H5*close.
-class Handle {
- public:
-  Handle(hid_t id, herr_t (*close)(hid_t), const std::string& what) : id_(id), close_(close) {
-    if (id_ < 0) throw std::runtime_error("HDF5: " + what + " failed");
-  }
-  ~Handle() { close_(id_); }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  hid_t get() const { return id_; }
-
- private:
-  hid_t id_;
-  herr_t (*close_)(hid_t);
-};
-
-void Check(herr_t status, const std::string& what) {
-  if (status < 0) throw std::runtime_error("HDF5: " + what + " failed");
-}
-
-hid_t StringType() {
-  const hid_t t = H5Tcopy(H5T_C_S1);
-  H5Tset_size(t, H5T_VARIABLE);
-  H5Tset_cset(t, H5T_CSET_UTF8);
-  return t;
-}
+using h5::Check;
+using h5::Handle;
+using h5::StringType;
+using h5::WriteAttribute;
 
 class Writer {
  public:
   Writer(hid_t group, std::size_t n) : group_(group), n_(n) {
-    dcpl_ = H5Pcreate(H5P_DATASET_CREATE);
-    H5Pset_obj_track_times(dcpl_, 0);
+    dcpl_ = h5::UntimedCreationList(H5P_DATASET_CREATE);
   }
   ~Writer() { H5Pclose(dcpl_); }
 
@@ -81,25 +57,10 @@ bool AllNumbers(const std::vector<std::string>& v, std::vector<double>* out) {
   return true;
 }
 
-void WriteAttribute(hid_t obj, const std::string& name, const std::string& value) {
-  Handle type(StringType(), H5Tclose, "string type");
-  Handle space(H5Screate(H5S_SCALAR), H5Sclose, "scalar dataspace");
-  Handle attr(H5Acreate2(obj, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
-              H5Aclose, "creating attribute " + name);
-  const char* p = value.c_str();
-  Check(H5Awrite(attr.get(), type.get(), &p), "writing attribute " + name);
-}
-
-void WriteFile(const std::string& path, const std::vector<TrialRow>& rows,
+void WriteFile(hid_t file, const std::vector<TrialRow>& rows,
                const std::vector<std::string>& sweep_keys,
                const std::map<std::string, std::string>& attributes) {
-  Handle fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose, "file creation list");
-  Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), H5Fclose,
-              "creating " + path);
-  Handle gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose, "group creation list");
-  H5Pset_obj_track_times(gcpl.get(), 0);
-  Handle group(H5Gcreate2(file.get(), "trials", H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), H5Gclose,
-               "creating /trials");
+  Handle group(h5::CreateGroup(file, "trials"), H5Gclose, "creating /trials");
   const std::size_t n = rows.size();
   Writer w(group.get(), n);
   std::vector<long long> point(n), trial(n);
@@ -153,17 +114,7 @@ void WriteResultsH5(const std::string& path, const std::vector<TrialRow>& rows,
       throw std::runtime_error(path + ": swept key '" + k + "' cannot name an HDF5 dataset");
     }
   }
-  const std::string tmp = path + ".tmp";
-  try {
-    WriteFile(tmp, rows, sweep_keys, attributes);
-  } catch (const std::runtime_error& e) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": " + e.what());
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot rename " + tmp);
-  }
+  h5::WriteFileAtomic(path, [&](hid_t file) { WriteFile(file, rows, sweep_keys, attributes); });
 }
 
 }  // namespace kinecal::study

@@ -20,6 +20,7 @@
 #include "kinecal/sim/experiment.h"
 #include "kinecal/study/results_h5.h"
 #include "kinecal/study/seed.h"
+#include "kinecal/study/parallel.h"
 #include "kinecal/study/progress.h"
 #include "kinecal/study/version.h"
 
@@ -328,48 +329,40 @@ StudyOutcome RunStudy(const StudySpec& spec, const StudyOptions& options) {
   const auto t_trials = Clock::now();
   out.timing.setup_s = Seconds(t_start, t_trials);
 
-  std::atomic<std::size_t> next{0};
   std::mutex mutex;  // guards log, progress, out.failed, the timing sums and first_error
   double experiment_s = 0, machinery_s = 0, cpu_s = 0;
   std::string first_error;
-  auto worker = [&]() {
-    for (;;) {
-      const std::size_t k = next.fetch_add(1);
-      if (k >= pending.size()) return;
-      const auto t0 = Clock::now();
-      const double cpu0 = ThreadCpuSeconds();
-      TrialRow row = RunTrial(plan, pending[k].first, pending[k].second);
-      const double cpu = ThreadCpuSeconds() - cpu0;
-      // A trial allocates tens of MB (logs, trajectories) in its thread's malloc arena; hand the
-      // freed pages back so that memory stays flat in the number of trials (glibc fragments
-      // otherwise). Counted as study machinery below.
-      malloc_trim(0);
-      const auto t1 = Clock::now();
-      std::lock_guard<std::mutex> lock(mutex);
-      try {
-        log.Append(row);
-      } catch (const std::exception& e) {
-        if (first_error.empty()) first_error = e.what();
-        next = pending.size();  // stop: rows can no longer be recorded
-        return;
-      }
-      if (!row.ok()) ++out.failed;
-      progress.TrialDone(!row.ok());
-      const auto t2 = Clock::now();
-      // The trial's own time is RunExperiment's; the rest (scenario copy, row, write, progress)
-      // is the study's machinery.
-      const double trial_s = Seconds(t0, t1);
-      const double experiment = std::min(trial_s, row.trial_wall_s);  // the rest: trim, row
-      experiment_s += experiment;
-      machinery_s += (trial_s - experiment) + Seconds(t1, t2);
-      cpu_s += cpu;
-      ++out.run;
+  auto run_trial = [&](std::size_t k) {
+    const auto t0 = Clock::now();
+    const double cpu0 = ThreadCpuSeconds();
+    TrialRow row = RunTrial(plan, pending[k].first, pending[k].second);
+    const double cpu = ThreadCpuSeconds() - cpu0;
+    // A trial allocates tens of MB (logs, trajectories) in its thread's malloc arena; hand the
+    // freed pages back so that memory stays flat in the number of trials (glibc fragments
+    // otherwise). Counted as study machinery below.
+    malloc_trim(0);
+    const auto t1 = Clock::now();
+    std::lock_guard<std::mutex> lock(mutex);
+    try {
+      log.Append(row);
+    } catch (const std::exception& e) {
+      if (first_error.empty()) first_error = e.what();
+      return false;  // stop: rows can no longer be recorded
     }
+    if (!row.ok()) ++out.failed;
+    progress.TrialDone(!row.ok());
+    const auto t2 = Clock::now();
+    // The trial's own time is RunExperiment's; the rest (scenario copy, row, write, progress)
+    // is the study's machinery.
+    const double trial_s = Seconds(t0, t1);
+    const double experiment = std::min(trial_s, row.trial_wall_s);  // the rest: trim, row
+    experiment_s += experiment;
+    machinery_s += (trial_s - experiment) + Seconds(t1, t2);
+    cpu_s += cpu;
+    ++out.run;
+    return true;
   };
-  const int n_threads = std::max(1, std::min<int>(options.jobs, static_cast<int>(pending.size())));
-  std::vector<std::thread> threads;
-  for (int i = 0; i < n_threads && !pending.empty(); ++i) threads.emplace_back(worker);
-  for (std::thread& t : threads) t.join();
+  ParallelFor(pending.size(), options.jobs, run_trial);
   progress.Finish();
   if (!first_error.empty()) throw std::runtime_error(first_error);
   const auto t_finish = Clock::now();

@@ -202,6 +202,37 @@ TEST(PipelineTest, MergedARawLogGivesTheSameResultAsTwoLogs) {
   EXPECT_EQ(one.counts.used, two.counts.used);
 }
 
+TEST(PipelineTest, PerSampleLabelsMatchTheCountsAndTheSubsets) {
+  const testing::SyntheticSession s = Session(2e-5, kCalibrationSeed);
+  const PipelineConfig config;
+  const SessionPoses poses = ExtractPoses(s.log1, s.log2, Ur10(), Ur10(), config);
+  const SampleLabels& l = poses.labels;
+  ASSERT_EQ(l.t.size(), static_cast<std::size_t>(poses.counts.merged));
+  ASSERT_EQ(l.source_index.size(), l.t.size());
+  ASSERT_EQ(l.stationary.size(), l.t.size());
+  ASSERT_EQ(l.pose.size(), l.t.size());
+  int stationary = 0;
+  std::vector<int> per_pose(poses.subsets.size(), 0);
+  for (std::size_t i = 0; i < l.t.size(); ++i) {
+    ASSERT_GE(l.source_index[i], 0);
+    ASSERT_LT(l.source_index[i], static_cast<int>(s.log1.size()));
+    EXPECT_EQ(l.t[i], s.log1.t[l.source_index[i]]);
+    stationary += l.stationary[i];
+    if (l.pose[i] < 0) continue;
+    EXPECT_EQ(l.stationary[i], 1) << "a sample of a pose must be stationary";
+    ASSERT_LT(l.pose[i], static_cast<int>(poses.subsets.size()));
+    ++per_pose[l.pose[i]];
+    // Robot 1's reading at that sample is near the pose's mean (noise 2e-5 rad).
+    EXPECT_LT((s.log1.q[l.source_index[i]] - poses.subsets[l.pose[i]].q1).norm(),
+              config.clustering.radius_rad);
+  }
+  EXPECT_EQ(stationary, poses.counts.dwell_samples);
+  for (std::size_t k = 0; k < poses.subsets.size(); ++k) {
+    EXPECT_EQ(per_pose[k], poses.subsets[k].samples) << "pose " << k;
+  }
+  EXPECT_GE(static_cast<int>(poses.subsets.size()), 10);
+}
+
 TEST(PipelineTest, DwellsShorterThanTheMinimumAreDegenerateWithAdvice) {
   testing::SessionSpec spec;
   spec.dwell_s = 0.6;

@@ -95,6 +95,41 @@ TEST(PoseClusteringTest, NoDwellsNoSubsets) {
   const ClusterResult r = ClusterPoses(MergedLog{}, {}, {});
   EXPECT_EQ(r.found, 0);
   EXPECT_TRUE(r.subsets.empty());
+  EXPECT_TRUE(r.sample_subset.empty());
+}
+
+TEST(PoseClusteringTest, LabelsEverySampleWithItsKeptSubset) {
+  Builder b;
+  b.AddDwell(kA, kB, 100);  // subset 0
+  b.AddDwell(kB, kA, 5);    // dropped (too small)
+  b.AddDwell(kA, kB, 50);   // a return: merged into subset 0
+  b.AddDwell(kB, kB, 40);   // subset 1
+  ClusterOptions options;
+  options.min_samples = 10;
+  const ClusterResult r = ClusterPoses(b.log, b.dwells, options);
+  ASSERT_EQ(r.subsets.size(), 2u);
+  ASSERT_EQ(r.sample_subset.size(), b.log.size());
+  std::vector<int> count(2, 0);
+  for (std::size_t d = 0; d < b.dwells.size(); ++d) {
+    const int expected[] = {0, -1, 0, 1};
+    for (std::size_t i = b.dwells[d].begin; i < b.dwells[d].end; ++i) {
+      EXPECT_EQ(r.sample_subset[i], expected[d]) << "dwell " << d << " sample " << i;
+      if (r.sample_subset[i] >= 0) ++count[r.sample_subset[i]];
+    }
+  }
+  EXPECT_EQ(count[0], r.subsets[0].samples);
+  EXPECT_EQ(count[1], r.subsets[1].samples);
+}
+
+TEST(PoseClusteringTest, SamplesOutsideTheDwellsAreUnlabelled) {
+  Builder b;
+  b.AddDwell(kA, kB, 100);
+  b.AddDwell(kB, kA, 100);
+  // Only the second dwell is given to the clustering: the first one's samples stay -1.
+  const ClusterResult r = ClusterPoses(b.log, {b.dwells[1]}, {});
+  ASSERT_EQ(r.sample_subset.size(), b.log.size());
+  for (std::size_t i = 0; i < b.dwells[1].begin; ++i) EXPECT_EQ(r.sample_subset[i], -1);
+  for (std::size_t i = b.dwells[1].begin; i < b.dwells[1].end; ++i) EXPECT_EQ(r.sample_subset[i], 0);
 }
 
 }  // namespace

@@ -71,7 +71,11 @@ TEST(EncoderStream, NoiseAndQuantisation) {
   q << 0.1, -1.2, 2.0, 0.3, -0.4, 1.5;
   const EncoderStream s = RunStream(spec, 100.0, q);
   std::vector<double> err;
-  for (const Packet& p : s.packets()) err.push_back(p.q[2] - q[2]);
+  for (const Packet& p : s.packets()) {
+    err.push_back(p.q[2] - q[2]);
+    ASSERT_EQ(p.q_true.size(), 6);
+    EXPECT_EQ(p.q_true, q) << "the true reading is kept beside the noisy one";
+  }
   const Moments m = Stats(err);
   EXPECT_NEAR(m.mean, 0.0, 1e-6);
   EXPECT_NEAR(m.sd, 2e-5, 1e-6);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include <yaml-cpp/yaml.h>
@@ -29,6 +30,18 @@ TEST(Scenario, EveryShippedFileLoads) {
     ++count;
   }
   EXPECT_GE(count, 7);
+}
+
+TEST(Scenario, SectionsForOtherLibrariesKeepTheirLineNumbers) {
+  const Scenario s = LoadScenario(SourcePath("scenarios/dataset_ur10_pair.yaml"));
+  const YAML::Node dataset = ScenarioSection(s, "dataset");
+  ASSERT_TRUE(dataset.IsMap());
+  const std::string before = s.text.substr(0, s.text.find("\ndataset:") + 1);
+  const int line = static_cast<int>(std::count(before.begin(), before.end(), '\n')) + 1;
+  EXPECT_EQ(dataset.begin()->first.as<std::string>(), "ranges");
+  EXPECT_EQ(dataset.begin()->first.Mark().line + 1, line + 1) << "the line of `ranges:`";
+  EXPECT_TRUE(ScenarioSection(s, "cameras")["front"].IsMap());
+  EXPECT_FALSE(ScenarioSection(s, "nothing").IsDefined());
 }
 
 TEST(Scenario, PaperScenarioHasTable1Coupler) {

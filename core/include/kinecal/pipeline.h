@@ -5,6 +5,7 @@
 // stage so a user sees where data was lost.
 #pragma once
 
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -34,9 +35,21 @@ struct StageCounts {
   int used = 0;             ///< averaged poses given to the solver / evaluation
 };
 
+/// What the pipeline decided for every sample of a session, on the merged timeline (the timeline
+/// robot's time stamps that survived the merge; see MergeOptions::timeline).
+struct SampleLabels {
+  std::vector<double> t;                 ///< merged timeline [s]
+  /// The timeline robot's log index of each merged sample (for two logs; for an A_Raw log the
+  /// index into it).
+  std::vector<int> source_index;
+  std::vector<std::uint8_t> stationary;  ///< 1: inside a kept dwell (Eq. 13 and min_dwell_s)
+  std::vector<int> pose;                 ///< index into SessionPoses::subsets; -1: none
+};
+
 /// The poses a session yields: the averaged subsets and their forward kinematics.
 struct SessionPoses {
   StageCounts counts;
+  SampleLabels labels;
   std::vector<PoseSubset> subsets;
   /// pairs[k] = (r1.Fk(subsets[k].q1), r2.Fk(subsets[k].q2)): T_M1_E1 and T_M2_E2.
   std::vector<PosePair> pairs;

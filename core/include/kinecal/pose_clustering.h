@@ -36,6 +36,9 @@ struct ClusterResult {
   int found = 0;
   /// Subsets dropped for having fewer than min_samples samples.
   int dropped_small = 0;
+  /// Per merged sample (log.size() entries): the index into `subsets` of the subset the sample
+  /// was averaged into; -1 for samples outside the dwells or in a dropped subset.
+  std::vector<int> sample_subset;
 };
 
 /// Groups the samples of the dwells into subsets and averages each (mean of joint angles).

@@ -100,13 +100,7 @@ CameraSpec DefaultCamera(const sim::Scenario& s) {
 
 std::vector<CameraSpec> ScenarioCameras(const sim::Scenario& s) {
   std::vector<CameraSpec> cameras{DefaultCamera(s)};
-  YAML::Node root;
-  try {
-    root = YAML::Load(s.text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(s.source, e.mark.line + 1, "", e.msg);
-  }
-  const YAML::Node section = root.IsMap() ? root["cameras"] : YAML::Node();
+  const YAML::Node section = sim::ScenarioSection(s, "cameras");
   if (!section.IsDefined() || section.IsNull()) return cameras;
   if (!section.IsMap()) Fail(s, section, "cameras", "expected a map from camera name to settings");
   for (const auto& kv : section) {

@@ -23,6 +23,7 @@ struct Packet {
   double controller_time_s = 0.0;  ///< the controller's own clock at sampling
   double sample_time_s = 0.0;      ///< true simulated time of the reading (not in the log)
   Eigen::VectorXd q;               ///< measured joint values [rad]
+  Eigen::VectorXd q_true;          ///< true joint values at sample_time_s (not in the log)
 };
 
 struct StreamStats {

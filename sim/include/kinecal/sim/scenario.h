@@ -13,6 +13,10 @@
 #include "kinecal/robot_model.h"
 #include "kinecal/se3.h"
 
+namespace YAML {
+class Node;
+}
+
 namespace kinecal::sim {
 
 /// How robot i's true kinematics deviate from its nominal URDF: explicit per-joint deltas, or
@@ -103,8 +107,9 @@ struct Scenario {
   PhysicsSpec physics;
   std::string pipeline_yaml;        ///< the `pipeline:` section as YAML text ("" if absent)
   std::string method;               ///< the `method:` field ("" if absent)
-                                    ///< (a `cameras:` section is accepted but read from `text`
-                                    ///< by kinecal::render, not here)
+                                    ///< (`cameras:` and `dataset:` sections are accepted but
+                                    ///< read from `text` by kinecal::render and
+                                    ///< kinecal::dataset, see ScenarioSection)
   std::string text;                 ///< the YAML text it was parsed from (poses in the resolved
                                     ///< copy keep their written form, so they parse bit-exactly)
 };
@@ -115,6 +120,11 @@ Scenario LoadScenario(const std::string& path);
 /// The same from text; `source_name` is used in messages, `base_dir` to resolve paths.
 Scenario ParseScenario(const std::string& yaml, const std::string& source_name,
                        const std::string& base_dir);
+
+/// The top-level section `key` of scenario.text (e.g. "cameras", "dataset") as a YAML node with
+/// the file's line numbers in its marks; undefined when the section is absent. For the sections
+/// other libraries read (kinecal::render, kinecal::dataset). Throws InputError for invalid YAML.
+YAML::Node ScenarioSection(const Scenario& scenario, const std::string& key);
 
 /// The scenario as YAML that LoadScenario reads back to the same values (paths absolute, seed and
 /// the given true deviations included, so a run can be repeated exactly).

@@ -1,0 +1,68 @@
+// kinecal dataset SCENARIO.yaml --episodes N [--jobs J] [--images] [--episode K] [--force]
+//   [--quiet] --out data.h5
+// Thin: parses arguments, runs kinecal::dataset, prints what was done. Layout: docs/dataset.md.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <thread>
+
+#include "commands.h"
+#include "kinecal/dataset/dataset.h"
+
+namespace kinecal::cli {
+
+RunFn AddDatasetCommand(CLI::App& app) {
+  struct Args {
+    std::string scenario, out;
+    std::uint64_t episodes = 0;
+    std::int64_t only = -1, stop_after = -1;
+    int jobs = 0;
+    bool images = false, force = false, quiet = false;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand(
+      "dataset", "Training dataset: simulated episodes with drawn parameters and per-sample labels "
+                 "in one HDF5 file");
+  sub->add_option("scenario", args->scenario, "scenario YAML file (ranges in its dataset: section)")
+      ->required();
+  sub->add_option("--episodes", args->episodes, "episodes in the dataset")->required();
+  sub->add_option("--jobs", args->jobs, "worker threads (default: the number of cores)");
+  sub->add_flag("--images", args->images, "pictures of every stationary pose (dataset.images)");
+  sub->add_option("--episode", args->only,
+                  "write only episode K (0-based) of the dataset: regenerates it exactly");
+  sub->add_option("--out", args->out, "the HDF5 file (rerun to resume)")->required();
+  sub->add_flag("--force", args->force, "replace another dataset's file or parts at --out");
+  sub->add_flag("--quiet", args->quiet, "no progress on stderr");
+  // Test hook, hidden from --help: stop after N episodes as if killed (docs/dataset.md).
+  sub->add_option("--stop-after", args->stop_after)->group("");
+  return [args]() {
+    dataset::DatasetOptions o;
+    o.scenario_path = args->scenario;
+    o.episodes = args->episodes;
+    o.only = args->only;
+    o.jobs = args->jobs > 0 ? args->jobs
+                            : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    o.images = args->images;
+    o.out = args->out;
+    o.force = args->force;
+    o.progress = args->quiet ? nullptr : stderr;
+    o.stop_after = args->stop_after;
+    const dataset::DatasetOutcome r = dataset::RunDataset(o);
+    if (r.up_to_date) {
+      std::printf("%s already holds this dataset; nothing to do\n", o.out.c_str());
+      return int{kExitOk};
+    }
+    std::printf("%zu episodes run (%zu failed), %zu already done; %.3f episodes/s with %d jobs\n",
+                r.run, r.failed, r.skipped, r.episodes_per_s, o.jobs);
+    if (!r.complete) {
+      std::printf("stopped early: rerun the same command to finish %s\n", o.out.c_str());
+      return int{kExitIncomplete};
+    }
+    std::printf("dataset written to %s\n", o.out.c_str());
+    return int{kExitOk};
+  };
+}
+
+}  // namespace kinecal::cli

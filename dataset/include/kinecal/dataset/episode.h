@@ -1,0 +1,74 @@
+// One episode of a training dataset: a simulated session pair (calibration, evaluation) of a
+// scenario whose parameters were drawn from the `dataset:` ranges, the ground-truth label of
+// every logged sample, the pipeline's own labels, and (optionally) pictures of the stationary
+// poses.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "kinecal/dataset/ranges.h"
+#include "kinecal/pipeline.h"
+#include "kinecal/sim/simulate.h"
+#include "kinecal/study/sweep.h"
+
+namespace kinecal::dataset {
+
+/// Ground truth of every packet of one robot's log (in log order).
+struct SampleTruth {
+  /// 1 when the packet was sampled (Packet::sample_time_s) inside a true stationary interval of
+  /// the session (released and at rest, sim::StationaryInterval), else 0.
+  std::vector<std::uint8_t> stationary;
+  /// The target (pose) index of that interval; -1 while moving.
+  std::vector<int> pose;
+};
+
+/// Labels every packet of `packets` against the session's true stationary intervals.
+SampleTruth LabelPackets(const std::vector<sim::Packet>& packets,
+                         const std::vector<sim::StationaryInterval>& intervals);
+
+/// Pictures of a session's stationary poses, one per pose and camera.
+struct SessionImages {
+  std::vector<int> pose;       ///< target index of each picture
+  std::vector<double> time_s;  ///< simulated time (end of the dwell)
+  /// Per camera (ImageSpec::cameras order): pose.size() * height * width * 3 bytes, RGB, rows
+  /// top-down.
+  std::vector<std::vector<std::uint8_t>> rgb;
+};
+
+struct EpisodeSession {
+  std::array<SampleTruth, 2> truth;  ///< per robot
+  SampleLabels pipeline;             ///< the pipeline's labels on its merged timeline
+  std::string pipeline_timeline = "robot1";  ///< whose log that timeline is (merge.timeline)
+  SessionImages images;
+};
+
+struct Episode {
+  std::uint64_t index = 0;
+  std::uint64_t seed = 0;                    ///< EpisodeSeed(scenario seed, index)
+  std::vector<study::Override> parameters;   ///< drawn, in range order
+  sim::SimulationResult sim;                 ///< logs and truth (sim.status: ok or not)
+  std::array<EpisodeSession, 2> sessions;    ///< calibration, evaluation (when sim is ok)
+  bool with_images = false;
+  ImageSpec image_spec;
+};
+
+/// True when this build can take pictures (kinecal::render with OSMesa).
+bool ImagesSupported();
+
+/// Checks that every camera of `images` is one of the scenario's (see kinecal::render's
+/// ScenarioCameras). Throws InputError(scenario file, 0, "dataset.images.cameras", ...) listing
+/// the available names. Without rendering support it checks nothing.
+void CheckImageSpec(const sim::Scenario& scenario, const ImageSpec& images);
+
+/// Draws episode `index`'s parameters, simulates it, labels it and (with_images) renders the
+/// stationary poses. A simulation that fails (planning, divergence) is returned with its status
+/// and message and no sessions. Throws InputError for bad input (scenario, pipeline section,
+/// unknown camera), RenderError when pictures cannot be taken, std::runtime_error when images
+/// are asked for but not supported.
+Episode RunEpisode(const sim::Scenario& scenario, const DatasetSpec& spec, std::uint64_t index,
+                   bool with_images);
+
+}  // namespace kinecal::dataset

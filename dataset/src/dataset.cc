@@ -1,0 +1,237 @@
+#include "kinecal/dataset/dataset.h"
+
+#include <hdf5.h>
+#include <malloc.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+#include <nlohmann/json.hpp>
+
+#include "kinecal/atomic_file.h"
+#include "kinecal/dataset/episode.h"
+#include "kinecal/dataset/episode_h5.h"
+#include "kinecal/dataset/ranges.h"
+#include "kinecal/input_error.h"
+#include "kinecal/study/h5.h"
+#include "kinecal/study/parallel.h"
+#include "kinecal/study/version.h"
+
+namespace kinecal::dataset {
+namespace {
+
+namespace fs = std::filesystem;
+using study::h5::Check;
+using study::h5::Handle;
+using Clock = std::chrono::steady_clock;
+
+// Every HDF5 call of this file runs under this lock: Debian's serial libhdf5 is not built
+// thread-safe, and the episodes' simulations (the expensive part) run outside it.
+std::mutex& H5Mutex() {
+  static std::mutex m;
+  return m;
+}
+
+std::string PartName(std::uint64_t k) {
+  char name[32];
+  std::snprintf(name, sizeof name, "episode_%06llu.h5", static_cast<unsigned long long>(k));
+  return name;
+}
+
+std::string GroupName(std::uint64_t k) {
+  char name[32];
+  std::snprintf(name, sizeof name, "%06llu", static_cast<unsigned long long>(k));
+  return name;
+}
+
+// What makes two runs the same dataset (everything but --jobs and --out).
+nlohmann::json Signature(const sim::Scenario& scenario, const DatasetOptions& o) {
+  return {{"layout_version", kLayoutVersion},
+          {"kinecal_version", study::kVersion},
+          {"scenario", scenario.text},
+          {"seed", scenario.seed},
+          {"episodes", o.episodes},
+          {"only", o.only},
+          {"images", o.images}};
+}
+
+// The `signature` root attribute of an HDF5 file; false if it cannot be read.
+bool FileSignature(const std::string& path, std::string* signature) {
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) return false;
+  bool ok = false;
+  try {
+    ok = study::h5::ReadAttribute(f, "signature", signature);
+  } catch (const std::runtime_error&) {
+    ok = false;
+  }
+  H5Fclose(f);
+  return ok;
+}
+
+void WritePart(const std::string& path, const Episode& ep, const std::string& signature) {
+  study::h5::WriteFileAtomic(path, [&](hid_t file) {
+    study::h5::WriteAttribute(file, "signature", signature);
+    WriteEpisode(file, "episode", ep);
+  });
+}
+
+void Assemble(const DatasetOptions& o, const sim::Scenario& scenario, const std::string& signature,
+              const fs::path& parts, const std::vector<std::uint64_t>& indices) {
+  study::h5::WriteFileAtomic(o.out, [&](hid_t f) {
+    study::h5::WriteAttribute(f, "kinecal_version", study::kVersion);
+    WriteIntAttribute(f, "layout_version", kLayoutVersion);
+    study::h5::WriteAttribute(f, "scenario", scenario.text);
+    study::h5::WriteAttribute(f, "scenario_path", o.scenario_path);
+    WriteUintAttribute(f, "seed", scenario.seed);
+    WriteIntAttribute(f, "episodes", static_cast<std::int64_t>(o.episodes));
+    WriteIntAttribute(f, "images", o.images ? 1 : 0);
+    study::h5::WriteAttribute(f, "episode_seed_rule", "TrialSeed(seed, 0, episode)");
+    study::h5::WriteAttribute(f, "regenerate",
+                              RegenerateCommand(o.scenario_path, o.episodes, o.images, "K"));
+    study::h5::WriteAttribute(f, "signature", signature);
+    Handle episodes(study::h5::CreateGroup(f, "episodes"), H5Gclose, "creating /episodes");
+    for (const std::uint64_t k : indices) {
+      const std::string part = (parts / PartName(k)).string();
+      Handle src(H5Fopen(part.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "opening " + part);
+      Check(H5Ocopy(src.get(), "episode", episodes.get(), GroupName(k).c_str(), H5P_DEFAULT,
+                    H5P_DEFAULT),
+            "copying " + part);
+    }
+  });
+}
+
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+}  // namespace
+
+std::string RegenerateCommand(const std::string& scenario_path, std::uint64_t episodes,
+                              bool images, const std::string& k) {
+  return "kinecal dataset " + scenario_path + " --episodes " + std::to_string(episodes) +
+         (images ? " --images" : "") + " --episode " + k + " --out episode_" + k + ".h5";
+}
+
+DatasetOutcome RunDataset(const DatasetOptions& o) {
+  if (o.episodes < 1) throw InputError("--episodes", 0, "", "--episodes: needs at least 1");
+  if (o.jobs < 1) throw InputError("--jobs", 0, "", "--jobs: needs at least 1 job");
+  if (o.only >= 0 && static_cast<std::uint64_t>(o.only) >= o.episodes) {
+    throw InputError("--episode", 0, "",
+                     "--episode: " + std::to_string(o.only) + " is not below --episodes " +
+                         std::to_string(o.episodes));
+  }
+  const sim::Scenario scenario = sim::LoadScenario(o.scenario_path);
+  const DatasetSpec spec = ParseDatasetSpec(scenario);
+  if (o.images) {
+    if (!ImagesSupported()) {
+      throw InputError("--images", 0, "", "--images: this kinecal was built without rendering "
+                                          "(needs OSMesa: apt-get install libosmesa6-dev)");
+    }
+    CheckImageSpec(scenario, spec.images);
+  }
+  const std::string signature = Signature(scenario, o).dump();
+  const fs::path parts(o.out + ".parts");
+  DatasetOutcome outcome;
+  {
+    std::lock_guard<std::mutex> lock(H5Mutex());
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported by exceptions
+    if (fs::exists(o.out)) {
+      std::string old;
+      if (FileSignature(o.out, &old) && old == signature) {
+        outcome.complete = outcome.up_to_date = true;
+        return outcome;
+      }
+      if (!o.force) {
+        throw InputError(o.out, 0, "", "exists and holds another dataset (or is not one); use "
+                                       "another --out, or --force to replace it");
+      }
+      fs::remove(o.out);
+    }
+  }
+  const std::string run_file = (parts / "dataset.json").string();
+  if (fs::exists(parts)) {
+    bool same = false;
+    try {
+      same = fs::exists(run_file) && ReadFile(run_file) == signature + "\n";
+    } catch (const InputError&) {
+    }
+    if (!same) {
+      if (!o.force) {
+        throw InputError(parts.string(), 0, "",
+                         "holds the parts of another dataset (scenario, seed, --episodes, "
+                         "--episode or --images differ); use another --out, or --force to "
+                         "discard them");
+      }
+      fs::remove_all(parts);
+    }
+  }
+  fs::create_directories(parts);
+  if (!fs::exists(run_file)) WriteFileAtomic(run_file, signature + "\n");
+  for (const fs::directory_entry& e : fs::directory_iterator(parts)) {
+    if (e.path().extension() == ".tmp") fs::remove(e.path());  // a killed run's episode in flight
+  }
+
+  std::vector<std::uint64_t> indices;
+  if (o.only >= 0) {
+    indices.push_back(static_cast<std::uint64_t>(o.only));
+  } else {
+    for (std::uint64_t k = 0; k < o.episodes; ++k) indices.push_back(k);
+  }
+  std::vector<std::uint64_t> pending;
+  {
+    std::lock_guard<std::mutex> lock(H5Mutex());
+    for (const std::uint64_t k : indices) {
+      std::string part_signature;
+      if (FileSignature((parts / PartName(k)).string(), &part_signature) &&
+          part_signature == signature) {
+        ++outcome.skipped;
+      } else {
+        pending.push_back(k);
+      }
+    }
+  }
+
+  std::mutex mutex;  // guards outcome and the progress stream
+  const auto t0 = Clock::now();
+  auto last_line = t0;
+  const std::size_t total = indices.size();
+  auto run_episode = [&](std::size_t i) {
+    const std::uint64_t k = pending[i];
+    Episode ep = RunEpisode(scenario, spec, k, o.images);
+    {
+      std::lock_guard<std::mutex> lock(H5Mutex());
+      WritePart((parts / PartName(k)).string(), ep, signature);
+    }
+    const bool failed = ep.sim.status != sim::SimStatus::kOk;
+    ep = Episode();
+    malloc_trim(0);  // as kinecal montecarlo: keep memory flat over many episodes
+    std::lock_guard<std::mutex> lock(mutex);
+    ++outcome.run;
+    if (failed) ++outcome.failed;
+    const auto now = Clock::now();
+    const std::size_t done = outcome.run + outcome.skipped;
+    if (o.progress != nullptr && (Seconds(last_line, now) >= 5.0 || done == total)) {
+      std::fprintf(o.progress, "dataset: %zu/%zu episodes (%zu failed), %.2f episodes/s\n", done,
+                   total, outcome.failed, outcome.run / std::max(1e-9, Seconds(t0, now)));
+      std::fflush(o.progress);
+      last_line = now;
+    }
+    return o.stop_after < 0 || static_cast<std::int64_t>(outcome.run) < o.stop_after;
+  };
+  study::ParallelFor(pending.size(), o.jobs, run_episode);
+  outcome.wall_s = Seconds(t0, Clock::now());
+  outcome.episodes_per_s = outcome.wall_s > 0 ? outcome.run / outcome.wall_s : 0.0;
+  if (outcome.run + outcome.skipped < total) return outcome;  // stopped (--stop-after)
+
+  {
+    std::lock_guard<std::mutex> lock(H5Mutex());
+    Assemble(o, scenario, signature, parts, indices);
+  }
+  fs::remove_all(parts);
+  outcome.complete = true;
+  return outcome;
+}
+
+}  // namespace kinecal::dataset

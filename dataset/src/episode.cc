@@ -1,0 +1,143 @@
+#include "kinecal/dataset/episode.h"
+
+#include <stdexcept>
+
+#include "kinecal/input_error.h"
+#include "kinecal/sim/experiment.h"
+
+#ifdef KINECAL_DATASET_HAVE_RENDER
+#include "kinecal/render/camera.h"
+#include "kinecal/render/cell_renderer.h"
+#include "kinecal/render/render_error.h"
+#endif
+
+namespace kinecal::dataset {
+namespace {
+
+struct Snapshot {
+  int session = 0;
+  int pose = 0;
+  double t = 0.0;
+  Eigen::VectorXd q1, q2;
+};
+
+#ifdef KINECAL_DATASET_HAVE_RENDER
+void Render(const sim::Scenario& scenario, const ImageSpec& spec,
+            const std::vector<Snapshot>& snapshots, std::array<EpisodeSession, 2>* sessions) {
+  const std::vector<render::CameraSpec> all = render::ScenarioCameras(scenario);
+  std::vector<render::CameraSpec> cameras;
+  for (const std::string& name : spec.cameras) cameras.push_back(render::FindCamera(all, name));
+  // The renderer's own cell: the scene text Simulate built from the same scenario.
+  const sim::Cell cell = sim::BuildCell(scenario);
+  render::RenderOptions options;
+  options.width = spec.width;
+  options.height = spec.height;
+  options.samples = 0;
+  options.draw_frames = false;  // what a camera in the cell would see
+  render::CellRenderer renderer(scenario, cell, options);
+  for (EpisodeSession& s : *sessions) s.images.rgb.assign(cameras.size(), {});
+  for (const Snapshot& snap : snapshots) {
+    SessionImages& images = (*sessions)[snap.session].images;
+    images.pose.push_back(snap.pose);
+    images.time_s.push_back(snap.t);
+    renderer.SetJointPositions(snap.q1, snap.q2);
+    for (std::size_t c = 0; c < cameras.size(); ++c) {
+      const render::Image image = renderer.Render(cameras[c]);
+      images.rgb[c].insert(images.rgb[c].end(), image.rgb.begin(), image.rgb.end());
+    }
+  }
+}
+#endif
+
+}  // namespace
+
+bool ImagesSupported() {
+#ifdef KINECAL_DATASET_HAVE_RENDER
+  return true;
+#else
+  return false;
+#endif
+}
+
+void CheckImageSpec(const sim::Scenario& scenario, const ImageSpec& images) {
+#ifdef KINECAL_DATASET_HAVE_RENDER
+  const std::vector<render::CameraSpec> all = render::ScenarioCameras(scenario);
+  for (const std::string& name : images.cameras) {
+    try {
+      (void)render::FindCamera(all, name);
+    } catch (const render::RenderError& e) {
+      throw InputError(scenario.source, 0, "dataset.images.cameras",
+                       e.what());
+    }
+  }
+#else
+  (void)scenario;
+  (void)images;
+#endif
+}
+
+SampleTruth LabelPackets(const std::vector<sim::Packet>& packets,
+                         const std::vector<sim::StationaryInterval>& intervals) {
+  SampleTruth truth;
+  truth.stationary.assign(packets.size(), 0);
+  truth.pose.assign(packets.size(), -1);
+  for (std::size_t i = 0; i < packets.size(); ++i) {
+    const double t = packets[i].sample_time_s;
+    for (const sim::StationaryInterval& interval : intervals) {
+      if (t >= interval.start_s && t <= interval.end_s) {
+        truth.stationary[i] = 1;
+        truth.pose[i] = interval.target;
+        break;
+      }
+    }
+  }
+  return truth;
+}
+
+Episode RunEpisode(const sim::Scenario& scenario, const DatasetSpec& spec, std::uint64_t index,
+                   bool with_images) {
+  if (with_images && !ImagesSupported()) {
+    throw std::runtime_error("--images: this kinecal was built without rendering (OSMesa)");
+  }
+  Episode ep;
+  ep.index = index;
+  ep.seed = EpisodeSeed(scenario.seed, index);
+  ep.parameters = DrawParameters(spec, ep.seed);
+  ep.with_images = with_images;
+  ep.image_spec = spec.images;
+  const sim::Scenario episode = EpisodeScenario(scenario, ep.parameters, ep.seed);
+  const PipelineConfig config = sim::ScenarioPipelineConfig(episode);
+
+  std::vector<Snapshot> snapshots;
+  sim::SimulateOptions options;
+  options.record_trajectory = false;  // the true joints come with every packet
+  if (with_images) {
+    options.on_stationary = [&snapshots](const sim::SessionState& s) {
+      snapshots.push_back({*s.session == "calibration" ? 0 : 1, s.pose, s.t, *s.q1, *s.q2});
+    };
+  }
+  ep.sim = sim::Simulate(episode, options);
+  if (ep.sim.status != sim::SimStatus::kOk) return ep;
+
+  // The pipeline's labels, as `kinecal calibrate` would compute them from the logs (nominal
+  // models: the labels do not depend on them).
+  const RobotModel r1 = LoadRobot(episode.robots[0].urdf_path, config.robot1_calibration);
+  const RobotModel r2 = LoadRobot(episode.robots[1].urdf_path, config.robot2_calibration);
+  const sim::SessionResult* results[2] = {&ep.sim.calibration, &ep.sim.evaluation};
+  for (int s = 0; s < 2; ++s) {
+    EpisodeSession& out = ep.sessions[s];
+    for (int r = 0; r < 2; ++r) {
+      out.truth[r] = LabelPackets(results[s]->packets[r], results[s]->stationary);
+    }
+    out.pipeline = ExtractPoses(sim::SessionLog(*results[s], 0), sim::SessionLog(*results[s], 1),
+                                r1, r2, config)
+                       .labels;
+    out.pipeline_timeline = config.merge.timeline == MergeTimeline::kRobot1 ? "robot1" : "robot2";
+  }
+#ifdef KINECAL_DATASET_HAVE_RENDER
+  if (with_images) Render(episode, spec.images, snapshots, &ep.sessions);
+#endif
+  return ep;
+}
+
+}  // namespace kinecal::dataset

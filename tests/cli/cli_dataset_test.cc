@@ -1,0 +1,87 @@
+// End-to-end tests of `kinecal dataset`: the file does not depend on --jobs, a stopped run
+// resumes, bad ranges are exit 2 naming file, line and field with no output written.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "cli_testing.h"
+#include "kinecal/atomic_file.h"
+#include "kinecal_testing.h"
+
+namespace kinecal::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string FreshDir(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "/cli_dataset_" + name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string Scenario() { return SourcePath("scenarios/dataset_ur10_pair.yaml"); }
+
+TEST(CliDataset, TheFileIsTheSameWhateverJobsIs) {
+  const std::string dir = FreshDir("jobs");
+  const std::string base = "dataset " + Scenario() + " --episodes 3 --quiet";
+  const RunResult one = RunCli(base + " --jobs 1 --out " + dir + "/j1.h5");
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  EXPECT_NE(one.output.find("3 episodes run (0 failed), 0 already done"), std::string::npos)
+      << one.output;
+  const RunResult two = RunCli(base + " --jobs 2 --out " + dir + "/j2.h5");
+  ASSERT_EQ(two.exit_code, 0) << two.output;
+  const std::string a = ReadFile(dir + "/j1.h5"), b = ReadFile(dir + "/j2.h5");
+  EXPECT_GT(a.size(), 10000u);
+  EXPECT_TRUE(a == b) << "--jobs 1 and --jobs 2 give different bytes";
+  EXPECT_FALSE(fs::exists(dir + "/j2.h5.parts"));
+  // Rerun: nothing to do.
+  const RunResult again = RunCli(base + " --jobs 2 --out " + dir + "/j2.h5");
+  EXPECT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_NE(again.output.find("nothing to do"), std::string::npos) << again.output;
+}
+
+TEST(CliDataset, AStoppedRunExitsSixAndTheSameCommandFinishesIt) {
+  const std::string dir = FreshDir("resume");
+  const std::string base = "dataset " + Scenario() + " --episodes 2 --jobs 1 --quiet --out " + dir + "/d.h5";
+  const RunResult stopped = RunCli(base + " --stop-after 1");
+  EXPECT_EQ(stopped.exit_code, 6) << stopped.output;
+  EXPECT_FALSE(fs::exists(dir + "/d.h5"));
+  const RunResult resumed = RunCli(base);
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("1 episodes run (0 failed), 1 already done"), std::string::npos)
+      << resumed.output;
+  EXPECT_TRUE(fs::exists(dir + "/d.h5"));
+}
+
+TEST(CliDataset, BadRangesAreExitTwoWithFileLineAndField) {
+  const std::string dir = FreshDir("bad");
+  std::string text = ReadFile(Scenario());
+  // Make the scenario's paths resolve from the copy's directory.
+  const std::string models = SourcePath("models");
+  for (std::size_t p = text.find("../models"); p != std::string::npos; p = text.find("../models", p)) {
+    text.replace(p, 9, models);
+  }
+  const std::string good = "robots.*.sampling.encoder_noise_rad: {uniform: [0, 1.0e-4]}";
+  ASSERT_NE(text.find(good), std::string::npos);
+  const std::size_t at = text.find(good);
+  const int line = static_cast<int>(std::count(text.begin(), text.begin() + at, '\n')) + 1;
+  text.replace(at, good.size(), "robots.*.sampling.encoder_noise_rad: {uniform: [1.0e-4, 0]}");
+  WriteFileAtomic(dir + "/bad.yaml", text);
+  const RunResult r = RunCli("dataset " + dir + "/bad.yaml --episodes 2 --out " + dir + "/d.h5");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(dir + "/bad.yaml:" + std::to_string(line) + ":"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("dataset.ranges.robots.*.sampling.encoder_noise_rad.uniform': lo > hi"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir + "/d.h5"));
+  EXPECT_FALSE(fs::exists(dir + "/d.h5.parts"));
+  const RunResult zero = RunCli("dataset " + Scenario() + " --episodes 0 --out " + dir + "/z.h5");
+  EXPECT_EQ(zero.exit_code, 2) << zero.output;
+}
+
+}  // namespace
+}  // namespace kinecal::testing

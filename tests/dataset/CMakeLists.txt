@@ -1,0 +1,29 @@
+# dataset tests: one file per dataset/src file, label `dataset` (plus `sim` where episodes are
+# simulated). Episodes use scenarios/dataset_ur10_pair.yaml: a few poses per session.
+kinecal_test(ranges_test ranges_test.cc LIBS kinecal::dataset yaml-cpp LABELS "dataset;unit")
+foreach(name episode episode_h5 dataset)
+  kinecal_test(${name}_test ${name}_test.cc LIBS kinecal::dataset LABELS "dataset;sim")
+endforeach()
+# The dataset read the way its users read it: Debian's python3-h5py (scripts/install-deps), with
+# /usr/bin/python3, not whatever python3 comes first on PATH.
+find_program(KINECAL_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+set(_h5py_result 1)
+if(KINECAL_SYSTEM_PYTHON)
+  execute_process(COMMAND ${KINECAL_SYSTEM_PYTHON} -c "import h5py, numpy"
+                  RESULT_VARIABLE _h5py_result OUTPUT_QUIET ERROR_QUIET)
+endif()
+if(_h5py_result EQUAL 0)
+  set(_images_flag)
+  if(TARGET kinecal_render)
+    set(_images_flag --images)
+  endif()
+  add_test(NAME read_dataset_test
+           COMMAND ${KINECAL_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/read_dataset_test.py
+                   --kinecal $<TARGET_FILE:kinecal>
+                   --scenario ${KINECAL_SOURCE_DIR}/scenarios/dataset_ur10_pair.yaml
+                   --workdir ${CMAKE_CURRENT_BINARY_DIR}/read_dataset_test ${_images_flag})
+  set_tests_properties(read_dataset_test PROPERTIES LABELS "dataset;sim")
+else()
+  message(STATUS "/usr/bin/python3 with h5py not found (apt-get install python3-h5py): "
+                 "skipping read_dataset_test")
+endif()

@@ -1,0 +1,124 @@
+// Tests of a whole dataset run: parts, resume after a stop, another dataset at --out, --force.
+#include "kinecal/dataset/dataset.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "kinecal/input_error.h"
+#include "kinecal_testing.h"
+
+namespace kinecal::dataset {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class DatasetTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) / ("dataset_test_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  DatasetOptions Options(const std::string& name) const {
+    DatasetOptions o;
+    o.scenario_path = testing::SourcePath("scenarios/dataset_ur10_pair.yaml");
+    o.episodes = 2;
+    o.jobs = 1;
+    o.out = (dir_ / name).string();
+    return o;
+  }
+  fs::path dir_;
+};
+
+TEST_F(DatasetTest, AStoppedRunLeavesNoFileAndResumesToTheSameBytes) {
+  DatasetOptions o = Options("resumed.h5");
+  o.stop_after = 1;
+  const DatasetOutcome stopped = RunDataset(o);
+  EXPECT_FALSE(stopped.complete);
+  EXPECT_EQ(stopped.run, 1u);
+  EXPECT_FALSE(fs::exists(o.out)) << "no half-written dataset";
+  EXPECT_FALSE(fs::exists(o.out + ".tmp"));
+  EXPECT_TRUE(fs::exists(o.out + ".parts/episode_000000.h5"));
+  EXPECT_FALSE(fs::exists(o.out + ".parts/episode_000001.h5"));
+  // A killed run's episode in flight: a temporary part, removed on resume.
+  std::ofstream(o.out + ".parts/episode_000001.h5.tmp") << "partial";
+
+  o.stop_after = -1;
+  const DatasetOutcome resumed = RunDataset(o);
+  EXPECT_TRUE(resumed.complete);
+  EXPECT_EQ(resumed.skipped, 1u);
+  EXPECT_EQ(resumed.run, 1u);
+  EXPECT_FALSE(fs::exists(o.out + ".parts"));
+
+  DatasetOptions fresh = Options("fresh.h5");
+  const DatasetOutcome f = RunDataset(fresh);
+  EXPECT_EQ(f.run, 2u);
+  EXPECT_EQ(Bytes(o.out), Bytes(fresh.out)) << "resumed and fresh runs give the same file";
+
+  const DatasetOutcome again = RunDataset(o);
+  EXPECT_TRUE(again.up_to_date);
+  EXPECT_EQ(again.run, 0u);
+}
+
+TEST_F(DatasetTest, AnotherDatasetAtOutNeedsForce) {
+  DatasetOptions o = Options("data.h5");
+  o.stop_after = 1;
+  RunDataset(o);
+  DatasetOptions other = o;
+  other.episodes = 3;  // another dataset: the parts do not belong to it
+  other.stop_after = -1;
+  try {
+    RunDataset(other);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--force"), std::string::npos) << e.what();
+    EXPECT_EQ(e.file(), o.out + ".parts");
+  }
+  // An existing file that is not this dataset.
+  std::ofstream(o.out) << "not hdf5";
+  DatasetOptions plain = Options("data.h5");
+  EXPECT_THROW(RunDataset(plain), InputError);
+  EXPECT_EQ(Bytes(plain.out), "not hdf5") << "left alone without --force";
+  plain.force = true;
+  plain.only = 1;
+  const DatasetOutcome forced = RunDataset(plain);
+  EXPECT_TRUE(forced.complete);
+  EXPECT_EQ(forced.run, 1u) << "--episode 1: one episode";
+  EXPECT_NE(Bytes(plain.out), "not hdf5");
+}
+
+TEST_F(DatasetTest, BadArgumentsAreInputErrors) {
+  DatasetOptions o = Options("bad.h5");
+  o.episodes = 0;
+  EXPECT_THROW(RunDataset(o), InputError);
+  o.episodes = 2;
+  o.only = 2;
+  EXPECT_THROW(RunDataset(o), InputError);
+  o.only = -1;
+  o.jobs = 0;
+  EXPECT_THROW(RunDataset(o), InputError);
+  EXPECT_FALSE(fs::exists(o.out));
+  EXPECT_FALSE(fs::exists(o.out + ".parts"));
+}
+
+TEST(RegenerateCommand, NamesTheScenarioEpisodesAndImages) {
+  EXPECT_EQ(RegenerateCommand("s.yaml", 10, true, "3"),
+            "kinecal dataset s.yaml --episodes 10 --images --episode 3 --out episode_3.h5");
+  EXPECT_EQ(RegenerateCommand("s.yaml", 10, false, "K"),
+            "kinecal dataset s.yaml --episodes 10 --episode K --out episode_K.h5");
+}
+
+}  // namespace
+}  // namespace kinecal::dataset

@@ -1,0 +1,203 @@
+// Tests of the HDF5 layout of one episode (docs/dataset.md), on a small hand-made episode.
+#include "kinecal/dataset/episode_h5.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+
+#include "kinecal/study/h5.h"
+
+namespace kinecal::dataset {
+namespace {
+
+using study::h5::Handle;
+
+// An episode with n packets per robot and session, one stationary interval, two pictures.
+Episode MakeEpisode(std::size_t n) {
+  Episode ep;
+  ep.index = 12;
+  ep.seed = 0xfedcba9876543210ull;
+  ep.parameters = {{"operator.calibration", "7"}, {"robots.1.base.translation_m", "[1.4, 0.01, 0]"},
+                   {"method", "park_martin"}};
+  ep.sim.status = sim::SimStatus::kOk;
+  ep.sim.T_M1_M2 = Pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(1.4, 0, 0));
+  ep.sim.true_deltas[0].delta_theta = {0.1, 0.2};
+  ep.sim.true_deltas[0].delta_a = {0.3, 0.4};
+  ep.sim.true_deltas[0].delta_d = {0.5, 0.6};
+  ep.sim.true_deltas[0].delta_alpha = {0.7, 0.8};
+  ep.with_images = true;
+  ep.image_spec.cameras = {"front"};
+  ep.image_spec.width = 4;
+  ep.image_spec.height = 3;
+  for (sim::SessionResult* s : {&ep.sim.calibration, &ep.sim.evaluation}) {
+    s->targets.resize(2);
+    s->stationary = {{1, 0.5, 0.9}};
+    for (int r = 0; r < 2; ++r) {
+      for (std::size_t i = 0; i < n; ++i) {
+        sim::Packet p;
+        p.sample_time_s = 0.01 * i;
+        p.arrival_s = p.sample_time_s + 0.005;
+        p.controller_time_s = p.sample_time_s + 0.001;
+        p.q_true = Eigen::VectorXd::Constant(6, 0.001 * i);
+        p.q = p.q_true + Eigen::VectorXd::Constant(6, 1e-5);
+        s->packets[r].push_back(p);
+      }
+    }
+  }
+  for (EpisodeSession& s : ep.sessions) {
+    for (int r = 0; r < 2; ++r) {
+      s.truth[r].stationary.assign(n, 0);
+      s.truth[r].pose.assign(n, -1);
+    }
+    s.pipeline.t = {0.1, 0.2, 0.3};
+    s.pipeline.source_index = {10, 20, 30};
+    s.pipeline.stationary = {0, 1, 1};
+    s.pipeline.pose = {-1, 0, 0};
+    s.images.pose = {0, 1};
+    s.images.time_s = {0.9, 1.9};
+    s.images.rgb = {std::vector<std::uint8_t>(2 * 3 * 4 * 3, 7)};
+  }
+  return ep;
+}
+
+std::string TempPath(const std::string& name) {
+  return ::testing::TempDir() + "episode_h5_test_" + std::to_string(::getpid()) + "_" + name;
+}
+
+struct Info {
+  std::vector<hsize_t> dims;
+  H5T_class_t type_class = H5T_NO_CLASS;
+  std::size_t type_size = 0;
+  bool is_signed = false;
+  bool chunked = false;
+  int filters = 0;
+};
+
+Info DatasetInfo(hid_t file, const std::string& path) {
+  Info info;
+  Handle d(H5Dopen2(file, path.c_str(), H5P_DEFAULT), H5Dclose, "opening " + path);
+  Handle space(H5Dget_space(d.get()), H5Sclose, "space");
+  info.dims.resize(H5Sget_simple_extent_ndims(space.get()));
+  H5Sget_simple_extent_dims(space.get(), info.dims.data(), nullptr);
+  Handle type(H5Dget_type(d.get()), H5Tclose, "type");
+  info.type_class = H5Tget_class(type.get());
+  info.type_size = H5Tget_size(type.get());
+  info.is_signed = info.type_class == H5T_INTEGER && H5Tget_sign(type.get()) == H5T_SGN_2;
+  Handle dcpl(H5Dget_create_plist(d.get()), H5Pclose, "dcpl");
+  info.chunked = H5Pget_layout(dcpl.get()) == H5D_CHUNKED;
+  info.filters = H5Pget_nfilters(dcpl.get());
+  return info;
+}
+
+template <typename T>
+std::vector<T> ReadAll(hid_t file, const std::string& path, hid_t mem_type) {
+  Handle d(H5Dopen2(file, path.c_str(), H5P_DEFAULT), H5Dclose, "opening " + path);
+  Handle space(H5Dget_space(d.get()), H5Sclose, "space");
+  std::vector<T> v(H5Sget_simple_extent_npoints(space.get()));
+  if (!v.empty()) H5Dread(d.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  return v;
+}
+
+class EpisodeH5Test : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    path_ = TempPath("ep.h5");
+    Handle f(H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, "create");
+    WriteEpisode(f.get(), "000012", MakeEpisode(50));
+  }
+  void TearDown() override { std::remove(path_.c_str()); }
+  std::string path_;
+};
+
+TEST_F(EpisodeH5Test, PerRobotArraysHaveTheDocumentedShapesAndTypes) {
+  Handle f(H5Fopen(path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open");
+  for (const std::string session : {"calibration", "evaluation"}) {
+    for (const std::string robot : {"robot1", "robot2"}) {
+      const std::string g = "000012/" + session + "/" + robot + "/";
+      for (const std::string name : {"arrival_time_s", "controller_time_s", "sample_time_s"}) {
+        const Info i = DatasetInfo(f.get(), g + name);
+        EXPECT_EQ(i.dims, (std::vector<hsize_t>{50})) << g + name;
+        EXPECT_EQ(i.type_class, H5T_FLOAT);
+        EXPECT_EQ(i.type_size, 8u);
+        EXPECT_TRUE(i.chunked) << g + name;
+        EXPECT_EQ(i.filters, 2) << "shuffle + deflate";
+      }
+      for (const std::string name : {"q_rad", "q_true_rad"}) {
+        const Info i = DatasetInfo(f.get(), g + name);
+        EXPECT_EQ(i.dims, (std::vector<hsize_t>{50, 6})) << g + name;
+      }
+      const Info stationary = DatasetInfo(f.get(), g + "label_stationary");
+      EXPECT_EQ(stationary.type_class, H5T_INTEGER);
+      EXPECT_EQ(stationary.type_size, 1u);
+      EXPECT_FALSE(stationary.is_signed);
+      const Info pose = DatasetInfo(f.get(), g + "label_pose");
+      EXPECT_EQ(pose.type_size, 4u);
+      EXPECT_TRUE(pose.is_signed);
+    }
+  }
+  const std::vector<double> q = ReadAll<double>(f.get(), "000012/calibration/robot2/q_true_rad",
+                                                H5T_NATIVE_DOUBLE);
+  ASSERT_EQ(q.size(), 300u);
+  EXPECT_EQ(q[6 * 7 + 3], 0.007) << "row-major (N, 6)";
+}
+
+TEST_F(EpisodeH5Test, TruthParametersPipelineAndImages) {
+  Handle f(H5Fopen(path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open");
+  const std::vector<double> T = ReadAll<double>(f.get(), "000012/truth/T_M1_M2", H5T_NATIVE_DOUBLE);
+  ASSERT_EQ(T.size(), 16u);
+  EXPECT_EQ(T[3], 1.4) << "row-major 4x4: translation in the last column";
+  EXPECT_EQ(T[15], 1.0);
+  EXPECT_EQ(DatasetInfo(f.get(), "000012/truth/dh_deltas_robot1").dims,
+            (std::vector<hsize_t>{2, 4}));
+  const std::vector<double> d =
+      ReadAll<double>(f.get(), "000012/truth/dh_deltas_robot1", H5T_NATIVE_DOUBLE);
+  EXPECT_EQ(d, (std::vector<double>{0.1, 0.3, 0.5, 0.7, 0.2, 0.4, 0.6, 0.8}));
+  EXPECT_EQ(DatasetInfo(f.get(), "000012/truth/dh_deltas_robot2").dims,
+            (std::vector<hsize_t>{0, 4}));
+  EXPECT_EQ(ReadAll<double>(f.get(), "000012/parameters/robots.1.base.translation_m",
+                            H5T_NATIVE_DOUBLE),
+            (std::vector<double>{1.4, 0.01, 0}));
+  Handle ep(H5Gopen2(f.get(), "000012", H5P_DEFAULT), H5Gclose, "episode");
+  std::string value;
+  ASSERT_TRUE(study::h5::ReadAttribute(ep.get(), "parameters", &value));
+  EXPECT_EQ(value,
+            R"({"method":"park_martin","operator.calibration":7.0,"robots.1.base.translation_m":[1.4,0.01,0.0]})");
+  ASSERT_TRUE(study::h5::ReadAttribute(ep.get(), "status", &value));
+  EXPECT_EQ(value, "ok");
+  std::uint64_t seed = 0;
+  Handle attr(H5Aopen(ep.get(), "seed", H5P_DEFAULT), H5Aclose, "seed");
+  H5Aread(attr.get(), H5T_NATIVE_UINT64, &seed);
+  EXPECT_EQ(seed, 0xfedcba9876543210ull);
+  EXPECT_EQ(ReadAll<int>(f.get(), "000012/evaluation/pipeline/sample_index", H5T_NATIVE_INT),
+            (std::vector<int>{10, 20, 30}));
+  EXPECT_EQ(ReadAll<int>(f.get(), "000012/calibration/stationary_pose", H5T_NATIVE_INT),
+            (std::vector<int>{1}));
+  const Info images = DatasetInfo(f.get(), "000012/calibration/images/front");
+  EXPECT_EQ(images.dims, (std::vector<hsize_t>{2, 3, 4, 3}));
+  EXPECT_EQ(images.type_size, 1u);
+}
+
+TEST(WriteEpisode, AFailedSimulationKeepsItsStatusAndTruthOnly) {
+  Episode ep = MakeEpisode(10);
+  ep.sim.status = sim::SimStatus::kDiverged;
+  ep.sim.message = "calibration session, t = 3 s: closure error";
+  const std::string path = TempPath("failed.h5");
+  {
+    Handle f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, "create");
+    WriteEpisode(f.get(), "e", ep);
+  }
+  Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open");
+  Handle g(H5Gopen2(f.get(), "e", H5P_DEFAULT), H5Gclose, "e");
+  std::string value;
+  ASSERT_TRUE(study::h5::ReadAttribute(g.get(), "status", &value));
+  EXPECT_EQ(value, "diverged");
+  ASSERT_TRUE(study::h5::ReadAttribute(g.get(), "message", &value));
+  EXPECT_EQ(value, ep.sim.message);
+  EXPECT_GT(H5Lexists(g.get(), "truth", H5P_DEFAULT), 0);
+  EXPECT_EQ(H5Lexists(g.get(), "calibration", H5P_DEFAULT), 0);
+  std::remove(path.c_str());
+}
+
+}  // namespace
+}  // namespace kinecal::dataset

@@ -1,0 +1,171 @@
+// Tests of one episode: ground-truth labels, the pipeline's labels, the true joints, pictures.
+#include "kinecal/dataset/episode.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <set>
+
+#include "kinecal_testing.h"
+
+namespace kinecal::dataset {
+namespace {
+
+sim::Packet PacketAt(double t) {
+  sim::Packet p;
+  p.sample_time_s = t;
+  p.arrival_s = t + 0.005;
+  return p;
+}
+
+TEST(LabelPackets, MarksSamplesInsideTheTrueIntervals) {
+  std::vector<sim::Packet> packets;
+  for (int i = 0; i < 100; ++i) packets.push_back(PacketAt(0.1 * i));
+  const std::vector<sim::StationaryInterval> intervals = {{0, 1.0, 2.0}, {3, 5.05, 6.0}};
+  const SampleTruth t = LabelPackets(packets, intervals);
+  ASSERT_EQ(t.stationary.size(), packets.size());
+  ASSERT_EQ(t.pose.size(), packets.size());
+  for (int i = 0; i < 100; ++i) {
+    const double s = packets[i].sample_time_s;
+    const bool in0 = s >= 1.0 && s <= 2.0, in1 = s >= 5.05 && s <= 6.0;
+    EXPECT_EQ(t.stationary[i], in0 || in1 ? 1 : 0) << s;
+    EXPECT_EQ(t.pose[i], in0 ? 0 : in1 ? 3 : -1) << s;
+  }
+  // Labels follow the true sample time, not the arrival time (5.0 arrives at 5.005).
+  EXPECT_EQ(t.stationary[50], 0);
+}
+
+class EpisodeTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    scenario_ = new sim::Scenario(
+        sim::LoadScenario(testing::SourcePath("scenarios/dataset_ur10_pair.yaml")));
+    spec_ = new DatasetSpec(ParseDatasetSpec(*scenario_));
+    episode_ = new Episode(RunEpisode(*scenario_, *spec_, 1, ImagesSupported()));
+  }
+  static void TearDownTestSuite() {
+    delete episode_;
+    delete spec_;
+    delete scenario_;
+  }
+  static sim::Scenario* scenario_;
+  static DatasetSpec* spec_;
+  static Episode* episode_;
+};
+sim::Scenario* EpisodeTest::scenario_ = nullptr;
+DatasetSpec* EpisodeTest::spec_ = nullptr;
+Episode* EpisodeTest::episode_ = nullptr;
+
+TEST_F(EpisodeTest, RunsWithTheDrawnParametersAndItsOwnSeed) {
+  const Episode& ep = *episode_;
+  ASSERT_EQ(ep.sim.status, sim::SimStatus::kOk) << ep.sim.message;
+  EXPECT_EQ(ep.seed, EpisodeSeed(scenario_->seed, 1));
+  EXPECT_EQ(ep.sim.scenario.seed, ep.seed);
+  EXPECT_EQ(ep.parameters.size(), spec_->ranges.size());
+  for (const study::Override& o : ep.parameters) {
+    if (o.key == "operator.calibration") {
+      EXPECT_EQ(static_cast<int>(ep.sim.calibration.targets.size()), std::stoi(o.value));
+    }
+  }
+}
+
+TEST_F(EpisodeTest, TruthLabelsArePlausibleAndTheTrueJointsAreCloseToTheReadings) {
+  const Episode& ep = *episode_;
+  ASSERT_EQ(ep.sim.status, sim::SimStatus::kOk) << ep.sim.message;
+  const sim::SessionResult* sessions[2] = {&ep.sim.calibration, &ep.sim.evaluation};
+  for (int s = 0; s < 2; ++s) {
+    for (int r = 0; r < 2; ++r) {
+      const std::vector<sim::Packet>& packets = sessions[s]->packets[r];
+      const SampleTruth& truth = ep.sessions[s].truth[r];
+      ASSERT_EQ(truth.stationary.size(), packets.size());
+      int stationary = 0;
+      std::set<int> poses;
+      for (std::size_t i = 0; i < packets.size(); ++i) {
+        stationary += truth.stationary[i];
+        if (truth.pose[i] >= 0) poses.insert(truth.pose[i]);
+        EXPECT_EQ(truth.stationary[i] == 1, truth.pose[i] >= 0);
+        ASSERT_EQ(packets[i].q_true.size(), packets[i].q.size());
+        EXPECT_LT((packets[i].q - packets[i].q_true).cwiseAbs().maxCoeff(), 1e-3);
+      }
+      // Dwell 0.8 s of every 2.2 s per pose, minus settling: between 10 % and 40 %.
+      const double fraction = static_cast<double>(stationary) / packets.size();
+      EXPECT_GT(fraction, 0.10);
+      EXPECT_LT(fraction, 0.40);
+      EXPECT_EQ(poses.size(), sessions[s]->stationary.size());
+    }
+  }
+}
+
+// The truth is "released and at rest"; the pipeline's filter cannot tell the operator's hold
+// (hold_s = 0.2 s at rest at the target before the release) from the dwell, and its velocity
+// window (0.2 s) blurs both ends. So: (almost) every truly stationary sample is found, every
+// sample the pipeline keeps lies within hold_s + window / 2 + 0.05 s of a true interval, and the
+// two agree on most samples.
+TEST_F(EpisodeTest, ThePipelineLabelsAgreeWithTheTruth) {
+  const Episode& ep = *episode_;
+  ASSERT_EQ(ep.sim.status, sim::SimStatus::kOk) << ep.sim.message;
+  const double margin_s = scenario_->op.hold_s + 0.2 / 2 + 0.05;
+  const sim::SessionResult* sessions[2] = {&ep.sim.calibration, &ep.sim.evaluation};
+  for (int s = 0; s < 2; ++s) {
+    const SampleLabels& p = ep.sessions[s].pipeline;
+    const SampleTruth& truth = ep.sessions[s].truth[0];  // timeline robot 1
+    const std::vector<sim::Packet>& packets = sessions[s]->packets[0];
+    ASSERT_EQ(ep.sessions[s].pipeline_timeline, "robot1");
+    ASSERT_GT(p.t.size(), 100u);
+    int agree = 0, truly = 0, found = 0;
+    for (std::size_t i = 0; i < p.t.size(); ++i) {
+      ASSERT_GE(p.source_index[i], 0);
+      const std::size_t k = static_cast<std::size_t>(p.source_index[i]);
+      EXPECT_NEAR(p.t[i], packets[k].arrival_s, 5e-7) << "the CSV's 1 us time stamps";
+      agree += p.stationary[i] == truth.stationary[k];
+      truly += truth.stationary[k];
+      found += truth.stationary[k] && p.stationary[i];
+      if (!p.stationary[i]) {
+        EXPECT_EQ(p.pose[i], -1);
+        continue;
+      }
+      double distance = 1e9;
+      for (const sim::StationaryInterval& iv : sessions[s]->stationary) {
+        const double t = packets[k].sample_time_s;
+        distance = std::min(distance, std::max({0.0, iv.start_s - t, t - iv.end_s}));
+      }
+      EXPECT_LE(distance, margin_s) << "session " << s << " sample " << k;
+    }
+    EXPECT_GE(static_cast<double>(found) / truly, 0.95) << "session " << s;
+    EXPECT_GT(static_cast<double>(agree) / p.t.size(), 0.8) << "session " << s;
+  }
+}
+
+TEST_F(EpisodeTest, PicturesOfEveryStationaryPose) {
+  if (!ImagesSupported()) GTEST_SKIP() << "built without rendering";
+  const Episode& ep = *episode_;
+  ASSERT_EQ(ep.sim.status, sim::SimStatus::kOk) << ep.sim.message;
+  const sim::SessionResult* sessions[2] = {&ep.sim.calibration, &ep.sim.evaluation};
+  for (int s = 0; s < 2; ++s) {
+    const SessionImages& images = ep.sessions[s].images;
+    ASSERT_EQ(images.pose.size(), sessions[s]->stationary.size());
+    ASSERT_EQ(images.rgb.size(), spec_->images.cameras.size());
+    const std::size_t bytes = static_cast<std::size_t>(spec_->images.width) * spec_->images.height * 3;
+    ASSERT_EQ(images.rgb[0].size(), images.pose.size() * bytes);
+    // Not blank: the grey level varies within the first picture.
+    const auto first = images.rgb[0].begin();
+    EXPECT_NE(*std::min_element(first, first + bytes), *std::max_element(first, first + bytes));
+  }
+}
+
+TEST(RunEpisode, TheSameIndexGivesTheSameEpisode) {
+  const sim::Scenario s = sim::LoadScenario(testing::SourcePath("scenarios/dataset_ur10_pair.yaml"));
+  const DatasetSpec spec = ParseDatasetSpec(s);
+  const Episode a = RunEpisode(s, spec, 0, false);
+  const Episode b = RunEpisode(s, spec, 0, false);
+  ASSERT_EQ(a.sim.status, sim::SimStatus::kOk) << a.sim.message;
+  ASSERT_EQ(a.sim.calibration.packets[1].size(), b.sim.calibration.packets[1].size());
+  for (std::size_t i = 0; i < a.sim.calibration.packets[1].size(); ++i) {
+    ASSERT_EQ(a.sim.calibration.packets[1][i].q, b.sim.calibration.packets[1][i].q);
+  }
+  EXPECT_EQ(a.sessions[0].pipeline.stationary, b.sessions[0].pipeline.stationary);
+  EXPECT_TRUE(a.sim.T_M1_M2.matrix() == b.sim.T_M1_M2.matrix());
+}
+
+}  // namespace
+}  // namespace kinecal::dataset

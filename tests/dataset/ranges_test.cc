@@ -1,0 +1,177 @@
+// Tests of the `dataset:` section: parsing the ranges, their errors, drawing, episode scenarios.
+#include "kinecal/dataset/ranges.h"
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <set>
+
+#include "kinecal/input_error.h"
+#include "kinecal/study/seed.h"
+#include "kinecal_testing.h"
+
+namespace kinecal::dataset {
+namespace {
+
+std::string ScenarioPath() { return testing::SourcePath("scenarios/dataset_ur10_pair.yaml"); }
+
+// The shipped scenario with its dataset: section replaced by `section` (YAML text).
+sim::Scenario WithSection(const std::string& section) {
+  const sim::Scenario base = sim::LoadScenario(ScenarioPath());
+  std::string text = base.text.substr(0, base.text.find("\ndataset:") + 1);
+  text += section;
+  return sim::ParseScenario(text, base.source,
+                            std::filesystem::path(base.source).parent_path().string());
+}
+
+// The InputError that parsing `section` throws (its line must be inside the section).
+InputError ErrorOf(const std::string& section) {
+  const sim::Scenario s = WithSection(section);
+  try {
+    (void)ParseDatasetSpec(s);
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no error for:\n" << section;
+  return InputError("", 0, "", "");
+}
+
+int SectionLine(const sim::Scenario& s) {
+  const std::string before = s.text.substr(0, s.text.find("\ndataset:") + 1);
+  return static_cast<int>(std::count(before.begin(), before.end(), '\n')) + 1;
+}
+
+TEST(ParseDatasetSpec, ReadsTheShippedScenarioSortedByKey) {
+  const sim::Scenario s = sim::LoadScenario(ScenarioPath());
+  const DatasetSpec spec = ParseDatasetSpec(s);
+  ASSERT_EQ(spec.ranges.size(), 12u);
+  for (std::size_t i = 1; i < spec.ranges.size(); ++i) {
+    EXPECT_LT(spec.ranges[i - 1].key, spec.ranges[i].key);
+  }
+  EXPECT_EQ(spec.ranges.front().key, "coupler.T_E1_E2.rpy_deg");
+  EXPECT_TRUE(spec.ranges.front().vector);
+  EXPECT_EQ(spec.ranges.front().lo.size(), 3u);
+  const Range& choice = spec.ranges[2];
+  EXPECT_EQ(choice.key, "operator.calibration");
+  EXPECT_EQ(choice.kind, Range::Kind::kChoice);
+  EXPECT_EQ(choice.choices, (std::vector<std::string>{"5", "6", "7"}));
+  EXPECT_GT(choice.line, SectionLine(s));
+  EXPECT_EQ(spec.images.cameras, (std::vector<std::string>{"front"}));
+  EXPECT_EQ(spec.images.width, 160);
+  EXPECT_EQ(spec.images.height, 120);
+}
+
+TEST(ParseDatasetSpec, AScenarioWithoutTheSectionHasNoRanges) {
+  const sim::Scenario s = sim::LoadScenario(testing::SourcePath("scenarios/paper_ur10_pair.yaml"));
+  const DatasetSpec spec = ParseDatasetSpec(s);
+  EXPECT_TRUE(spec.ranges.empty());
+  EXPECT_EQ(spec.images.cameras, (std::vector<std::string>{"default"}));
+}
+
+TEST(ParseDatasetSpec, BadRangesNameFileLineAndField) {
+  struct Case {
+    std::string section, field, words;
+  };
+  const Case cases[] = {
+      {"dataset:\n  ranges:\n    operator.dwell_s: {uniform: [0.9, 0.5]}\n",
+       "dataset.ranges.operator.dwell_s.uniform", "lo > hi"},
+      {"dataset:\n  ranges:\n    operator.dwell_s: {normal: [0.9, 0.1]}\n",
+       "dataset.ranges.operator.dwell_s", "unknown distribution 'normal'"},
+      {"dataset:\n  ranges:\n    operator.dwel_s: {uniform: [0.5, 0.9]}\n",
+       "dataset.ranges.operator.dwel_s", "unknown key"},
+      {"dataset:\n  ranges:\n    operator.dwell_s: {uniform: [short, 0.9]}\n",
+       "dataset.ranges.operator.dwell_s.uniform", "expected a number"},
+      {"dataset:\n  ranges:\n    robots.1.base.translation_m: {uniform: [[1, 0], [2, 0, 0]]}\n",
+       "dataset.ranges.robots.1.base.translation_m.uniform", "components"},
+      {"dataset:\n  ranges:\n    operator.calibration: {choice: []}\n",
+       "dataset.ranges.operator.calibration.choice", "non-empty"},
+      {"dataset:\n  ranges:\n    seed: {uniform: [1, 5]}\n", "dataset.ranges.seed", "seed"},
+      {"dataset:\n  ranges:\n    robots.5.sampling.latency_s: {uniform: [0, 0.01]}\n",
+       "dataset.ranges.robots.5.sampling.latency_s", "cannot be applied"},
+      {"dataset:\n  range: {}\n", "dataset.range", "unknown key"},
+      {"dataset:\n  images: {size: [0, 120]}\n", "dataset.images.size", "1..4096"},
+      {"dataset:\n  images: {camera: [front]}\n", "dataset.images.camera", "unknown key"},
+  };
+  for (const Case& c : cases) {
+    const sim::Scenario s = WithSection(c.section);
+    const InputError e = ErrorOf(c.section);
+    EXPECT_EQ(e.file(), s.source) << c.section;
+    EXPECT_GT(e.line(), SectionLine(s)) << c.section;
+    EXPECT_EQ(e.field(), c.field) << c.section;
+    EXPECT_NE(std::string(e.what()).find(c.words), std::string::npos) << e.what();
+  }
+}
+
+TEST(ParseDatasetSpec, TheScenarioParserAcceptsTheSection) {
+  // scenario.cc knows the key: a misspelt section name is still an error.
+  EXPECT_NO_THROW(WithSection("dataset: {ranges: {}}\n"));
+  EXPECT_THROW(WithSection("datasets: {ranges: {}}\n"), InputError);
+}
+
+TEST(EpisodeSeed, IsTheMontecarloTrialSeedOfPointZero) {
+  EXPECT_EQ(EpisodeSeed(7, 3), study::TrialSeed(7, 0, 3));
+  EXPECT_NE(EpisodeSeed(7, 3), EpisodeSeed(7, 4));
+}
+
+TEST(DrawParameters, StaysInsideTheRangesAndRepeatsPerSeed) {
+  const sim::Scenario s = sim::LoadScenario(ScenarioPath());
+  const DatasetSpec spec = ParseDatasetSpec(s);
+  std::set<std::string> calibration_values;
+  std::set<std::string> first_values;
+  for (std::uint64_t e = 0; e < 40; ++e) {
+    const std::uint64_t seed = EpisodeSeed(s.seed, e);
+    const std::vector<study::Override> p = DrawParameters(spec, seed);
+    EXPECT_EQ(p.size(), spec.ranges.size());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Range& r = spec.ranges[i];
+      EXPECT_EQ(p[i].key, r.key);
+      if (r.kind == Range::Kind::kChoice) {
+        calibration_values.insert(p[i].value);
+        continue;
+      }
+      const YAML::Node v = YAML::Load(p[i].value);
+      for (std::size_t c = 0; c < r.lo.size(); ++c) {
+        const double x = r.vector ? v[c].as<double>() : v.as<double>();
+        EXPECT_GE(x, r.lo[c]) << r.key;
+        EXPECT_LE(x, r.hi[c]) << r.key;
+      }
+    }
+    first_values.insert(p.front().value);
+    const std::vector<study::Override> again = DrawParameters(spec, seed);
+    for (std::size_t i = 0; i < p.size(); ++i) EXPECT_EQ(again[i].value, p[i].value);
+  }
+  EXPECT_EQ(calibration_values, (std::set<std::string>{"5", "6", "7"}));
+  EXPECT_EQ(first_values.size(), 40u) << "different episodes draw different values";
+}
+
+TEST(EpisodeScenario, AppliesTheDrawnValuesAndTheEpisodeSeed) {
+  const sim::Scenario s = sim::LoadScenario(ScenarioPath());
+  const DatasetSpec spec = ParseDatasetSpec(s);
+  const std::uint64_t seed = EpisodeSeed(s.seed, 5);
+  const std::vector<study::Override> p = DrawParameters(spec, seed);
+  const sim::Scenario e = EpisodeScenario(s, p, seed);
+  EXPECT_EQ(e.seed, seed);
+  EXPECT_EQ(e.source, s.source);
+  for (const study::Override& o : p) {
+    if (o.key == "robots.0.sampling.latency_s") {
+      EXPECT_EQ(e.robots[0].sampling.latency_s, std::stod(o.value)) << "parsed back exactly";
+    }
+    if (o.key == "robots.*.sampling.encoder_noise_rad") {
+      EXPECT_EQ(e.robots[0].sampling.encoder_noise_rad, std::stod(o.value));
+      EXPECT_EQ(e.robots[1].sampling.encoder_noise_rad, std::stod(o.value));
+    }
+    if (o.key == "operator.calibration") {
+      EXPECT_EQ(e.op.calibration.poses, std::stoi(o.value));
+    }
+    if (o.key == "robots.1.base.translation_m") {
+      const YAML::Node v = YAML::Load(o.value);
+      EXPECT_EQ(e.robots[1].T_W_M.translation().x(), v[0].as<double>());
+      EXPECT_NE(e.robots[1].T_W_M.translation().x(), s.robots[1].T_W_M.translation().x());
+    }
+  }
+}
+
+}  // namespace
+}  // namespace kinecal::dataset
