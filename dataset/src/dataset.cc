@@ -26,8 +26,9 @@ using study::h5::Check;
 using study::h5::Handle;
 using Clock = std::chrono::steady_clock;
 
-// Every HDF5 call of this file runs under this lock: Debian's serial libhdf5 is not built
-// thread-safe, and the episodes' simulations (the expensive part) run outside it.
+// Every HDF5 call of this file runs under this lock, so that correctness does not depend on the
+// library being built thread-safe (Debian's is, but it serialises its calls anyway); the
+// episodes' simulations, the expensive part, run outside it.
 std::mutex& H5Mutex() {
   static std::mutex m;
   return m;
