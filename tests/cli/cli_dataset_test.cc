@@ -43,6 +43,24 @@ TEST(CliDataset, TheFileIsTheSameWhateverJobsIs) {
   EXPECT_NE(again.output.find("nothing to do"), std::string::npos) << again.output;
 }
 
+TEST(CliDataset, PicturesAreTheSameWhateverJobsIs) {
+#ifndef KINECAL_TEST_HAVE_RENDER
+  GTEST_SKIP() << "built without rendering";
+#endif
+  const std::string dir = FreshDir("images");
+  const std::string base = "dataset " + Scenario() + " --episodes 2 --images --quiet";
+  const RunResult one = RunCli(base + " --jobs 1 --out " + dir + "/j1.h5");
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  const RunResult two = RunCli(base + " --jobs 2 --out " + dir + "/j2.h5");
+  ASSERT_EQ(two.exit_code, 0) << two.output;
+  const std::string with = ReadFile(dir + "/j1.h5");
+  EXPECT_TRUE(with == ReadFile(dir + "/j2.h5")) << "--images: --jobs 1 and 2 give different bytes";
+  // The pictures are in the file: it is larger than the same dataset without them.
+  const RunResult plain = RunCli("dataset " + Scenario() + " --episodes 2 --quiet --out " + dir + "/p.h5");
+  ASSERT_EQ(plain.exit_code, 0) << plain.output;
+  EXPECT_GT(with.size(), ReadFile(dir + "/p.h5").size() + 50000);
+}
+
 TEST(CliDataset, AStoppedRunExitsSixAndTheSameCommandFinishesIt) {
   const std::string dir = FreshDir("resume");
   const std::string base = "dataset " + Scenario() + " --episodes 2 --jobs 1 --quiet --out " + dir + "/d.h5";
