@@ -14,6 +14,7 @@
 #include "kinecal/dataset/episode_h5.h"
 #include "kinecal/dataset/ranges.h"
 #include "kinecal/input_error.h"
+#include "kinecal/sim/experiment.h"
 #include "kinecal/study/h5.h"
 #include "kinecal/study/parallel.h"
 #include "kinecal/study/version.h"
@@ -132,6 +133,7 @@ DatasetOutcome RunDataset(const DatasetOptions& o) {
     }
     CheckImageSpec(scenario, spec.images);
   }
+  (void)sim::ScenarioPipelineConfig(scenario);  // a bad pipeline: section fails before any output
   const std::string signature = Signature(scenario, o).dump();
   const fs::path parts(o.out + ".parts");
   DatasetOutcome outcome;
@@ -221,7 +223,13 @@ DatasetOutcome RunDataset(const DatasetOptions& o) {
     }
     return o.stop_after < 0 || static_cast<std::int64_t>(outcome.run) < o.stop_after;
   };
-  study::ParallelFor(pending.size(), o.jobs, run_episode);
+  try {
+    study::ParallelFor(pending.size(), o.jobs, run_episode);
+  } catch (const InputError&) {
+    // Bad input found by the first episodes: leave nothing behind if nothing was written.
+    if (outcome.run + outcome.skipped == 0) fs::remove_all(parts);
+    throw;
+  }
   outcome.wall_s = Seconds(t0, Clock::now());
   outcome.episodes_per_s = outcome.wall_s > 0 ? outcome.run / outcome.wall_s : 0.0;
   if (outcome.run + outcome.skipped < total) return outcome;  // stopped (--stop-after)

@@ -143,19 +143,17 @@ class SpecReader {
   std::string source_;
 };
 
-// The range's lower bound (or first choice) as an override, to check that the key exists.
-study::Override Probe(const Range& r) {
-  study::Override o{r.key, ""};
-  if (r.kind == Range::Kind::kChoice) {
-    o.value = r.choices.front();
-  } else if (!r.vector) {
-    o.value = Number(r.lo[0]);
-  } else {
-    o.value = "[";
-    for (std::size_t i = 0; i < r.lo.size(); ++i) o.value += (i ? ", " : "") + Number(r.lo[i]);
-    o.value += "]";
-  }
-  return o;
+std::string List(const std::vector<double>& v) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + Number(v[i]);
+  return out + "]";
+}
+
+// Values that check the range against the scenario: both bounds, or every choice.
+std::vector<std::string> Probes(const Range& r) {
+  if (r.kind == Range::Kind::kChoice) return r.choices;
+  if (!r.vector) return {Number(r.lo[0]), Number(r.hi[0])};
+  return {List(r.lo), List(r.hi)};
 }
 
 }  // namespace
@@ -183,8 +181,10 @@ DatasetSpec ParseDatasetSpec(const sim::Scenario& scenario) {
   }
   for (auto& [key, range] : sorted) {
     try {
-      const std::string text = study::ApplyOverrides(scenario.text, {Probe(range)}, scenario.source);
-      (void)sim::ParseScenario(text, scenario.source, BaseDir(scenario));
+      for (const std::string& value : Probes(range)) {
+        const std::string text = study::ApplyOverrides(scenario.text, {{key, value}}, scenario.source);
+        (void)sim::ParseScenario(text, scenario.source, BaseDir(scenario));
+      }
     } catch (const InputError& e) {
       // The inner error's line is one of the edited text, not of the file: keep its field.
       std::string why = e.what();
@@ -212,15 +212,9 @@ std::vector<study::Override> DrawParameters(const DatasetSpec& spec, std::uint64
       const std::size_t k = std::min(n - 1, static_cast<std::size_t>(rng.Uniform() * n));
       o.value = r.choices[k];
     } else {
-      std::vector<std::string> v;
-      for (std::size_t i = 0; i < r.lo.size(); ++i) v.push_back(Number(rng.Uniform(r.lo[i], r.hi[i])));
-      if (!r.vector) {
-        o.value = v[0];
-      } else {
-        o.value = "[";
-        for (std::size_t i = 0; i < v.size(); ++i) o.value += (i ? ", " : "") + v[i];
-        o.value += "]";
-      }
+      std::vector<double> v;
+      for (std::size_t i = 0; i < r.lo.size(); ++i) v.push_back(rng.Uniform(r.lo[i], r.hi[i]));
+      o.value = r.vector ? List(v) : Number(v[0]);
     }
     out.push_back(std::move(o));
   }

@@ -41,8 +41,8 @@ struct DatasetSpec {
 };
 
 /// Reads the `dataset:` section of scenario.text (an empty spec without one). Every range is
-/// checked by applying its lower bound (first choice) to the scenario and parsing it again, so a
-/// key the scenario format does not know fails here. Throws InputError(scenario.source, line,
+/// checked by applying each bound (each choice) to the scenario and parsing it again, so a key
+/// the scenario format does not know, or a value it does not accept, fails here. Throws InputError(scenario.source, line,
 /// "dataset.ranges.<key>" or "dataset.images...", what) for an unknown entry or distribution,
 /// a non-numeric bound, lo > hi, lists of different lengths, an empty choice, a key that does not
 /// exist or may not be drawn (seed, dataset.*).
