@@ -57,6 +57,23 @@ void BM_WritePng640x480(benchmark::State& state) {
 }
 BENCHMARK(BM_WritePng640x480)->Unit(benchmark::kMillisecond);
 
+// The set-up `--snapshots` adds before the simulation starts: the renderer's own cell
+// (sim::BuildCell) and the renderer (OSMesa context, decorated scene, GL uploads).
+void BM_BuildCell(benchmark::State& state) {
+  const sim::Scenario scenario = sim::LoadScenario(PaperPath());
+  for (auto _ : state) benchmark::DoNotOptimize(sim::BuildCell(scenario).mjcf.size());
+}
+BENCHMARK(BM_BuildCell)->Unit(benchmark::kMillisecond);
+
+void BM_RendererSetup(benchmark::State& state) {
+  Paper p;
+  for (auto _ : state) {
+    CellRenderer r(p.scenario, p.cell, RenderOptions{});
+    benchmark::DoNotOptimize(&r);
+  }
+}
+BENCHMARK(BM_RendererSetup)->Unit(benchmark::kMillisecond);
+
 void BM_FirstFrame(benchmark::State& state) {
   Paper p;
   for (auto _ : state) {
@@ -81,13 +98,12 @@ void BM_PaperRunSnapshotOverhead(benchmark::State& state) {
     benchmark::DoNotOptimize(sim::RunExperiment(scenario, plain).status);
     const auto t1 = std::chrono::steady_clock::now();
     {
-      // What `kinecal run --snapshots` does: its own cell for the renderer, then the run.
-      const sim::Cell cell = sim::BuildCell(scenario);
+      // What `kinecal run --snapshots` does.
       SnapshotOptions so;
       so.dir = dir + "/pictures";
       so.cameras = {DefaultCamera(scenario)};
       so.render.samples = static_cast<int>(state.range(0));
-      SnapshotRecorder recorder(scenario, cell, so);
+      SnapshotRecorder recorder(scenario, so);
       sim::ExperimentOptions options;
       options.out_dir = so.dir;
       recorder.Attach(&options.simulate);

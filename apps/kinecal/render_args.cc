@@ -62,9 +62,7 @@ int PictureSession::Start(const std::string& command, const sim::Scenario& scena
   so.frame_rate_hz = args.frames_fps;
   try {
     so.cameras = SelectCameras(scenario, args.render, "default");
-    // The renderer's own cell: the same scene text Simulate builds from the scenario.
-    const sim::Cell cell = sim::BuildCell(scenario);
-    impl_->recorder = std::make_unique<render::SnapshotRecorder>(scenario, cell, so);
+    impl_->recorder = std::make_unique<render::SnapshotRecorder>(scenario, so);
   } catch (const render::RenderError& e) {
     std::cerr << command << ": " << e.what() << "\n";
     return e.kind() == render::RenderErrorKind::kUnknownCamera ? kExitBadInput : kExitFailure;

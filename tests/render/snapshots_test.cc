@@ -5,8 +5,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 
 #include "kinecal/render/png_io.h"
+#include "kinecal/render/render_error.h"
 #include "render_testing.h"
 
 namespace kinecal::render {
@@ -44,12 +46,11 @@ TEST(Snapshots, FileNames) {
 
 TEST(Snapshots, OnePictureAtEveryStationaryPoseAndAFrameSequence) {
   const sim::Scenario s = ShortPaper();
-  const sim::Cell cell = sim::BuildCell(s);
   SnapshotOptions o = SmallPictures(s, "snapshots_test");
   constexpr double kFps = 2.0;
   o.frame_rate_hz = kFps;
   setenv("PATH", "/nonexistent", 1);  // no ffmpeg: frames only, and a note saying so
-  SnapshotRecorder recorder(s, cell, o);
+  SnapshotRecorder recorder(s, o);
   sim::SimulateOptions options;
   options.record_trajectory = false;
   recorder.Attach(&options);
@@ -76,6 +77,34 @@ TEST(Snapshots, OnePictureAtEveryStationaryPoseAndAFrameSequence) {
   EXPECT_EQ(FindFfmpeg(), "");
 }
 
+TEST(Snapshots, ImageSizeIsCheckedAtOnce) {
+  const sim::Scenario s = ShortPaper();
+  SnapshotOptions o = SmallPictures(s, "snapshots_size_test");
+  o.render.width = CellRenderer::kMaxImageSide + 1;
+  EXPECT_THROW(SnapshotRecorder(s, o), std::invalid_argument);
+}
+
+// The renderer is set up on the render thread while the simulation runs; what goes wrong there
+// (here: a camera that tracks a body the scene does not have) comes back from Finish.
+TEST(Snapshots, SetUpErrorsOfTheRenderThreadAreRethrownByFinish) {
+  const sim::Scenario s = ShortPaper();
+  SnapshotOptions o = SmallPictures(s, "snapshots_setup_error_test");
+  o.cameras[0].lookat_body = "no_such_body";
+  SnapshotRecorder recorder(s, o);
+  sim::SimulateOptions options;
+  options.record_trajectory = false;
+  recorder.Attach(&options);
+  ASSERT_EQ(sim::Simulate(s, options).status, sim::SimStatus::kOk);
+  try {
+    recorder.Finish();
+    FAIL() << "expected a RenderError";
+  } catch (const RenderError& e) {
+    EXPECT_EQ(e.kind(), RenderErrorKind::kModel);
+    EXPECT_NE(std::string(e.what()).find("no_such_body"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::is_empty(o.dir + "/snapshots"));
+}
+
 // With an ffmpeg on PATH the frame sequences become MP4s: a stand-in ffmpeg that records its
 // arguments and writes the output file checks the call without needing the real one.
 TEST(Snapshots, FrameSequencesAreEncodedWhenFfmpegIsOnPath) {
@@ -89,11 +118,10 @@ TEST(Snapshots, FrameSequencesAreEncodedWhenFfmpegIsOnPath) {
   EXPECT_EQ(FindFfmpeg(), fake);
 
   const sim::Scenario s = ShortPaper();
-  const sim::Cell cell = sim::BuildCell(s);
   SnapshotOptions o = SmallPictures(s, "snapshots_video_test");
   o.stationary = false;
   o.frame_rate_hz = 1.0;
-  SnapshotRecorder recorder(s, cell, o);
+  SnapshotRecorder recorder(s, o);
   sim::SimulateOptions options;
   options.record_trajectory = false;
   recorder.Attach(&options);

@@ -347,14 +347,18 @@ struct CellRenderer::Impl {
   }
 };
 
-CellRenderer::CellRenderer(const sim::Scenario& scenario, const sim::Cell& cell,
-                           const RenderOptions& options) {
-  if (options.width < 1 || options.height < 1 || options.width > kMaxImageSide ||
-      options.height > kMaxImageSide) {
+void CheckImageSize(const RenderOptions& options) {
+  constexpr int kMax = CellRenderer::kMaxImageSide;
+  if (options.width < 1 || options.height < 1 || options.width > kMax || options.height > kMax) {
     throw std::invalid_argument("image size " + std::to_string(options.width) + "x" +
                                 std::to_string(options.height) + " is outside 1.." +
-                                std::to_string(kMaxImageSide));
+                                std::to_string(kMax));
   }
+}
+
+CellRenderer::CellRenderer(const sim::Scenario& scenario, const sim::Cell& cell,
+                           const RenderOptions& options) {
+  CheckImageSize(options);
   impl_ = std::make_unique<Impl>(scenario, cell, options);
 }
 

@@ -11,13 +11,13 @@
 #include <deque>
 #include <exception>
 #include <filesystem>
-#include <future>
 #include <map>
 #include <mutex>
 #include <thread>
 
 #include "kinecal/input_error.h"
 #include "kinecal/render/png_io.h"
+#include "osmesa_context.h"
 
 extern char** environ;
 
@@ -97,18 +97,13 @@ struct SnapshotRecorder::Impl {
   SnapshotSummary summary;
   std::thread worker;
 
-  void Run(const sim::Scenario& scenario, const sim::Cell& cell, std::promise<void>* ready) {
+  void Run(const sim::Scenario& scenario) {
     std::unique_ptr<CellRenderer> renderer;
     try {
+      const sim::Cell cell = sim::BuildCell(scenario);
       renderer = std::make_unique<CellRenderer>(scenario, cell, options.render);
-      ready->set_value();
-    } catch (...) {
-      ready->set_exception(std::current_exception());
-      return;
-    }
-    // llvmpipe compiles its shaders on the first draw (~0.3-0.5 s): do that now, while the
-    // stepping thread plans and runs the first moves, not when the first snapshot is due.
-    try {
+      // llvmpipe compiles its shaders on the first draw (~0.2-0.5 s): do that now, while the
+      // stepping thread plans and runs the first moves, not when the first snapshot is due.
       for (const CameraSpec& camera : options.cameras) {
         (void)renderer->Render(camera, options.overlay ? Overlay{"warm-up", 0, 0.0, camera.name}
                                                        : Overlay{});
@@ -213,21 +208,15 @@ struct SnapshotRecorder::Impl {
   }
 };
 
-SnapshotRecorder::SnapshotRecorder(const sim::Scenario& scenario, const sim::Cell& cell,
-                                   const SnapshotOptions& options)
+SnapshotRecorder::SnapshotRecorder(const sim::Scenario& scenario, const SnapshotOptions& options)
     : impl_(std::make_unique<Impl>()) {
+  CheckImageSize(options.render);
+  // The errors a user can meet (no OSMesa, no context of this size) surface here, at once.
+  { const OsMesaContext probe(options.render.width, options.render.height); }
   impl_->options = options;
   if (options.stationary) CreateDirectories(fs::path(options.dir) / "snapshots");
-  std::promise<void> ready;
-  std::future<void> started = ready.get_future();
   Impl* impl = impl_.get();
-  impl_->worker = std::thread([impl, &scenario, &cell, &ready] { impl->Run(scenario, cell, &ready); });
-  try {
-    started.get();
-  } catch (...) {
-    impl_->worker.join();
-    throw;
-  }
+  impl_->worker = std::thread([impl, scenario] { impl->Run(scenario); });
 }
 
 SnapshotRecorder::~SnapshotRecorder() {

@@ -30,6 +30,10 @@ struct RenderOptions {
   double flange_axis_m = 0.10;  ///< axis length at the flanges E_i
 };
 
+/// Throws std::invalid_argument naming the size when width or height is outside
+/// 1..CellRenderer::kMaxImageSide.
+void CheckImageSize(const RenderOptions& options);
+
 /// Text drawn in the top-left corner; empty fields are left out.
 struct Overlay {
   std::string session;  ///< e.g. "calibration"

@@ -44,12 +44,14 @@ std::string FindFfmpeg();
 /// Renders the pictures of one simulation on its own thread.
 class SnapshotRecorder {
  public:
-  /// Starts the render thread and waits until its renderer exists, so that a missing OSMesa or an
-  /// impossible context throws RenderError here, before any simulation runs. `scenario` and
-  /// `cell` (from sim::BuildCell) are only read during construction.
-  SnapshotRecorder(const sim::Scenario& scenario, const sim::Cell& cell,
-                   const SnapshotOptions& options);
-  /// Waits for the queue (Finish) unless that already happened; errors are then dropped.
+  /// Checks that an OSMesa context of the asked size can be made (RenderError kNoOsMesa /
+  /// kContext otherwise, before any simulation runs), then starts the render thread, which
+  /// builds its own cell from `scenario` (sim::BuildCell), the renderer and llvmpipe's shaders
+  /// while the caller's simulation plans and starts: none of that set-up is on the simulation's
+  /// path. An error of that set-up (e.g. a scene MuJoCo's renderer rejects) is rethrown by
+  /// Finish. `scenario` is copied. Throws std::invalid_argument for an image size outside
+  /// 1..CellRenderer::kMaxImageSide.
+  SnapshotRecorder(const sim::Scenario& scenario, const SnapshotOptions& options);
   ~SnapshotRecorder();
   SnapshotRecorder(const SnapshotRecorder&) = delete;
   SnapshotRecorder& operator=(const SnapshotRecorder&) = delete;
