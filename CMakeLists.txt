@@ -14,7 +14,9 @@ option(KINECAL_BUILD_SIM "Build the MuJoCo simulator (sim/)" ON)
 option(KINECAL_BUILD_RENDER "Build offscreen rendering (sim/render, needs OSMesa and libpng)" ON)
 option(KINECAL_BUILD_TESTS "Build the tests" ON)
 option(KINECAL_BUILD_BENCH "Build the benchmarks" ON)
-option(KINECAL_WITH_MPI "kinecal montecarlo across MPI ranks (needs an MPI, e.g. OpenMPI)" OFF)
+set(KINECAL_WITH_MPI AUTO CACHE STRING
+    "kinecal montecarlo across MPI ranks: AUTO (when an MPI is found), ON (required) or OFF")
+set_property(CACHE KINECAL_WITH_MPI PROPERTY STRINGS AUTO ON OFF)
 
 # Warnings for our own targets only.
 add_library(kinecal_warnings INTERFACE)
@@ -57,6 +59,16 @@ if(KINECAL_BUILD_SIM)
     set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mj_existing}")
     add_subdirectory(sim)
     add_subdirectory(study)
+    # MPI for `mpirun -np K kinecal montecarlo` (Debian: libopenmpi-dev openmpi-bin).
+    set(KINECAL_USE_MPI OFF)
+    if(KINECAL_WITH_MPI STREQUAL "AUTO")
+      find_package(MPI QUIET COMPONENTS C)
+      set(KINECAL_USE_MPI ${MPI_C_FOUND})
+    elseif(KINECAL_WITH_MPI)
+      find_package(MPI REQUIRED COMPONENTS C)
+      set(KINECAL_USE_MPI ON)
+    endif()
+    message(STATUS "kinecal montecarlo over MPI ranks: ${KINECAL_USE_MPI}")
     # Offscreen rendering (sim/render): needs OSMesa (libosmesa6-dev) and libpng.
     if(KINECAL_BUILD_RENDER)
       find_path(KINECAL_OSMESA_INCLUDE_DIR GL/osmesa.h)

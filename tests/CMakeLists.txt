@@ -9,9 +9,15 @@ target_compile_definitions(kinecal_testing INTERFACE
   KINECAL_SHARED_DIR="${KINECAL_SHARED_DIR}"
   KINECAL_CLI="$<TARGET_FILE:kinecal>")
 
-# kinecal_test(<name> <source> [LIBS ...] [LABELS ...]): one test executable per source file.
+# kinecal_test(<name> <source> [LIBS ...] [LABELS label]): one test executable per source file.
+# One label per executable: gtest_discover_tests (CMake 3.25) writes a list of labels unescaped,
+# so a second label would be read as a property name.
 function(kinecal_test name source)
   cmake_parse_arguments(KT "" "" "LIBS;LABELS" ${ARGN})
+  list(LENGTH KT_LABELS label_count)
+  if(label_count GREATER 1)
+    message(FATAL_ERROR "kinecal_test(${name}): one label only, got ${KT_LABELS}")
+  endif()
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE kinecal_testing kinecal_warnings ${KT_LIBS})
   if(NOT KT_LABELS)

@@ -15,10 +15,9 @@ if(TARGET kinecal_render)
 endif()
 target_compile_definitions(kinecal PRIVATE KINECAL_SOURCE_DIR="${KINECAL_SOURCE_DIR}")
 
-# Optional MPI build (-DKINECAL_WITH_MPI=ON, Debian: libopenmpi-dev openmpi-bin): under
-# `mpirun -np K kinecal montecarlo ...` rank r runs shard r/K and rank 0 merges into one study.
-if(KINECAL_BUILD_SIM AND KINECAL_WITH_MPI)
-  find_package(MPI REQUIRED COMPONENTS C)
+# MPI (KINECAL_WITH_MPI, top-level CMakeLists.txt): under `mpirun -np K kinecal montecarlo ...`
+# rank r runs shard r/K and rank 0 merges into one study.
+if(KINECAL_BUILD_SIM AND KINECAL_USE_MPI)
   target_link_libraries(kinecal PRIVATE MPI::MPI_C)
   target_compile_definitions(kinecal PRIVATE KINECAL_HAVE_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 endif()
