@@ -15,6 +15,7 @@ add_library(kinecal_core
   src/evaluation.cc
   src/pipeline_config.cc
   src/pipeline.cc
+  src/text.cc
 )
 add_library(kinecal::core ALIAS kinecal_core)
 target_include_directories(kinecal_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

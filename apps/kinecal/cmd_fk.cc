@@ -4,7 +4,7 @@
 
 #include "commands.h"
 #include "kinecal/input_error.h"
-#include "kinecal/pose_pairs_io.h"
+#include "kinecal/text.h"
 #include "kinecal/result_json.h"
 #include "kinecal/robot_model.h"
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "kinecal/input_error.h"
+#include "kinecal/text.h"
 
 namespace kinecal {
 namespace {
@@ -26,41 +27,8 @@ std::vector<std::string> JointColumns(const std::string& prefix) {
   return names;
 }
 
-bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
-
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && IsBlank(s.front())) s.remove_prefix(1);
-  while (!s.empty() && IsBlank(s.back())) s.remove_suffix(1);
-  return s;
-}
-
-// Splits one line into fields: at commas (each field trimmed) or at runs of blanks. Calls
-// visit(index, field) for each and returns the number of fields.
-template <typename Visit>
-int SplitFields(std::string_view line, bool comma_separated, Visit&& visit) {
-  int index = 0;
-  if (comma_separated) {
-    while (true) {
-      const std::size_t comma = line.find(',');
-      visit(index++, Trim(line.substr(0, comma)));
-      if (comma == std::string_view::npos) break;
-      line.remove_prefix(comma + 1);
-    }
-    return index;
-  }
-  std::size_t i = 0;
-  while (true) {
-    while (i < line.size() && IsBlank(line[i])) ++i;
-    if (i == line.size()) break;
-    const std::size_t start = i;
-    while (i < line.size() && !IsBlank(line[i])) ++i;
-    visit(index++, line.substr(start, i - start));
-  }
-  return index;
-}
-
 bool IsSkipped(std::string_view line) {
-  const std::string_view t = Trim(line);
+  const std::string_view t = TrimBlanks(line);
   return t.empty() || t.front() == '#';
 }
 
@@ -123,7 +91,7 @@ class TableParser {
       Header(line);
       return;
     }
-    const int count = SplitFields(line, comma_separated_, [&](int i, std::string_view f) {
+    const int count = ForEachField(line, comma_separated_, [&](int i, std::string_view f) {
       if (i >= num_fields_ || slot_[i] < 0) return;
       if (!f.empty() && f.front() == '+') f.remove_prefix(1);
       double v = 0.0;
@@ -167,7 +135,7 @@ class TableParser {
   void Header(std::string_view line) {
     header_line_ = lineno_;
     comma_separated_ = line.find(',') != std::string_view::npos;
-    SplitFields(line, comma_separated_, [&](int, std::string_view f) { header_.emplace_back(f); });
+    ForEachField(line, comma_separated_, [&](int, std::string_view f) { header_.emplace_back(f); });
     num_fields_ = static_cast<int>(header_.size());
     slot_.assign(header_.size(), -1);
     for (std::size_t k = 0; k < wanted_.size(); ++k) {

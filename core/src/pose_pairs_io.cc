@@ -8,38 +8,9 @@
 
 #include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
+#include "kinecal/text.h"
 
 namespace kinecal {
-
-std::vector<std::string> SplitCsvLine(const std::string& line) {
-  std::vector<std::string> out;
-  const bool comma = line.find(',') != std::string::npos;
-  auto trim = [](std::string s) {
-    const auto b = s.find_first_not_of(" \t\r");
-    const auto e = s.find_last_not_of(" \t\r");
-    return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
-  };
-  if (comma) {
-    std::string field;
-    std::stringstream ss(line);
-    while (std::getline(ss, field, ',')) out.push_back(trim(field));
-    if (!line.empty() && line.back() == ',') out.push_back("");
-  } else {
-    std::stringstream ss(line);
-    std::string field;
-    while (ss >> field) out.push_back(field);
-  }
-  return out;
-}
-
-bool ParseFiniteDouble(const std::string& field, double* value) {
-  if (field.empty()) return false;
-  const char* begin = field.data();
-  const char* end = begin + field.size();
-  if (*begin == '+') ++begin;
-  const auto res = std::from_chars(begin, end, *value);
-  return res.ec == std::errc() && res.ptr == end && std::isfinite(*value);
-}
 
 std::vector<PosePair> ParsePosePairsCsv(const std::string& text, const std::string& source_name) {
   static const std::vector<std::string> kQuatColumns = {

@@ -10,6 +10,7 @@
 
 #include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
+#include "kinecal/text.h"
 
 namespace kinecal {
 namespace {
@@ -18,12 +19,6 @@ Pose ToPose(const urdf::Pose& p) {
   const Eigen::Quaterniond q(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z);
   return Pose::FromProjected(q.normalized().toRotationMatrix(),
                              Eigen::Vector3d(p.position.x, p.position.y, p.position.z));
-}
-
-std::string Trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  const auto e = s.find_last_not_of(" \t\r");
-  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
 }
 
 Pose TransZ(double d) { return Pose::Translation(Eigen::Vector3d(0, 0, d)); }
@@ -232,30 +227,26 @@ DhDeltas ReadUrCalibration(const std::string& path) {
     ++lineno;
     const auto hash = line.find('#');
     if (hash != std::string::npos) line = line.substr(0, hash);
-    const std::string trimmed = Trim(line);
+    const std::string trimmed(TrimBlanks(line));
     if (trimmed.size() >= 2 && trimmed.front() == '[' && trimmed.back() == ']') {
-      in_mounting = (Trim(trimmed.substr(1, trimmed.size() - 2)) == "mounting");
+      in_mounting = TrimBlanks(std::string_view(trimmed).substr(1, trimmed.size() - 2)) == "mounting";
       continue;
     }
     if (!in_mounting) continue;
     const auto eq = trimmed.find('=');
     if (eq == std::string::npos) continue;
-    const std::string key = Trim(trimmed.substr(0, eq));
-    const std::string value = Trim(trimmed.substr(eq + 1));
+    const std::string_view key = TrimBlanks(std::string_view(trimmed).substr(0, eq));
+    const std::string_view value = TrimBlanks(std::string_view(trimmed).substr(eq + 1));
     for (int k = 0; k < 4; ++k) {
       if (key != names[k]) continue;
       if (value.size() < 2 || value.front() != '[' || value.back() != ']') {
         throw InputError(path, lineno, names[k], "expected a list [v0, v1, ...]");
       }
       std::vector<double> values;
-      std::stringstream list(value.substr(1, value.size() - 2));
-      std::string item;
-      while (std::getline(list, item, ',')) {
-        char* end = nullptr;
-        const double v = std::strtod(item.c_str(), &end);
-        while (end && *end == ' ') ++end;
-        if (end == item.c_str() || (end && *end != '\0') || !std::isfinite(v)) {
-          throw InputError(path, lineno, names[k], "not a number: '" + Trim(item) + "'");
+      for (const std::string& item : SplitCsvLine(value.substr(1, value.size() - 2))) {
+        double v = 0.0;
+        if (!ParseFiniteDouble(item, &v)) {
+          throw InputError(path, lineno, names[k], "not a number: '" + item + "'");
         }
         values.push_back(v);
       }

@@ -194,6 +194,20 @@ bool SignReferenceRotation(const std::vector<Motion>& motions, SolveFn solve,
   return solve(motions, R_X, why);
 }
 
+/// The two passes of a sign-sensitive AX=XB rotation solver: `solve(motions, signs, R, why)`
+/// with `signs(motions, nullptr)` for a reference rotation (SignReferenceRotation), then on every
+/// motion with `signs(motions, &reference)`.
+template <typename SignedSolve, typename Signs>
+bool SolveWithResolvedSigns(const std::vector<Motion>& motions, const std::vector<PosePair>& pairs,
+                            SignedSolve solve, Signs signs, Eigen::Matrix3d* R_X,
+                            std::string* why) {
+  auto unsigned_solve = [&](const std::vector<Motion>& m, Eigen::Matrix3d* R, std::string* w) {
+    return solve(m, signs(m, nullptr), R, w);
+  };
+  if (!SignReferenceRotation(motions, unsigned_solve, pairs, R_X, why)) return false;
+  return solve(motions, signs(motions, R_X), R_X, why);
+}
+
 // ---- AX=XB rotation solvers --------------------------------------------------------------------
 
 /// Park & Martin 1994: R_X = (M^T M)^(-1/2) M^T with M = sum beta_j alpha_j^T. (Gašpar et al.
@@ -222,23 +236,21 @@ bool ParkMartinRotation(const std::vector<Motion>& motions, const std::vector<do
   return true;
 }
 
-/// For near-pi motions the sign of log(R) is ambiguous: flip beta so that alpha . (R_X beta) >= 0.
+/// For near-pi motions the sign of log(R) is ambiguous: flip beta so that alpha . (R_X beta) >= 0
+/// (all +1 without an estimate R_X).
 std::vector<double> RotationVectorSigns(const std::vector<Motion>& motions,
-                                        const Eigen::Matrix3d& R_X) {
+                                        const Eigen::Matrix3d* R_X) {
   std::vector<double> signs(motions.size(), 1.0);
+  if (!R_X) return signs;
   for (size_t k = 0; k < motions.size(); ++k) {
-    if (motions[k].alpha.dot(R_X * motions[k].beta) < 0) signs[k] = -1.0;
+    if (motions[k].alpha.dot(*R_X * motions[k].beta) < 0) signs[k] = -1.0;
   }
   return signs;
 }
 
 bool ParkMartin(const std::vector<Motion>& motions, const std::vector<PosePair>& pairs,
                 Eigen::Matrix3d* R_X, std::string* why) {
-  auto unsigned_solve = [](const std::vector<Motion>& m, Eigen::Matrix3d* R, std::string* w) {
-    return ParkMartinRotation(m, std::vector<double>(m.size(), 1.0), R, w);
-  };
-  if (!SignReferenceRotation(motions, unsigned_solve, pairs, R_X, why)) return false;
-  return ParkMartinRotation(motions, RotationVectorSigns(motions, *R_X), R_X, why);
+  return SolveWithResolvedSigns(motions, pairs, ParkMartinRotation, RotationVectorSigns, R_X, why);
 }
 
 /// Tsai & Lenz 1989 with modified Rodrigues vectors P = 2 sin(theta/2) n:
@@ -290,11 +302,7 @@ bool TsaiLenzSigned(const std::vector<Motion>& motions, const std::vector<double
 
 bool TsaiLenz(const std::vector<Motion>& motions, const std::vector<PosePair>& pairs,
               Eigen::Matrix3d* R_X, std::string* why) {
-  auto unsigned_solve = [](const std::vector<Motion>& m, Eigen::Matrix3d* R, std::string* w) {
-    return TsaiLenzSigned(m, std::vector<double>(m.size(), 1.0), R, w);
-  };
-  if (!SignReferenceRotation(motions, unsigned_solve, pairs, R_X, why)) return false;
-  return TsaiLenzSigned(motions, RotationVectorSigns(motions, *R_X), R_X, why);
+  return SolveWithResolvedSigns(motions, pairs, TsaiLenzSigned, RotationVectorSigns, R_X, why);
 }
 
 /// Horaud & Dornaika 1995 (linear form): q_A q_X = q_X q_B, i.e. (L(q_A) - R(q_B)) q_X = 0;
@@ -318,11 +326,7 @@ bool HoraudRotationSigned(const std::vector<Motion>& motions, const std::vector<
 
 bool Horaud(const std::vector<Motion>& motions, const std::vector<PosePair>& pairs,
             Eigen::Matrix3d* R_X, std::string* why) {
-  auto unsigned_solve = [](const std::vector<Motion>& m, Eigen::Matrix3d* R, std::string* w) {
-    return HoraudRotationSigned(m, AlignSigns(m, nullptr), R, w);
-  };
-  if (!SignReferenceRotation(motions, unsigned_solve, pairs, R_X, why)) return false;
-  return HoraudRotationSigned(motions, AlignSigns(motions, R_X), R_X, why);
+  return SolveWithResolvedSigns(motions, pairs, HoraudRotationSigned, AlignSigns, R_X, why);
 }
 
 /// Andreff et al. 2001 (rotation part): (I (x) R_A - R_B^T (x) I) vec(R_X) = 0, column-major vec;
@@ -432,15 +436,18 @@ bool DaniilidisSigned(const std::vector<Motion>& motions, const std::vector<doub
 
 bool Daniilidis(const std::vector<Motion>& motions, const std::vector<PosePair>& pairs,
                 Pose* X, std::string* why) {
-  auto unsigned_solve = [](const std::vector<Motion>& m, Eigen::Matrix3d* R, std::string* w) {
-    Pose P;
-    if (!DaniilidisSigned(m, AlignSigns(m, nullptr), &P, w)) return false;
+  // The last call is the second pass on every motion: P is then the answer.
+  Pose P;
+  auto rotation = [&P](const std::vector<Motion>& m, const std::vector<double>& signs,
+                       Eigen::Matrix3d* R, std::string* w) {
+    if (!DaniilidisSigned(m, signs, &P, w)) return false;
     *R = P.rotation();
     return true;
   };
   Eigen::Matrix3d R;
-  if (!SignReferenceRotation(motions, unsigned_solve, pairs, &R, why)) return false;
-  return DaniilidisSigned(motions, AlignSigns(motions, &R), X, why);
+  if (!SolveWithResolvedSigns(motions, pairs, rotation, AlignSigns, &R, why)) return false;
+  *X = P;
+  return true;
 }
 
 // ---- AX=YB solvers on absolute poses -----------------------------------------------------------

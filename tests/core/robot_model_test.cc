@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "kinecal/input_error.h"
-#include "kinecal/pose_pairs_io.h"
+#include "kinecal/text.h"
 #include "kinecal_testing.h"
 
 namespace kinecal {

@@ -23,10 +23,4 @@ std::vector<PosePair> ReadPosePairsCsv(const std::string& path);
 /// Writes pairs in the same format (17 significant digits).
 std::string FormatPosePairsCsv(const std::vector<PosePair>& pairs);
 
-/// Splits a CSV line at commas (or runs of whitespace if the line has no comma), trimming
-/// whitespace around fields.
-std::vector<std::string> SplitCsvLine(const std::string& line);
-/// Parses a finite double; returns false for non-numbers, trailing junk, NaN and inf.
-bool ParseFiniteDouble(const std::string& field, double* value);
-
 }  // namespace kinecal

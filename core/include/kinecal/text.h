@@ -1,0 +1,51 @@
+// Small text helpers shared by kinecal's readers (pose-pair CSV, joint logs, UR
+// calibration.conf, the CLI): one definition of a blank, of a field and of a number.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace kinecal {
+
+/// A blank: space, tab or carriage return.
+inline bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+
+/// `s` without leading and trailing blanks.
+std::string_view TrimBlanks(std::string_view s);
+
+/// Calls visit(index, field) for each field of `line` and returns the number of fields:
+/// split at commas, each field trimmed (a trailing comma gives an empty last field), when
+/// `comma_separated`, else at runs of blanks. The fields are views into `line`.
+template <typename Visit>
+int ForEachField(std::string_view line, bool comma_separated, Visit&& visit) {
+  int index = 0;
+  if (comma_separated) {
+    while (true) {
+      const std::size_t comma = line.find(',');
+      visit(index++, TrimBlanks(line.substr(0, comma)));
+      if (comma == std::string_view::npos) break;
+      line.remove_prefix(comma + 1);
+    }
+    return index;
+  }
+  std::size_t i = 0;
+  while (true) {
+    while (i < line.size() && IsBlank(line[i])) ++i;
+    if (i == line.size()) break;
+    const std::size_t start = i;
+    while (i < line.size() && !IsBlank(line[i])) ++i;
+    visit(index++, line.substr(start, i - start));
+  }
+  return index;
+}
+
+/// The fields of a line as ForEachField finds them, comma-separated when the line has a comma.
+std::vector<std::string> SplitCsvLine(std::string_view line);
+
+/// Parses the whole of `field` as a finite double (an optional leading '+' is accepted). Returns
+/// false for an empty field, non-numbers, blanks or trailing characters, NaN and inf; `*value` is
+/// unspecified then.
+bool ParseFiniteDouble(std::string_view field, double* value);
+
+}  // namespace kinecal

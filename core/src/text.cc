@@ -1,0 +1,29 @@
+#include "kinecal/text.h"
+
+#include <charconv>
+#include <cmath>
+
+namespace kinecal {
+std::string_view TrimBlanks(std::string_view s) {
+  while (!s.empty() && IsBlank(s.front())) s.remove_prefix(1);
+  while (!s.empty() && IsBlank(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+std::vector<std::string> SplitCsvLine(std::string_view line) {
+  std::vector<std::string> out;
+  ForEachField(line, line.find(',') != std::string_view::npos,
+               [&out](int, std::string_view field) { out.emplace_back(field); });
+  return out;
+}
+
+bool ParseFiniteDouble(std::string_view field, double* value) {
+  if (field.empty()) return false;
+  const char* begin = field.data();
+  const char* end = begin + field.size();
+  if (*begin == '+') ++begin;
+  const auto res = std::from_chars(begin, end, *value);
+  return res.ec == std::errc() && res.ptr == end && std::isfinite(*value);
+}
+
+}  // namespace kinecal

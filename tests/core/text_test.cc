@@ -1,0 +1,37 @@
+#include "kinecal/text.h"
+
+#include <gtest/gtest.h>
+
+namespace kinecal {
+namespace {
+
+TEST(TextTest, TrimBlanksRemovesSpacesTabsAndCarriageReturnsAtBothEnds) {
+  EXPECT_EQ(TrimBlanks(" \t a b \r"), "a b");
+  EXPECT_EQ(TrimBlanks("   "), "");
+  EXPECT_EQ(TrimBlanks(""), "");
+  EXPECT_EQ(TrimBlanks("x\n"), "x\n");  // a newline is not a blank: lines come without one
+}
+
+TEST(TextTest, SplitCsvLineAtCommasTrimsFieldsAndKeepsEmptyOnes) {
+  EXPECT_EQ(SplitCsvLine(" a , b,,c ,"), (std::vector<std::string>{"a", "b", "", "c", ""}));
+  EXPECT_EQ(SplitCsvLine("1,2\r"), (std::vector<std::string>{"1", "2"}));
+}
+
+TEST(TextTest, SplitCsvLineWithoutCommasSplitsAtRunsOfBlanks) {
+  EXPECT_EQ(SplitCsvLine("  1.5\t-2   3 "), (std::vector<std::string>{"1.5", "-2", "3"}));
+  EXPECT_TRUE(SplitCsvLine("  \t").empty());
+}
+
+TEST(TextTest, ParseFiniteDoubleAcceptsWholeNumbersOnly) {
+  double v = 0.0;
+  EXPECT_TRUE(ParseFiniteDouble("-7.2e-05", &v));
+  EXPECT_DOUBLE_EQ(v, -7.2e-05);
+  EXPECT_TRUE(ParseFiniteDouble("+3", &v));
+  EXPECT_DOUBLE_EQ(v, 3.0);
+  for (const char* bad : {"", " 1", "1 ", "1x", "0x10", "nan", "inf", "-inf", "1e999", "+", "--1"}) {
+    EXPECT_FALSE(ParseFiniteDouble(bad, &v)) << "'" << bad << "'";
+  }
+}
+
+}  // namespace
+}  // namespace kinecal
