@@ -12,6 +12,8 @@ target_compile_definitions(kinecal_testing INTERFACE
 # kinecal_test(<name> <source> [LIBS ...] [LABELS label]): one test executable per source file.
 # One label per executable: gtest_discover_tests (CMake 3.25) writes a list of labels unescaped,
 # so a second label would be read as a property name.
+set(KINECAL_TEST_TMPDIR ${CMAKE_BINARY_DIR}/test-tmp)
+file(MAKE_DIRECTORY ${KINECAL_TEST_TMPDIR})
 function(kinecal_test name source)
   cmake_parse_arguments(KT "" "" "LIBS;LABELS" ${ARGN})
   list(LENGTH KT_LABELS label_count)
@@ -23,7 +25,10 @@ function(kinecal_test name source)
   if(NOT KT_LABELS)
     set(KT_LABELS unit)
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${KT_LABELS}" DISCOVERY_TIMEOUT 60)
+  # Scratch files under this build tree (::testing::TempDir() reads TEST_TMPDIR), so that two
+  # build trees testing at once (worktrees, release and sanitizer builds) never share a directory.
+  gtest_discover_tests(${name} PROPERTIES LABELS "${KT_LABELS}"
+                       ENVIRONMENT "TEST_TMPDIR=${KINECAL_TEST_TMPDIR}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
 add_subdirectory(testing)
