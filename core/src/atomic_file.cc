@@ -1,26 +1,56 @@
 #include "kinecal/atomic_file.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "kinecal/input_error.h"
 
 namespace kinecal {
+namespace {
+
+constexpr mode_t kOutputMode = 0644;  // rw-r--r--, as an ordinary output file
+
+// Writes all of `content` to `fd`; false (errno set) on failure.
+bool WriteAll(int fd, const std::string& content) {
+  const char* p = content.data();
+  std::size_t left = content.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+}  // namespace
 
 void WriteFileAtomic(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp-kinecal";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path, 0, "", std::string("cannot write: ") + std::strerror(errno));
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw InputError(path, 0, "", "write failed");
-    }
+  // A unique temporary name beside the target (same file system, so rename is atomic), so that
+  // two writers of one path never write into each other's temporary file.
+  std::string pattern = path + ".tmp-XXXXXX";
+  std::vector<char> name(pattern.begin(), pattern.end());
+  name.push_back('\0');
+  const int fd = ::mkstemp(name.data());
+  if (fd < 0) throw InputError(path, 0, "", std::string("cannot write: ") + std::strerror(errno));
+  const std::string tmp(name.data());
+  const bool written = WriteAll(fd, content) && ::fchmod(fd, kOutputMode) == 0;
+  const std::string write_error = written ? "" : std::strerror(errno);
+  if (::close(fd) != 0 || !written) {
+    std::remove(tmp.c_str());
+    throw InputError(path, 0, "", "write failed: " + (written ? std::string(std::strerror(errno))
+                                                              : write_error));
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const std::string err = std::strerror(errno);

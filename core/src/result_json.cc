@@ -7,6 +7,18 @@
 #include "kinecal/input_error.h"
 
 namespace kinecal {
+namespace {
+
+// Values that print as zero at `decimals` digits, printed without a sign ("0.000", not "-0.000").
+Eigen::Vector3d WithoutNegativeZeros(Eigen::Vector3d v, int decimals) {
+  const double half_step = 0.5 * std::pow(10.0, -decimals);
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(v[k]) < half_step) v[k] = 0.0;
+  }
+  return v;
+}
+
+}  // namespace
 
 nlohmann::json PoseToJson(const Pose& T) {
   const Eigen::Matrix4d M = T.matrix();
@@ -64,8 +76,8 @@ nlohmann::json SolveResultToJson(const SolveResult& r) {
 }
 
 std::string DescribePose(const std::string& name, const Pose& T) {
-  const Eigen::Vector3d t = T.translation() * 1e3;
-  const Eigen::Vector3d rpy = RpyFromRotation(T.rotation()) * 180.0 / M_PI;
+  const Eigen::Vector3d t = WithoutNegativeZeros(T.translation() * 1e3, 4);
+  const Eigen::Vector3d rpy = WithoutNegativeZeros(RpyFromRotation(T.rotation()) * 180.0 / M_PI, 5);
   const Eigen::Quaterniond q = T.quaternion();
   char buf[512];
   std::snprintf(buf, sizeof buf,
@@ -77,8 +89,8 @@ std::string DescribePose(const std::string& name, const Pose& T) {
 }
 
 std::string UrdfOrigin(const Pose& T) {
-  const Eigen::Vector3d t = T.translation();
-  const Eigen::Vector3d rpy = RpyFromRotation(T.rotation());
+  const Eigen::Vector3d t = WithoutNegativeZeros(T.translation(), 6);
+  const Eigen::Vector3d rpy = WithoutNegativeZeros(RpyFromRotation(T.rotation()), 6);
   char buf[256];
   std::snprintf(buf, sizeof buf, "<origin xyz=\"%.6f %.6f %.6f\" rpy=\"%.6f %.6f %.6f\"/>", t.x(),
                 t.y(), t.z(), rpy.x(), rpy.y(), rpy.z());

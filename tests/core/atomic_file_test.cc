@@ -1,0 +1,79 @@
+#include "kinecal/atomic_file.h"
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <filesystem>
+#include <string>
+
+#include "kinecal/input_error.h"
+
+namespace kinecal {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string FreshDir(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "/atomic_file_" + name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+TEST(AtomicFileTest, WritesReadsBackAndReplacesWithoutLeavingTemporaries) {
+  const std::string dir = FreshDir("replace");
+  const std::string path = dir + "/out.txt";
+  const std::string binary("a\0b\nc", 5);
+  WriteFileAtomic(path, binary);
+  EXPECT_EQ(ReadFile(path), binary);
+  WriteFileAtomic(path, "second");
+  EXPECT_EQ(ReadFile(path), "second");
+  WriteFileAtomic(path, "");
+  EXPECT_EQ(ReadFile(path), "");
+  int entries = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    ++entries;
+    EXPECT_EQ(e.path().filename(), "out.txt");
+  }
+  EXPECT_EQ(entries, 1);
+  struct stat st {};
+  ASSERT_EQ(::stat(path.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0644u);
+}
+
+TEST(AtomicFileTest, AFailedWriteNamesThePathAndLeavesNothing) {
+  const std::string dir = FreshDir("fail");
+  const std::string path = dir + "/no_such_dir/out.txt";
+  try {
+    WriteFileAtomic(path, "x");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::is_empty(dir));
+  // The target is a directory: the rename fails and the temporary file is removed.
+  fs::create_directories(dir + "/target");
+  EXPECT_THROW(WriteFileAtomic(dir + "/target", "x"), InputError);
+  int entries = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    ++entries;
+    EXPECT_EQ(e.path().filename(), "target");
+  }
+  EXPECT_EQ(entries, 1);
+}
+
+TEST(AtomicFileTest, ReadingAMissingFileNamesIt) {
+  const std::string path = FreshDir("missing") + "/absent.csv";
+  try {
+    ReadFile(path);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.line(), 0);
+    EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace kinecal
