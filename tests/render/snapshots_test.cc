@@ -2,11 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
+#include "kinecal/atomic_file.h"
 #include "kinecal/render/png_io.h"
 #include "kinecal/render/render_error.h"
 #include "render_testing.h"
@@ -138,6 +140,43 @@ TEST(Snapshots, FrameSequencesAreEncodedWhenFfmpegIsOnPath) {
   EXPECT_NE(line.find("-framerate 1 -i " + o.dir + "/frames/evaluation/default/frame_%05d.png"),
             std::string::npos)
       << line;
+}
+
+// The real ffmpeg (scripts/install-deps installs it): the frame sequences become H.264 MP4s
+// with one video frame per PNG.
+TEST(Snapshots, FrameSequencesBecomePlayableMp4sWithTheRealFfmpeg) {
+  if (FindFfmpeg().empty()) GTEST_SKIP() << "ffmpeg is not on PATH";
+  const sim::Scenario s = ShortPaper();
+  SnapshotOptions o = SmallPictures(s, "snapshots_real_ffmpeg_test");
+  o.stationary = false;
+  o.frame_rate_hz = 4.0;
+  SnapshotRecorder recorder(s, o);
+  sim::SimulateOptions options;
+  options.record_trajectory = false;
+  recorder.Attach(&options);
+  ASSERT_EQ(sim::Simulate(s, options).status, sim::SimStatus::kOk);
+  const SnapshotSummary summary = recorder.Finish();
+  ASSERT_EQ(summary.videos.size(), 2u) << summary.video_note;
+  const std::string video = o.dir + "/frames/calibration_default.mp4";
+  const std::string bytes = ReadFile(video);
+  ASSERT_GT(bytes.size(), 12u);
+  EXPECT_EQ(bytes.substr(4, 4), "ftyp");  // an ISO base media (MP4) file
+  int pngs = 0;
+  for (const auto& e : fs::directory_iterator(o.dir + "/frames/calibration/default")) {
+    pngs += e.path().extension() == ".png";
+  }
+  const std::string probe = "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                            "stream=codec_name,width,height,nb_read_frames -of csv=p=0 " +
+                            video + " 2>&1";
+  FILE* pipe = popen(probe.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  char line[256] = "";
+  const bool got = fgets(line, sizeof line, pipe) != nullptr;
+  pclose(pipe);
+  ASSERT_TRUE(got) << "no output from: " << probe;
+  EXPECT_EQ(std::string(line), "h264," + std::to_string(testing::kTestWidth) + "," +
+                                   std::to_string(testing::kTestHeight) + "," +
+                                   std::to_string(pngs) + "\n");
 }
 
 }  // namespace
