@@ -42,6 +42,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/KinecalLibrary.cmake)
 add_subdirectory(core)
 
 if(KINECAL_BUILD_SIM)

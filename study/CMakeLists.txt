@@ -4,24 +4,22 @@
 # stays free of it.
 find_package(HDF5 REQUIRED COMPONENTS C)
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/kinecal/study/version.h @ONLY)
-add_library(kinecal_study
-  src/seed.cc
-  src/sweep.cc
-  src/trial_table.cc
-  src/results_h5.cc
-  src/summary.cc
-  src/budget.cc
-  src/compare.cc
-  src/progress.cc
-  src/report.cc
-  src/study.cc
+kinecal_library(study
+  SOURCES
+    src/seed.cc
+    src/sweep.cc
+    src/trial_table.cc
+    src/results_h5.cc
+    src/summary.cc
+    src/budget.cc
+    src/compare.cc
+    src/progress.cc
+    src/report.cc
+    src/study.cc
+  PUBLIC kinecal::sim kinecal::core nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp ${HDF5_C_LIBRARIES} Threads::Threads
 )
-add_library(kinecal::study ALIAS kinecal_study)
-target_include_directories(kinecal_study
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-         $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
+# version.h is generated into the build tree.
+target_include_directories(kinecal_study PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
 target_include_directories(kinecal_study SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(kinecal_study PRIVATE ${HDF5_C_DEFINITIONS} ${HDF5_DEFINITIONS})
-target_link_libraries(kinecal_study
-  PUBLIC kinecal::sim kinecal::core nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp ${HDF5_C_LIBRARIES} Threads::Threads kinecal_warnings)
