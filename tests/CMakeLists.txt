@@ -9,7 +9,11 @@ target_compile_definitions(kinecal_testing INTERFACE
   KINECAL_SHARED_DIR="${KINECAL_SHARED_DIR}"
   KINECAL_CLI="$<TARGET_FILE:kinecal>")
 
-# kinecal_test(<name> <source> [LIBS ...] [LABELS ...]): one test executable per source file.
+# kinecal_test(<name> <source> [LIBS ...] [LABELS label...]): one test executable per source
+# file. gtest_discover_tests (CMake 3.25) writes a list of labels unescaped (a second label would
+# be read as a property name), so it gets the first label and an include file sets the rest.
+set(KINECAL_TEST_TMPDIR ${CMAKE_BINARY_DIR}/test-tmp)
+file(MAKE_DIRECTORY ${KINECAL_TEST_TMPDIR})
 function(kinecal_test name source)
   cmake_parse_arguments(KT "" "" "LIBS;LABELS" ${ARGN})
   add_executable(${name} ${source})
@@ -17,12 +21,14 @@ function(kinecal_test name source)
   if(NOT KT_LABELS)
     set(KT_LABELS unit)
   endif()
-  # gtest_discover_tests (CMake 3.25) passes a list-valued property on as separate words, so it
-  # gets the first label; a second include file, read after the discovered tests, sets them all.
+  list(LENGTH KT_LABELS label_count)
+  # Scratch files under this build tree (::testing::TempDir() reads TEST_TMPDIR), so that two
+  # build trees testing at once (worktrees, release and sanitizer builds) never share a directory.
   list(GET KT_LABELS 0 first_label)
-  gtest_discover_tests(${name} PROPERTIES LABELS "${first_label}" DISCOVERY_TIMEOUT 60)
-  list(LENGTH KT_LABELS n_labels)
-  if(n_labels GREATER 1)
+  gtest_discover_tests(${name} PROPERTIES LABELS "${first_label}"
+                       ENVIRONMENT "TEST_TMPDIR=${KINECAL_TEST_TMPDIR}" DISCOVERY_TIMEOUT 60)
+  # Further labels: an include file read after the discovered tests sets the whole list.
+  if(label_count GREATER 1)
     set(labels_file ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
     file(WRITE ${labels_file}
          "foreach(t IN LISTS ${name}_TESTS)\n"
