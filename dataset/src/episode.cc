@@ -6,6 +6,9 @@
 #include "kinecal/sim/experiment.h"
 
 #ifdef KINECAL_DATASET_HAVE_RENDER
+#include <future>
+#include <memory>
+
 #include "kinecal/render/camera.h"
 #include "kinecal/render/cell_renderer.h"
 #include "kinecal/render/render_error.h"
@@ -22,27 +25,39 @@ struct Snapshot {
 };
 
 #ifdef KINECAL_DATASET_HAVE_RENDER
-void Render(const sim::Scenario& scenario, const ImageSpec& spec,
-            const std::vector<Snapshot>& snapshots, std::array<EpisodeSession, 2>* sessions) {
-  const std::vector<render::CameraSpec> all = render::ScenarioCameras(scenario);
+struct Pictures {
   std::vector<render::CameraSpec> cameras;
-  for (const std::string& name : spec.cameras) cameras.push_back(render::FindCamera(all, name));
-  // The renderer's own cell: the scene text Simulate built from the same scenario.
+  std::unique_ptr<render::CellRenderer> renderer;
+};
+
+// The cameras, the renderer's own cell (the scene text Simulate builds from the same scenario)
+// and the renderer, with one warm-up picture per camera: llvmpipe compiles its shaders on the
+// first draw. Runs on its own thread while the episode simulates.
+Pictures SetUpPictures(const sim::Scenario& scenario, const ImageSpec& spec) {
+  Pictures p;
+  const std::vector<render::CameraSpec> all = render::ScenarioCameras(scenario);
+  for (const std::string& name : spec.cameras) p.cameras.push_back(render::FindCamera(all, name));
   const sim::Cell cell = sim::BuildCell(scenario);
   render::RenderOptions options;
   options.width = spec.width;
   options.height = spec.height;
   options.samples = 0;
   options.draw_frames = false;  // what a camera in the cell would see
-  render::CellRenderer renderer(scenario, cell, options);
-  for (EpisodeSession& s : *sessions) s.images.rgb.assign(cameras.size(), {});
+  p.renderer = std::make_unique<render::CellRenderer>(scenario, cell, options);
+  for (const render::CameraSpec& camera : p.cameras) (void)p.renderer->Render(camera);
+  return p;
+}
+
+void Render(Pictures& p, const std::vector<Snapshot>& snapshots,
+            std::array<EpisodeSession, 2>* sessions) {
+  for (EpisodeSession& s : *sessions) s.images.rgb.assign(p.cameras.size(), {});
   for (const Snapshot& snap : snapshots) {
     SessionImages& images = (*sessions)[snap.session].images;
     images.pose.push_back(snap.pose);
     images.time_s.push_back(snap.t);
-    renderer.SetJointPositions(snap.q1, snap.q2);
-    for (std::size_t c = 0; c < cameras.size(); ++c) {
-      const render::Image image = renderer.Render(cameras[c]);
+    p.renderer->SetJointPositions(snap.q1, snap.q2);
+    for (std::size_t c = 0; c < p.cameras.size(); ++c) {
+      const render::Image image = p.renderer->Render(p.cameras[c]);
       images.rgb[c].insert(images.rgb[c].end(), image.rgb.begin(), image.rgb.end());
     }
   }
@@ -108,6 +123,15 @@ Episode RunEpisode(const sim::Scenario& scenario, const DatasetSpec& spec, std::
   const sim::Scenario episode = EpisodeScenario(scenario, ep.parameters, ep.seed);
   const PipelineConfig config = sim::ScenarioPipelineConfig(episode);
 
+#ifdef KINECAL_DATASET_HAVE_RENDER
+  // The renderer is set up while the episode simulates (a renderer is used by one thread at a
+  // time: first the set-up thread, then this one).
+  std::future<Pictures> pictures;
+  if (with_images) {
+    pictures = std::async(std::launch::async, SetUpPictures, std::cref(episode),
+                          std::cref(spec.images));
+  }
+#endif
   std::vector<Snapshot> snapshots;
   sim::SimulateOptions options;
   options.record_trajectory = false;  // the true joints come with every packet
@@ -117,7 +141,7 @@ Episode RunEpisode(const sim::Scenario& scenario, const DatasetSpec& spec, std::
     };
   }
   ep.sim = sim::Simulate(episode, options);
-  if (ep.sim.status != sim::SimStatus::kOk) return ep;
+  if (ep.sim.status != sim::SimStatus::kOk) return ep;  // (a pending set-up is waited for)
 
   // The pipeline's labels, as `kinecal calibrate` would compute them from the logs (nominal
   // models: the labels do not depend on them).
@@ -135,7 +159,10 @@ Episode RunEpisode(const sim::Scenario& scenario, const DatasetSpec& spec, std::
     out.pipeline_timeline = config.merge.timeline == MergeTimeline::kRobot1 ? "robot1" : "robot2";
   }
 #ifdef KINECAL_DATASET_HAVE_RENDER
-  if (with_images) Render(episode, spec.images, snapshots, &ep.sessions);
+  if (with_images) {
+    Pictures p = pictures.get();  // rethrows a set-up error
+    Render(p, snapshots, &ep.sessions);
+  }
 #endif
   return ep;
 }
