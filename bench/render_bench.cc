@@ -74,6 +74,21 @@ void BM_RendererSetup(benchmark::State& state) {
 }
 BENCHMARK(BM_RendererSetup)->Unit(benchmark::kMillisecond);
 
+// What a renderer reused for another cell costs (CellRenderer::Load, e.g. the next episode of
+// a dataset) against a new renderer, both up to their first picture.
+void BM_FirstFrameAfterLoad(benchmark::State& state) {
+  Paper p;
+  CellRenderer r(p.scenario, p.cell, RenderOptions{});
+  r.SetJointPositions(p.cell.home.q1, p.cell.home.q2);
+  benchmark::DoNotOptimize(r.Render(DefaultCamera(p.scenario)).rgb.data());
+  for (auto _ : state) {
+    r.Load(p.scenario, p.cell);
+    r.SetJointPositions(p.cell.home.q1, p.cell.home.q2);
+    benchmark::DoNotOptimize(r.Render(DefaultCamera(p.scenario)).rgb.data());
+  }
+}
+BENCHMARK(BM_FirstFrameAfterLoad)->Iterations(4)->Unit(benchmark::kMillisecond);
+
 void BM_FirstFrame(benchmark::State& state) {
   Paper p;
   for (auto _ : state) {

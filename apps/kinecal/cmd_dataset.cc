@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <thread>
 
@@ -45,6 +46,13 @@ RunFn AddDatasetCommand(CLI::App& app) {
     o.jobs = args->jobs > 0 ? args->jobs
                             : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     o.images = args->images;
+    if (o.images) {
+      // Dataset pictures are small and one renderer draws at a time (cell_renderer.cc): Mesa's
+      // llvmpipe rasterising in the drawing thread itself is cheaper than handing each picture
+      // to its worker threads (scripts/dataset-bench, --images: 1.10 vs 0.93 episodes/s with
+      // --jobs 2). Read when the first context is made; a user's own setting is kept.
+      setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
+    }
     o.out = args->out;
     o.force = args->force;
     o.progress = args->quiet ? nullptr : stderr;

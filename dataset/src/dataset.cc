@@ -197,12 +197,13 @@ DatasetOutcome RunDataset(const DatasetOptions& o) {
   }
 
   std::mutex mutex;  // guards outcome and the progress stream
+  RendererPool renderers;  // --images: renderers reused from episode to episode
   const auto t0 = Clock::now();
   auto last_line = t0;
   const std::size_t total = indices.size();
   auto run_episode = [&](std::size_t i) {
     const std::uint64_t k = pending[i];
-    Episode ep = RunEpisode(scenario, spec, k, o.images);
+    Episode ep = RunEpisode(scenario, spec, k, o.images, &renderers);
     {
       std::lock_guard<std::mutex> lock(H5Mutex());
       WritePart((parts / PartName(k)).string(), ep, signature);

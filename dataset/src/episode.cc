@@ -8,6 +8,7 @@
 #ifdef KINECAL_DATASET_HAVE_RENDER
 #include <future>
 #include <memory>
+#include <mutex>
 
 #include "kinecal/render/camera.h"
 #include "kinecal/render/cell_renderer.h"
@@ -30,10 +31,41 @@ struct Pictures {
   std::unique_ptr<render::CellRenderer> renderer;
 };
 
+}  // namespace
+#endif
+
+struct RendererPool::Impl {
+#ifdef KINECAL_DATASET_HAVE_RENDER
+  std::mutex mutex;
+  std::vector<std::unique_ptr<render::CellRenderer>> idle;
+
+  std::unique_ptr<render::CellRenderer> Take() {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (idle.empty()) return nullptr;
+    std::unique_ptr<render::CellRenderer> r = std::move(idle.back());
+    idle.pop_back();
+    return r;
+  }
+  void Give(std::unique_ptr<render::CellRenderer> r) {
+    if (!r) return;
+    std::lock_guard<std::mutex> lock(mutex);
+    idle.push_back(std::move(r));
+  }
+#endif
+};
+
+RendererPool::RendererPool() : impl_(std::make_unique<Impl>()) {}
+RendererPool::~RendererPool() = default;
+
+#ifdef KINECAL_DATASET_HAVE_RENDER
+namespace {
+
 // The cameras, the renderer's own cell (the scene text Simulate builds from the same scenario)
-// and the renderer, with one warm-up picture per camera: llvmpipe compiles its shaders on the
-// first draw. Runs on its own thread while the episode simulates.
-Pictures SetUpPictures(const sim::Scenario& scenario, const ImageSpec& spec) {
+// and the renderer: a pooled one loaded with this cell, or a new one with one warm-up picture
+// per camera (llvmpipe compiles its shaders on a context's first draw). Runs on its own thread
+// while the episode simulates.
+Pictures SetUpPictures(const sim::Scenario& scenario, const ImageSpec& spec,
+                       RendererPool* renderers) {
   Pictures p;
   const std::vector<render::CameraSpec> all = render::ScenarioCameras(scenario);
   for (const std::string& name : spec.cameras) p.cameras.push_back(render::FindCamera(all, name));
@@ -43,8 +75,14 @@ Pictures SetUpPictures(const sim::Scenario& scenario, const ImageSpec& spec) {
   options.height = spec.height;
   options.samples = 0;
   options.draw_frames = false;  // what a camera in the cell would see
-  p.renderer = std::make_unique<render::CellRenderer>(scenario, cell, options);
-  for (const render::CameraSpec& camera : p.cameras) (void)p.renderer->Render(camera);
+  if (renderers != nullptr) p.renderer = renderers->impl().Take();
+  // All renderers of a run have the same options (the spec's), so a pooled one fits.
+  if (p.renderer) {
+    p.renderer->Load(scenario, cell);  // its context has drawn before: shaders are compiled
+  } else {
+    p.renderer = std::make_unique<render::CellRenderer>(scenario, cell, options);
+    for (const render::CameraSpec& camera : p.cameras) (void)p.renderer->Render(camera);
+  }
   return p;
 }
 
@@ -110,7 +148,7 @@ SampleTruth LabelPackets(const std::vector<sim::Packet>& packets,
 }
 
 Episode RunEpisode(const sim::Scenario& scenario, const DatasetSpec& spec, std::uint64_t index,
-                   bool with_images) {
+                   bool with_images, RendererPool* renderers) {
   if (with_images && !ImagesSupported()) {
     throw std::runtime_error("--images: this kinecal was built without rendering (OSMesa)");
   }
@@ -129,7 +167,7 @@ Episode RunEpisode(const sim::Scenario& scenario, const DatasetSpec& spec, std::
   std::future<Pictures> pictures;
   if (with_images) {
     pictures = std::async(std::launch::async, SetUpPictures, std::cref(episode),
-                          std::cref(spec.images));
+                          std::cref(spec.images), renderers);
   }
 #endif
   std::vector<Snapshot> snapshots;
@@ -162,6 +200,7 @@ Episode RunEpisode(const sim::Scenario& scenario, const DatasetSpec& spec, std::
   if (with_images) {
     Pictures p = pictures.get();  // rethrows a set-up error
     Render(p, snapshots, &ep.sessions);
+    if (renderers != nullptr) renderers->impl().Give(std::move(p.renderer));
   }
 #endif
   return ep;

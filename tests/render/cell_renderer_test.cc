@@ -65,6 +65,24 @@ TEST(CellRenderer, SameStateGivesIdenticalPixels) {
   EXPECT_EQ(a.rgb, b.rgb);
 }
 
+// A renderer loaded with another cell (CellRenderer::Load, as kinecal dataset reuses one from
+// episode to episode) draws exactly what a new renderer of that cell draws.
+TEST(CellRenderer, LoadingAnotherCellGivesThePicturesOfANewRenderer) {
+  PaperCell c;
+  const CameraSpec front = Camera(c, "front");
+  const Image fresh = c.renderer->Render(front);
+  sim::Scenario moved = c.scenario;
+  moved.robots[1].T_W_M = Pose(ExpSO3(Eigen::Vector3d(0, 0, 3.0)), Eigen::Vector3d(1.3, 0.1, 0));
+  const sim::Cell other = sim::BuildCell(moved);
+  CellRenderer reused(moved, other, c.renderer->options());
+  reused.SetJointPositions(other.home.q1, other.home.q2);
+  const Image before = reused.Render(front);
+  EXPECT_NE(before.rgb, fresh.rgb);  // the other cell looks different
+  reused.Load(c.scenario, c.cell);
+  reused.SetJointPositions(c.cell.home.q1, c.cell.home.q2);
+  EXPECT_EQ(reused.Render(front).rgb, fresh.rgb);
+}
+
 TEST(CellRenderer, DifferentCamerasAndPosesGiveDifferentPictures) {
   PaperCell c;
   const Image front = c.renderer->Render(Camera(c, "front"));

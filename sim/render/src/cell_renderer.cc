@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -48,6 +49,18 @@ class ScopedMujocoErrorToException {
   }
   void (*previous_)(const char*);
 };
+
+// One renderer at a time in the whole process: MuJoCo's GL loader state is process-wide
+// (mjr_makeContext reloads the entry points and extension flags that mjr_render reads while it
+// draws), and drawing through two OSMesa contexts in two threads at once was not reproducible
+// either: with --jobs 2 --images, kinecal dataset gave pictures differing in thousands of
+// pixels in 5 of 11 runs with LP_NUM_THREADS=0, and crashed once, when renderers were only kept
+// from making contexts while others drew; 12 of 12 runs were identical with everything
+// serialised. llvmpipe still rasterises each picture on its own threads.
+std::mutex& GlMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
 
 struct MjrContextDeleter {
   void operator()(mjrContext* con) const {
@@ -110,7 +123,7 @@ std::string OverlayText(const Overlay& o) {
 
 struct CellRenderer::Impl {
   RenderOptions options;
-  OsMesaContext gl;
+  OsMesaContext& gl;  // CellRenderer's; outlives this scene
   sim::MjModelPtr model;
   sim::MjDataPtr data;
   std::unique_ptr<mjvScene, MjvSceneDeleter> scene;
@@ -120,8 +133,11 @@ struct CellRenderer::Impl {
   std::vector<VisualShape> shapes;
   std::array<int, 2> base_body{}, flange_body{};
 
-  Impl(const sim::Scenario& scenario, const sim::Cell& cell, const RenderOptions& o)
-      : options(o), gl(o.width, o.height) {
+  Impl(const sim::Scenario& scenario, const sim::Cell& cell, const RenderOptions& o,
+       OsMesaContext& context_gl)
+      : options(o), gl(context_gl) {
+    const std::lock_guard<std::mutex> one_renderer(GlMutex());
+    gl.MakeCurrent();
     DecorSpec decor;
     decor.width = o.width;
     decor.height = o.height;
@@ -164,11 +180,13 @@ struct CellRenderer::Impl {
   // mjr_freeContext deletes GL objects of the current context: make ours current first (another
   // renderer in this thread may have drawn since).
   ~Impl() {
+    const std::lock_guard<std::mutex> one_renderer(GlMutex());
     try {
       gl.MakeCurrent();
     } catch (const RenderError&) {
       // Nothing sensible to do in a destructor; the context goes away with OSMesa's below.
     }
+    context.reset();  // mjr_freeContext, under the lock
   }
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
@@ -295,6 +313,7 @@ struct CellRenderer::Impl {
   }
 
   Image Draw(const CameraSpec& camera, bool silhouette, const std::string& text) {
+    const std::lock_guard<std::mutex> one_renderer(GlMutex());
     gl.MakeCurrent();
     mjModel* m = model.get();
     mjData* d = data.get();
@@ -359,10 +378,19 @@ void CheckImageSize(const RenderOptions& options) {
 CellRenderer::CellRenderer(const sim::Scenario& scenario, const sim::Cell& cell,
                            const RenderOptions& options) {
   CheckImageSize(options);
-  impl_ = std::make_unique<Impl>(scenario, cell, options);
+  gl_ = std::make_unique<OsMesaContext>(options.width, options.height);
+  impl_ = std::make_unique<Impl>(scenario, cell, options, *gl_);
 }
 
-CellRenderer::~CellRenderer() = default;
+CellRenderer::~CellRenderer() {
+  impl_.reset();  // frees MuJoCo's GL objects while the context still exists
+}
+
+void CellRenderer::Load(const sim::Scenario& scenario, const sim::Cell& cell) {
+  const RenderOptions options = impl_->options;
+  impl_.reset();
+  impl_ = std::make_unique<Impl>(scenario, cell, options, *gl_);
+}
 
 void CellRenderer::SetJointPositions(const Eigen::VectorXd& q1, const Eigen::VectorXd& q2) {
   const Eigen::VectorXd* q[2] = {&q1, &q2};

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -63,12 +64,30 @@ bool ImagesSupported();
 /// the available names. Without rendering support it checks nothing.
 void CheckImageSpec(const sim::Scenario& scenario, const ImageSpec& images);
 
+/// Renderers kept from one episode for the next (CellRenderer::Load keeps the GL context and the
+/// shaders llvmpipe compiled for it): one pool per dataset run, shared by its worker threads,
+/// never holding more renderers than episodes ran at once. Thread-safe. Which renderer an
+/// episode gets does not change its pictures.
+class RendererPool {
+ public:
+  RendererPool();
+  ~RendererPool();
+  RendererPool(const RendererPool&) = delete;
+  RendererPool& operator=(const RendererPool&) = delete;
+  struct Impl;
+  Impl& impl() { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
 /// Draws episode `index`'s parameters, simulates it, labels it and (with_images) renders the
 /// stationary poses. A simulation that fails (planning, divergence) is returned with its status
 /// and message and no sessions. Throws InputError for bad input (scenario, pipeline section,
 /// unknown camera), RenderError when pictures cannot be taken, std::runtime_error when images
 /// are asked for but not supported.
+/// `renderers` (may be null: a new renderer per episode) supplies and takes back the renderer.
 Episode RunEpisode(const sim::Scenario& scenario, const DatasetSpec& spec, std::uint64_t index,
-                   bool with_images);
+                   bool with_images, RendererPool* renderers = nullptr);
 
 }  // namespace kinecal::dataset

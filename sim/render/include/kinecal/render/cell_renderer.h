@@ -20,6 +20,8 @@
 
 namespace kinecal::render {
 
+class OsMesaContext;  // src/osmesa_context.h
+
 /// Settings fixed for the lifetime of a renderer (they size the GL buffers).
 struct RenderOptions {
   int width = 640;           ///< pixels
@@ -60,6 +62,13 @@ class CellRenderer {
   CellRenderer(const CellRenderer&) = delete;
   CellRenderer& operator=(const CellRenderer&) = delete;
 
+  /// Replaces the cell (e.g. another episode of a dataset: other bases, coupler, deviations)
+  /// with the same image options, keeping the GL context and the shaders llvmpipe compiled for
+  /// it: much cheaper than a new renderer. The pictures are those a new renderer would draw.
+  /// Throws like the constructor; after a throw the renderer must not be used (only destroyed
+  /// or loaded again).
+  void Load(const sim::Scenario& scenario, const sim::Cell& cell);
+
   /// Largest accepted width or height.
   static constexpr int kMaxImageSide = 4096;
 
@@ -79,6 +88,7 @@ class CellRenderer {
 
  private:
   struct Impl;
+  std::unique_ptr<OsMesaContext> gl_;
   std::unique_ptr<Impl> impl_;
 };
 
