@@ -15,17 +15,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string FreshDir(const std::string& name) {
-  const std::string dir = ::testing::TempDir() + "/cli_dataset_" + name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 std::string Scenario() { return SourcePath("scenarios/dataset_ur10_pair.yaml"); }
 
 TEST(CliDataset, TheFileIsTheSameWhateverJobsIs) {
-  const std::string dir = FreshDir("jobs");
+  const std::string dir = FreshTempDir("cli_dataset_jobs");
   const std::string base = "dataset " + Scenario() + " --episodes 3 --quiet";
   const RunResult one = RunCli(base + " --jobs 1 --out " + dir + "/j1.h5");
   ASSERT_EQ(one.exit_code, 0) << one.output;
@@ -47,7 +40,7 @@ TEST(CliDataset, PicturesAreTheSameWhateverJobsIs) {
 #ifndef KINECAL_TEST_HAVE_RENDER
   GTEST_SKIP() << "built without rendering";
 #endif
-  const std::string dir = FreshDir("images");
+  const std::string dir = FreshTempDir("cli_dataset_images");
   const std::string base = "dataset " + Scenario() + " --episodes 2 --images --quiet";
   const RunResult one = RunCli(base + " --jobs 1 --out " + dir + "/j1.h5");
   ASSERT_EQ(one.exit_code, 0) << one.output;
@@ -62,7 +55,7 @@ TEST(CliDataset, PicturesAreTheSameWhateverJobsIs) {
 }
 
 TEST(CliDataset, AStoppedRunExitsSixAndTheSameCommandFinishesIt) {
-  const std::string dir = FreshDir("resume");
+  const std::string dir = FreshTempDir("cli_dataset_resume");
   const std::string base = "dataset " + Scenario() + " --episodes 2 --jobs 1 --quiet --out " + dir + "/d.h5";
   const RunResult stopped = RunCli(base + " --stop-after 1");
   EXPECT_EQ(stopped.exit_code, 6) << stopped.output;
@@ -75,7 +68,7 @@ TEST(CliDataset, AStoppedRunExitsSixAndTheSameCommandFinishesIt) {
 }
 
 TEST(CliDataset, BadRangesAreExitTwoWithFileLineAndField) {
-  const std::string dir = FreshDir("bad");
+  const std::string dir = FreshTempDir("cli_dataset_bad");
   std::string text = ReadFile(Scenario());
   // Make the scenario's paths resolve from the copy's directory.
   const std::string models = SourcePath("models");

@@ -7,21 +7,15 @@
 #include <string>
 
 #include "kinecal/input_error.h"
+#include "kinecal_testing.h"
 
 namespace kinecal {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string FreshDir(const std::string& name) {
-  const std::string dir = ::testing::TempDir() + "/atomic_file_" + name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 TEST(AtomicFileTest, WritesReadsBackAndReplacesWithoutLeavingTemporaries) {
-  const std::string dir = FreshDir("replace");
+  const std::string dir = testing::FreshTempDir("atomic_file_replace");
   const std::string path = dir + "/out.txt";
   const std::string binary("a\0b\nc", 5);
   WriteFileAtomic(path, binary);
@@ -42,7 +36,7 @@ TEST(AtomicFileTest, WritesReadsBackAndReplacesWithoutLeavingTemporaries) {
 }
 
 TEST(AtomicFileTest, AFailedWriteNamesThePathAndLeavesNothing) {
-  const std::string dir = FreshDir("fail");
+  const std::string dir = testing::FreshTempDir("atomic_file_fail");
   const std::string path = dir + "/no_such_dir/out.txt";
   try {
     WriteFileAtomic(path, "x");
@@ -64,7 +58,7 @@ TEST(AtomicFileTest, AFailedWriteNamesThePathAndLeavesNothing) {
 }
 
 TEST(AtomicFileTest, ReadingAMissingFileNamesIt) {
-  const std::string path = FreshDir("missing") + "/absent.csv";
+  const std::string path = testing::FreshTempDir("atomic_file_missing") + "/absent.csv";
   try {
     ReadFile(path);
     FAIL() << "expected InputError";

@@ -41,6 +41,14 @@ SnapshotOptions SmallPictures(const sim::Scenario& s, const std::string& dir_nam
   return o;
 }
 
+// Simulates `s` with `recorder` attached (no trajectory: the pictures are what is tested).
+sim::SimulationResult SimulateWith(const sim::Scenario& s, SnapshotRecorder* recorder) {
+  sim::SimulateOptions options;
+  options.record_trajectory = false;
+  recorder->Attach(&options);
+  return sim::Simulate(s, options);
+}
+
 TEST(Snapshots, FileNames) {
   EXPECT_EQ(SnapshotFileName("calibration", 3, "front"), "calibration_pose03_front.png");
   EXPECT_EQ(SnapshotFileName("evaluation", 20, "top"), "evaluation_pose20_top.png");
@@ -53,10 +61,7 @@ TEST(Snapshots, OnePictureAtEveryStationaryPoseAndAFrameSequence) {
   o.frame_rate_hz = kFps;
   setenv("PATH", "/nonexistent", 1);  // no ffmpeg: frames only, and a note saying so
   SnapshotRecorder recorder(s, o);
-  sim::SimulateOptions options;
-  options.record_trajectory = false;
-  recorder.Attach(&options);
-  const sim::SimulationResult result = sim::Simulate(s, options);
+  const sim::SimulationResult result = SimulateWith(s, &recorder);
   ASSERT_EQ(result.status, sim::SimStatus::kOk) << result.message;
   const SnapshotSummary summary = recorder.Finish();
   const int stationary =
@@ -93,10 +98,7 @@ TEST(Snapshots, SetUpErrorsOfTheRenderThreadAreRethrownByFinish) {
   SnapshotOptions o = SmallPictures(s, "snapshots_setup_error_test");
   o.cameras[0].lookat_body = "no_such_body";
   SnapshotRecorder recorder(s, o);
-  sim::SimulateOptions options;
-  options.record_trajectory = false;
-  recorder.Attach(&options);
-  ASSERT_EQ(sim::Simulate(s, options).status, sim::SimStatus::kOk);
+  ASSERT_EQ(SimulateWith(s, &recorder).status, sim::SimStatus::kOk);
   try {
     recorder.Finish();
     FAIL() << "expected a RenderError";
@@ -124,10 +126,7 @@ TEST(Snapshots, FrameSequencesAreEncodedWhenFfmpegIsOnPath) {
   o.stationary = false;
   o.frame_rate_hz = 1.0;
   SnapshotRecorder recorder(s, o);
-  sim::SimulateOptions options;
-  options.record_trajectory = false;
-  recorder.Attach(&options);
-  ASSERT_EQ(sim::Simulate(s, options).status, sim::SimStatus::kOk);
+  ASSERT_EQ(SimulateWith(s, &recorder).status, sim::SimStatus::kOk);
   const SnapshotSummary summary = recorder.Finish();
   EXPECT_EQ(summary.snapshots, 0);
   EXPECT_FALSE(fs::exists(o.dir + "/snapshots"));
@@ -151,10 +150,7 @@ TEST(Snapshots, FrameSequencesBecomePlayableMp4sWithTheRealFfmpeg) {
   o.stationary = false;
   o.frame_rate_hz = 4.0;
   SnapshotRecorder recorder(s, o);
-  sim::SimulateOptions options;
-  options.record_trajectory = false;
-  recorder.Attach(&options);
-  ASSERT_EQ(sim::Simulate(s, options).status, sim::SimStatus::kOk);
+  ASSERT_EQ(SimulateWith(s, &recorder).status, sim::SimStatus::kOk);
   const SnapshotSummary summary = recorder.Finish();
   ASSERT_EQ(summary.videos.size(), 2u) << summary.video_note;
   const std::string video = o.dir + "/frames/calibration_default.mp4";

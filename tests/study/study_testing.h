@@ -14,12 +14,7 @@
 namespace kinecal::testing {
 
 /// A fresh empty directory in the test's temporary directory.
-inline std::string FreshDir(const std::string& name) {
-  const std::string dir = ::testing::TempDir() + "/study_" + name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+inline std::string FreshDir(const std::string& name) { return FreshTempDir("study_" + name); }
 
 /// scenarios/paper_ur10_pair.yaml with 8 calibration and 3 evaluation poses and short moves (the
 /// dwells are kept, long enough for the scenario's stationary filter), written into `dir`.

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <random>
 #include <string>
 
@@ -14,6 +15,14 @@ namespace kinecal::testing {
 /// Paths to shipped data and to ../shared.
 inline std::string SourcePath(const std::string& rel) { return std::string(KINECAL_SOURCE_DIR) + "/" + rel; }
 inline std::string SharedPath(const std::string& rel) { return std::string(KINECAL_SHARED_DIR) + "/" + rel; }
+
+/// An empty directory ::testing::TempDir()/name (removed first if it exists).
+inline std::string FreshTempDir(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "/" + name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
 
 /// gtest predicate: poses agree within rot_tol [rad] and trans_tol [m].
 inline ::testing::AssertionResult PoseNear(const Pose& a, const Pose& b, double rot_tol,
