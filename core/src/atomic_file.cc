@@ -45,12 +45,12 @@ void WriteFileAtomic(const std::string& path, const std::string& content) {
   const int fd = ::mkstemp(name.data());
   if (fd < 0) throw InputError(path, 0, "", std::string("cannot write: ") + std::strerror(errno));
   const std::string tmp(name.data());
-  const bool written = WriteAll(fd, content) && ::fchmod(fd, kOutputMode) == 0;
-  const std::string write_error = written ? "" : std::strerror(errno);
-  if (::close(fd) != 0 || !written) {
+  std::string error;  // the first failure's reason
+  if (!WriteAll(fd, content) || ::fchmod(fd, kOutputMode) != 0) error = std::strerror(errno);
+  if (::close(fd) != 0 && error.empty()) error = std::strerror(errno);
+  if (!error.empty()) {
     std::remove(tmp.c_str());
-    throw InputError(path, 0, "", "write failed: " + (written ? std::string(std::strerror(errno))
-                                                              : write_error));
+    throw InputError(path, 0, "", "write failed: " + error);
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const std::string err = std::strerror(errno);
