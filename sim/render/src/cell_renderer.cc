@@ -136,8 +136,6 @@ struct CellRenderer::Impl {
   Impl(const sim::Scenario& scenario, const sim::Cell& cell, const RenderOptions& o,
        OsMesaContext& context_gl)
       : options(o), gl(context_gl) {
-    const std::lock_guard<std::mutex> one_renderer(GlMutex());
-    gl.MakeCurrent();
     DecorSpec decor;
     decor.width = o.width;
     decor.height = o.height;
@@ -156,6 +154,9 @@ struct CellRenderer::Impl {
     scene.reset(new mjvScene);
     mjv_defaultScene(scene.get());
     mjv_makeScene(m, scene.get(), kMaxSceneGeoms);
+    // From here on OpenGL: the scene above (XML, URDF shapes) was built without holding others up.
+    const std::lock_guard<std::mutex> one_renderer(GlMutex());
+    gl.MakeCurrent();
     context.reset(new mjrContext);
     mjr_defaultContext(context.get());
     {
