@@ -17,8 +17,7 @@ namespace kinecal::cli {
 RunFn AddDatasetCommand(CLI::App& app) {
   struct Args {
     std::string scenario, out;
-    std::uint64_t episodes = 0;
-    std::int64_t only = -1, stop_after = -1;
+    std::int64_t episodes = 0, only = -1, stop_after = -1;
     int jobs = 0;
     bool images = false, force = false, quiet = false;
   };
@@ -41,7 +40,8 @@ RunFn AddDatasetCommand(CLI::App& app) {
   return [args]() {
     dataset::DatasetOptions o;
     o.scenario_path = args->scenario;
-    o.episodes = args->episodes;
+    // Signed on the command line, so that a negative count is refused rather than wrapped.
+    o.episodes = args->episodes < 0 ? 0 : static_cast<std::uint64_t>(args->episodes);
     o.only = args->only;
     o.jobs = args->jobs > 0 ? args->jobs
                             : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));

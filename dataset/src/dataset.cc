@@ -35,17 +35,13 @@ std::mutex& H5Mutex() {
   return m;
 }
 
-std::string PartName(std::uint64_t k) {
-  char name[32];
-  std::snprintf(name, sizeof name, "episode_%06llu.h5", static_cast<unsigned long long>(k));
-  return name;
-}
-
 std::string GroupName(std::uint64_t k) {
   char name[32];
   std::snprintf(name, sizeof name, "%06llu", static_cast<unsigned long long>(k));
   return name;
 }
+
+std::string PartName(std::uint64_t k) { return "episode_" + GroupName(k) + ".h5"; }
 
 // What makes two runs the same dataset (everything but --jobs and --out).
 nlohmann::json Signature(const sim::Scenario& scenario, const DatasetOptions& o) {
@@ -117,18 +113,22 @@ std::string RegenerateCommand(const std::string& scenario_path, std::uint64_t ep
 }
 
 DatasetOutcome RunDataset(const DatasetOptions& o) {
-  if (o.episodes < 1) throw InputError("--episodes", 0, "", "--episodes: needs at least 1");
-  if (o.jobs < 1) throw InputError("--jobs", 0, "", "--jobs: needs at least 1 job");
+  if (o.episodes < 1) throw InputError("--episodes", 0, "", "needs at least 1");
+  if (o.episodes > kMaxEpisodes) {
+    throw InputError("--episodes", 0, "",
+                     "at most " + std::to_string(kMaxEpisodes) +
+                         " (episode names have six digits), got " + std::to_string(o.episodes));
+  }
+  if (o.jobs < 1) throw InputError("--jobs", 0, "", "needs at least 1 job");
   if (o.only >= 0 && static_cast<std::uint64_t>(o.only) >= o.episodes) {
     throw InputError("--episode", 0, "",
-                     "--episode: " + std::to_string(o.only) + " is not below --episodes " +
-                         std::to_string(o.episodes));
+                     std::to_string(o.only) + " is not below --episodes " + std::to_string(o.episodes));
   }
   const sim::Scenario scenario = sim::LoadScenario(o.scenario_path);
   const DatasetSpec spec = ParseDatasetSpec(scenario);
   if (o.images) {
     if (!ImagesSupported()) {
-      throw InputError("--images", 0, "", "--images: this kinecal was built without rendering "
+      throw InputError("--images", 0, "", "this kinecal was built without rendering "
                                           "(needs OSMesa: apt-get install libosmesa6-dev)");
     }
     CheckImageSpec(scenario, spec.images);

@@ -92,6 +92,11 @@ TEST(CliDataset, BadRangesAreExitTwoWithFileLineAndField) {
   EXPECT_FALSE(fs::exists(dir + "/d.h5.parts"));
   const RunResult zero = RunCli("dataset " + Scenario() + " --episodes 0 --out " + dir + "/z.h5");
   EXPECT_EQ(zero.exit_code, 2) << zero.output;
+  const RunResult negative =
+      RunCli("dataset " + Scenario() + " --episodes -1 --out " + dir + "/n.h5");
+  EXPECT_EQ(negative.exit_code, 2) << negative.output;
+  EXPECT_NE(negative.output.find("needs at least 1"), std::string::npos) << negative.output;
+  EXPECT_FALSE(fs::exists(dir + "/n.h5.parts"));
 }
 
 }  // namespace

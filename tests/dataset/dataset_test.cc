@@ -103,6 +103,8 @@ TEST_F(DatasetTest, BadArgumentsAreInputErrors) {
   DatasetOptions o = Options("bad.h5");
   o.episodes = 0;
   EXPECT_THROW(RunDataset(o), InputError);
+  o.episodes = kMaxEpisodes + 1;  // more than six-digit names can number
+  EXPECT_THROW(RunDataset(o), InputError);
   o.episodes = 2;
   o.only = 2;
   EXPECT_THROW(RunDataset(o), InputError);

@@ -16,9 +16,12 @@
 
 namespace kinecal::dataset {
 
+/// The most episodes a dataset can hold: episode groups and part files have six-digit names.
+inline constexpr std::uint64_t kMaxEpisodes = 1000000;
+
 struct DatasetOptions {
   std::string scenario_path;
-  std::uint64_t episodes = 0;    ///< episodes of the dataset (indices 0 .. episodes-1)
+  std::uint64_t episodes = 0;    ///< episodes of the dataset (indices 0 .. episodes-1), 1..kMaxEpisodes
   std::int64_t only = -1;        ///< >= 0: write just this episode (regeneration)
   int jobs = 1;
   bool images = false;
