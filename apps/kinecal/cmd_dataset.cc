@@ -3,11 +3,9 @@
 // Thin: parses arguments, runs kinecal::dataset, prints what was done. Layout: docs/dataset.md.
 #include <unistd.h>
 
-#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
-#include <thread>
 
 #include "commands.h"
 #include "kinecal/dataset/dataset.h"
@@ -43,8 +41,7 @@ RunFn AddDatasetCommand(CLI::App& app) {
     // Signed on the command line, so that a negative count is refused rather than wrapped.
     o.episodes = args->episodes < 0 ? 0 : static_cast<std::uint64_t>(args->episodes);
     o.only = args->only;
-    o.jobs = args->jobs > 0 ? args->jobs
-                            : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    o.jobs = JobsFromArg(args->jobs);
     o.images = args->images;
     if (o.images) {
       // Dataset pictures are small and one renderer draws at a time (cell_renderer.cc): Mesa's

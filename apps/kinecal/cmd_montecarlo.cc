@@ -5,12 +5,10 @@
 // codes. File layout and seed rule: docs/montecarlo.md.
 #include <unistd.h>
 
-#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <thread>
 
 #include "commands.h"
 #include "kinecal/atomic_file.h"
@@ -161,8 +159,7 @@ RunFn AddMontecarloCommand(CLI::App& app) {
     for (const std::string& s : args->sets) spec.sets.push_back(study::ParseSetArg(s));
     if (!args->shard.empty()) ParseShard(args->shard, &spec.shard_index, &spec.shard_count);
     study::StudyOptions options;
-    options.jobs = args->jobs > 0 ? args->jobs
-                                  : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    options.jobs = JobsFromArg(args->jobs);
     options.out_dir = args->out;
     options.progress = args->quiet ? nullptr : stderr;
     options.progress_tty = ::isatty(STDERR_FILENO) != 0;

@@ -4,6 +4,7 @@
 // start pose, or at stationary pose K of a session (the session is simulated up to that pose).
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <optional>
 
 #include "commands.h"
@@ -107,7 +108,7 @@ RunFn AddRenderCommand(CLI::App& app) {
   sub->add_option("scenario", args->scenario, "scenario YAML file")->required();
   sub->add_option("--out", args->out, "output directory")->required();
   sub->add_option("--pose", args->pose, "stationary pose K of the session (0-based); default: start pose")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, std::numeric_limits<int>::max()));
   sub->add_option("--session", args->session, "session of --pose")
       ->check(CLI::IsMember({"calibration", "evaluation"}))
       ->capture_default_str();

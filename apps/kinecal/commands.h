@@ -29,6 +29,9 @@ using RunFn = std::function<int()>;
 void AddMethodOption(CLI::App* sub, std::string* method);
 /// The method a `--method` value names; throws InputError("--method", ...) if unknown.
 Method MethodFromArg(const std::string& name);
+/// The worker threads a `--jobs` value asks for: 0 (the default) means the number of cores;
+/// throws InputError("--jobs", ...) for a negative value.
+int JobsFromArg(int jobs);
 
 RunFn AddSolveCommand(CLI::App& app);
 RunFn AddFkCommand(CLI::App& app);

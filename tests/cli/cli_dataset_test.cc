@@ -97,6 +97,10 @@ TEST(CliDataset, BadRangesAreExitTwoWithFileLineAndField) {
   EXPECT_EQ(negative.exit_code, 2) << negative.output;
   EXPECT_NE(negative.output.find("needs at least 1"), std::string::npos) << negative.output;
   EXPECT_FALSE(fs::exists(dir + "/n.h5.parts"));
+  const RunResult jobs =
+      RunCli("dataset " + Scenario() + " --episodes 1 --jobs -1 --out " + dir + "/j.h5");
+  EXPECT_EQ(jobs.exit_code, 2) << jobs.output;
+  EXPECT_FALSE(fs::exists(dir + "/j.h5.parts"));
 }
 
 }  // namespace

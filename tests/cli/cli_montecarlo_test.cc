@@ -52,6 +52,10 @@ TEST(CliMontecarlo, BadSweepKeyIsExitTwoNamingTheKey) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   r = RunCli("merge " + dir + "/nothing --out " + dir + "/m");
   EXPECT_EQ(r.exit_code, 2) << r.output;
+  r = RunCli("montecarlo " + scenario + " --trials 1 --jobs -2 --out " + dir + "/j");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--jobs"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/j"));
 }
 
 }  // namespace
