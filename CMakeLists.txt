@@ -33,7 +33,13 @@ endif()
 
 # Paths the tests and the CLI use to find shipped data.
 set(KINECAL_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
-get_filename_component(KINECAL_SHARED_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../shared ABSOLUTE)
+get_filename_component(_kinecal_default_shared ${CMAKE_CURRENT_SOURCE_DIR}/../shared ABSOLUTE)
+set(KINECAL_SHARED_DIR ${_kinecal_default_shared} CACHE PATH
+    "Folder with datasets/ (real data the tests read; not part of the repository)")
+if(NOT IS_DIRECTORY ${KINECAL_SHARED_DIR}/datasets)
+  message(WARNING "No real datasets at ${KINECAL_SHARED_DIR}/datasets: the tests that read them "
+                  "will be skipped (set -DKINECAL_SHARED_DIR=/path/to/shared)")
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)

@@ -53,6 +53,7 @@ TEST(PosePairsIoTest, BadInputNamesFileLineAndField) {
 }
 
 TEST(PosePairsIoTest, MatrixFormOfSharedDatasets) {
+  KINECAL_REQUIRE_SHARED_DATASETS();
   const auto pairs =
       ReadPosePairsCsv(testing::SharedPath("datasets/moveit_eye_to_hand_50/pairs_normalized.csv"));
   EXPECT_EQ(pairs.size(), 50u);

@@ -131,6 +131,7 @@ std::vector<Ur5eSample> ReadUr5eSamples() {
 }
 
 TEST(RobotModelTest, RealUr5eNominalAndCalibratedFk) {
+  KINECAL_REQUIRE_SHARED_DATASETS();
   const RobotModel nominal = RobotModel::FromUrdfFile(SourcePath("models/ur5e/ur5e.urdf"));
   const RobotModel calibrated = nominal.WithDhDeltas(
       ReadUrCalibration(SharedPath("datasets/ur5e_fk_calibrated_18/calibration.conf")));

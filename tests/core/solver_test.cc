@@ -180,6 +180,7 @@ std::vector<PosePair> ReadDataset(const std::string& rel) {
 }
 
 TEST(SolverRealDataTest, MoveItEyeToHandEveryMethodMatchesPublishedAnswer) {
+  KINECAL_REQUIRE_SHARED_DATASETS();
   // pose1 = base_T_flange = T_M1_E1, pose2 = cam_T_target = T_M2_E2; T_M1_M2 = base_T_cam.
   const auto pairs = ReadDataset("datasets/moveit_eye_to_hand_50/pairs_normalized.csv");
   ASSERT_EQ(pairs.size(), 50u);
@@ -201,6 +202,7 @@ TEST(SolverRealDataTest, MoveItEyeToHandEveryMethodMatchesPublishedAnswer) {
 }
 
 TEST(SolverRealDataTest, CamodocalOutliersAreTheLargestResiduals) {
+  KINECAL_REQUIRE_SHARED_DATASETS();
   const auto pairs = ReadDataset("datasets/camodocal_ur_artag_42/pairs_normalized.csv");
   ASSERT_EQ(pairs.size(), 42u);
   std::vector<PosePair> inliers;

@@ -16,6 +16,14 @@ namespace kinecal::testing {
 inline std::string SourcePath(const std::string& rel) { return std::string(KINECAL_SOURCE_DIR) + "/" + rel; }
 inline std::string SharedPath(const std::string& rel) { return std::string(KINECAL_SHARED_DIR) + "/" + rel; }
 
+/// Skips the calling test, saying why, when the real datasets are not at
+/// KINECAL_SHARED_DIR/datasets (a clone outside the workspace: configure with
+/// -DKINECAL_SHARED_DIR=/path/to/shared). Where they are, the test runs with all its assertions.
+#define KINECAL_REQUIRE_SHARED_DATASETS()                                                       \
+  if (!std::filesystem::is_directory(::kinecal::testing::SharedPath("datasets")))               \
+  GTEST_SKIP() << "real datasets not found at " << ::kinecal::testing::SharedPath("datasets") \
+               << " (configure with -DKINECAL_SHARED_DIR=/path/to/shared)"
+
 /// An empty directory ::testing::TempDir()/name (removed first if it exists).
 inline std::string FreshTempDir(const std::string& name) {
   const std::string dir = ::testing::TempDir() + "/" + name;
