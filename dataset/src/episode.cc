@@ -69,7 +69,7 @@ Pictures SetUpPictures(const sim::Scenario& scenario, const ImageSpec& spec,
   Pictures p;
   const std::vector<render::CameraSpec> all = render::ScenarioCameras(scenario);
   for (const std::string& name : spec.cameras) p.cameras.push_back(render::FindCamera(all, name));
-  const sim::Cell cell = sim::BuildCell(scenario);
+  const sim::CellModels cell = sim::DescribeCell(scenario);  // no simulator: only its text
   render::RenderOptions options;
   options.width = spec.width;
   options.height = spec.height;
@@ -78,7 +78,7 @@ Pictures SetUpPictures(const sim::Scenario& scenario, const ImageSpec& spec,
   if (renderers != nullptr) p.renderer = renderers->impl().Take();
   // All renderers of a run have the same options (the spec's), so a pooled one fits.
   if (p.renderer) {
-    p.renderer->Load(scenario, cell);  // its context has drawn before: shaders are compiled
+    (void)p.renderer->Load(scenario, cell);  // its context has drawn: shaders are compiled
   } else {
     p.renderer = std::make_unique<render::CellRenderer>(scenario, cell, options);
     for (const render::CameraSpec& camera : p.cameras) (void)p.renderer->Render(camera);

@@ -9,6 +9,7 @@ kinecal_library(render
     src/camera.cc
     src/osmesa_context.cc
     src/scene_decor.cc
+    src/gl_resources.cc
     src/cell_renderer.cc
     src/snapshots.cc
   PUBLIC kinecal::sim

@@ -58,8 +58,8 @@ DhDeltas TrueDeltas(const Scenario& scenario, int robot, int dof) {
   return d;
 }
 
-Cell BuildCell(const Scenario& s) {
-  Cell cell;
+CellModels DescribeCell(const Scenario& s) {
+  CellModels cell;
   std::array<SceneRobot, 2> scene_robots;
   for (int i = 0; i < 2; ++i) {
     cell.nominal[i] = RobotModel::FromUrdfFile(s.robots[i].urdf_path);
@@ -70,6 +70,12 @@ Cell BuildCell(const Scenario& s) {
     scene_robots[i] = MakeSceneRobot(s, i, cell.truth[i], s.coupler.mass_kg[i]);
   }
   cell.mjcf = BuildPairMjcf(scene_robots, s.coupler.T_E1_E2, s.physics);
+  return cell;
+}
+
+Cell BuildCell(const Scenario& s) {
+  Cell cell;
+  static_cast<CellModels&>(cell) = DescribeCell(s);
   cell.sim = std::make_unique<PairSimulator>(cell.mjcf, s.coupler.T_E1_E2);
   for (int i = 0; i < 2; ++i) {
     // The controller: nominal kinematics and inertias, its configured payload, gravity in its

@@ -4,7 +4,7 @@ foreach(name image png_io camera cell_renderer snapshots)
   kinecal_test(${name}_test ${name}_test.cc LIBS kinecal::render kinecal::sim LABELS render)
 endforeach()
 # Tests of the renderer's private files (they see sim's and render's src/).
-foreach(name osmesa_context scene_decor)
+foreach(name osmesa_context scene_decor gl_resources)
   kinecal_test(${name}_test ${name}_test.cc LIBS kinecal::render kinecal::sim mujoco::mujoco
                kinecal::osmesa LABELS render)
   target_include_directories(${name}_test PRIVATE ${PROJECT_SOURCE_DIR}/sim/render/src

@@ -78,9 +78,11 @@ TEST(CellRenderer, LoadingAnotherCellGivesThePicturesOfANewRenderer) {
   reused.SetJointPositions(other.home.q1, other.home.q2);
   const Image before = reused.Render(front);
   EXPECT_NE(before.rgb, fresh.rgb);  // the other cell looks different
-  reused.Load(c.scenario, c.cell);
+  // The other base placement needs no other render context: Load keeps the uploaded one.
+  EXPECT_TRUE(reused.Load(c.scenario, c.cell));
   reused.SetJointPositions(c.cell.home.q1, c.cell.home.q2);
   EXPECT_EQ(reused.Render(front).rgb, fresh.rgb);
+  EXPECT_EQ(reused.RenderSilhouette(front).rgb, c.renderer->RenderSilhouette(front).rgb);
 }
 
 TEST(CellRenderer, DifferentCamerasAndPosesGiveDifferentPictures) {

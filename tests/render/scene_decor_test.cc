@@ -34,6 +34,24 @@ TEST(SceneDecor, DecoratedSceneLoadsWithFloorAndOffscreenSize) {
 TEST(SceneDecor, RejectsTextWithoutWorldbodyOrWithVisual) {
   EXPECT_THROW(DecorateMjcf("<mujoco/>", {}), RenderError);
   EXPECT_THROW(DecorateMjcf("<mujoco><visual/><worldbody/></mujoco>", {}), RenderError);
+  EXPECT_THROW(DecorateMjcf("<mujoco><statistic extent=\"1\"/><worldbody/></mujoco>", {}),
+               RenderError);
+}
+
+// The extent is the decoration's, not computed from where the bases stand: clip planes and the
+// render context do not change from cell to cell.
+TEST(SceneDecor, ExtentIsFixedWhereverTheBasesStand) {
+  sim::Scenario s = sim::LoadScenario(testing::PaperScenarioPath());
+  const sim::MjModelPtr a =
+      sim::LoadMjcfFromString(DecorateMjcf(sim::DescribeCell(s).mjcf, {}), "a.xml");
+  const sim::MjModelPtr computed = sim::LoadMjcfFromString(sim::DescribeCell(s).mjcf, "c.xml");
+  s.robots[1].T_W_M = Pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(2.5, 0.4, 0.0));
+  const sim::MjModelPtr b =
+      sim::LoadMjcfFromString(DecorateMjcf(sim::DescribeCell(s).mjcf, {}), "b.xml");
+  const sim::MjModelPtr computed_b = sim::LoadMjcfFromString(sim::DescribeCell(s).mjcf, "d.xml");
+  EXPECT_NE(computed->stat.extent, computed_b->stat.extent);  // MuJoCo's own would move
+  EXPECT_EQ(a->stat.extent, b->stat.extent);
+  EXPECT_GT(a->stat.extent, 1.0);
 }
 
 TEST(SceneDecor, ClassifiesTheUr10Visuals) {

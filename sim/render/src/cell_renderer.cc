@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "gl_resources.h"
 #include "kinecal/render/render_error.h"
 #include "mj_convert.h"
 #include "osmesa_context.h"
@@ -133,8 +134,12 @@ struct CellRenderer::Impl {
   std::vector<VisualShape> shapes;
   std::array<int, 2> base_body{}, flange_body{};
 
-  Impl(const sim::Scenario& scenario, const sim::Cell& cell, const RenderOptions& o,
-       OsMesaContext& context_gl)
+  bool kept_context = false;  // the render context came from the previous cell's Impl
+
+  // `previous` (may be null): the Impl this one replaces in the same GL context; its render
+  // context is taken over when this model needs the same one (SameGlResources).
+  Impl(const sim::Scenario& scenario, const sim::CellModels& cell, const RenderOptions& o,
+       OsMesaContext& context_gl, Impl* previous)
       : options(o), gl(context_gl) {
     DecorSpec decor;
     decor.width = o.width;
@@ -157,9 +162,13 @@ struct CellRenderer::Impl {
     // From here on OpenGL: the scene above (XML, URDF shapes) was built without holding others up.
     const std::lock_guard<std::mutex> one_renderer(GlMutex());
     gl.MakeCurrent();
-    context.reset(new mjrContext);
-    mjr_defaultContext(context.get());
-    {
+    if (previous != nullptr && previous->context &&
+        SameGlResources(previous->model.get(), m)) {
+      context = std::move(previous->context);  // textures, planes and buffers fit this model
+      kept_context = true;
+    } else {
+      context.reset(new mjrContext);
+      mjr_defaultContext(context.get());
       ScopedMujocoErrorToException guard;
       mjr_makeContext(m, context.get(), mjFONTSCALE_150);
     }
@@ -376,21 +385,22 @@ void CheckImageSize(const RenderOptions& options) {
   }
 }
 
-CellRenderer::CellRenderer(const sim::Scenario& scenario, const sim::Cell& cell,
+CellRenderer::CellRenderer(const sim::Scenario& scenario, const sim::CellModels& cell,
                            const RenderOptions& options) {
   CheckImageSize(options);
   gl_ = std::make_unique<OsMesaContext>(options.width, options.height);
-  impl_ = std::make_unique<Impl>(scenario, cell, options, *gl_);
+  impl_ = std::make_unique<Impl>(scenario, cell, options, *gl_, nullptr);
 }
 
 CellRenderer::~CellRenderer() {
   impl_.reset();  // frees MuJoCo's GL objects while the context still exists
 }
 
-void CellRenderer::Load(const sim::Scenario& scenario, const sim::Cell& cell) {
+bool CellRenderer::Load(const sim::Scenario& scenario, const sim::CellModels& cell) {
   const RenderOptions options = impl_->options;
-  impl_.reset();
-  impl_ = std::make_unique<Impl>(scenario, cell, options, *gl_);
+  std::unique_ptr<Impl> next = std::make_unique<Impl>(scenario, cell, options, *gl_, impl_.get());
+  impl_ = std::move(next);  // frees the previous cell's render context unless `next` kept it
+  return impl_->kept_context;
 }
 
 void CellRenderer::SetJointPositions(const Eigen::VectorXd& q1, const Eigen::VectorXd& q2) {

@@ -19,6 +19,11 @@ constexpr int kShadowMapSide = 2048;
 // still look round in the coupler close-up.
 constexpr int kNumSlices = 20;
 constexpr int kNumStacks = 2;
+// The model's spatial extent, fixed rather than computed from the bodies: MuJoCo scales the clip
+// planes (znear, zfar) and the shadow clip by it and copies it into the render context, so a
+// fixed value keeps the pictures of two cells independent of where their bases stand and lets
+// one render context serve both (CellRenderer::Load). About a two-arm cell's size.
+constexpr double kSceneExtent_m = 4.0;
 
 // Universal Robots CB3 colours (approximate): light grey aluminium with light blue joint caps.
 constexpr std::array<float, 4> kUrGrey{0.80f, 0.81f, 0.82f, 1.0f};
@@ -36,13 +41,14 @@ std::string DecorateMjcf(const std::string& mjcf, const DecorSpec& spec) {
   if (at == std::string::npos) {
     throw RenderError(RenderErrorKind::kModel, "the generated scene has no <worldbody>");
   }
-  if (mjcf.find("<visual>") != std::string::npos) {
-    throw RenderError(RenderErrorKind::kModel,
-                      "the generated scene already has a <visual> section; the renderer adds its "
-                      "own");
+  for (const char* own : {"<visual>", "<statistic"}) {
+    if (mjcf.find(own) != std::string::npos) {
+      throw RenderError(RenderErrorKind::kModel, std::string("the generated scene already has a ") +
+                                                     own + " section; the renderer adds its own");
+    }
   }
   std::ostringstream head, body;
-  head << "<visual>\n"
+  head << "<statistic extent=\"" << kSceneExtent_m << "\"/>\n  <visual>\n"
        << "    <global offwidth=\"" << spec.width << "\" offheight=\"" << spec.height << "\"/>\n"
        << "    <quality offsamples=\"" << spec.samples << "\" numslices=\"" << kNumSlices
        << "\" numstacks=\"" << kNumStacks << "\" shadowsize=\"" << kShadowMapSide

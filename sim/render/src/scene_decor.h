@@ -23,9 +23,10 @@ inline constexpr const char* kFloorGeom = "kinecal_floor";
 inline constexpr int kFloorGroup = 2;
 inline constexpr int kHiddenGroup = 5;
 
-/// `mjcf` with <visual>, <asset> (checker floor, sky gradient) and a floor plane and lights at
-/// the top of <worldbody>. Throws RenderError(kModel) if the text has no <worldbody> or already
-/// has a <visual> section (it would be ambiguous which one wins).
+/// `mjcf` with <statistic> (a fixed extent), <visual>, <asset> (checker floor, sky gradient) and a
+/// floor plane and lights at the top of <worldbody>. Throws RenderError(kModel) if the text has
+/// no <worldbody> or already has a <visual> or <statistic> section (it would be ambiguous which
+/// one wins).
 std::string DecorateMjcf(const std::string& mjcf, const DecorSpec& spec);
 
 /// What a robot shape is, for its colour.

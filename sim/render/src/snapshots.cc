@@ -100,7 +100,7 @@ struct SnapshotRecorder::Impl {
   void Run(const sim::Scenario& scenario) {
     std::unique_ptr<CellRenderer> renderer;
     try {
-      const sim::Cell cell = sim::BuildCell(scenario);
+      const sim::CellModels cell = sim::DescribeCell(scenario);
       renderer = std::make_unique<CellRenderer>(scenario, cell, options.render);
       // llvmpipe compiles its shaders on the first draw (~0.2-0.5 s): do that now, while the
       // stepping thread plans and runs the first moves, not when the first snapshot is due.

@@ -17,14 +17,19 @@
 
 namespace kinecal::sim {
 
-/// The cell built from a scenario: nominal and true robots, the MuJoCo simulation of the true
-/// cell, each controller's gravity model (nominal kinematics, configured payload) and the home
-/// configuration that closes the chain at operator.home.
-struct Cell {
+/// What a scenario's cell is, without anything built from it: nominal and true robots and the
+/// MJCF text of the true cell. Enough for a renderer; cheap (no MuJoCo model, no planning).
+struct CellModels {
   std::array<RobotModel, 2> nominal;
   std::array<RobotModel, 2> truth;
   std::array<DhDeltas, 2> true_deltas;  ///< empty when the robot is exact
   std::string mjcf;
+};
+
+/// The cell built from a scenario: its models, the MuJoCo simulation of the true cell, each
+/// controller's gravity model (nominal kinematics, configured payload) and the home
+/// configuration that closes the chain at operator.home.
+struct Cell : CellModels {
   std::unique_ptr<PairSimulator> sim;
   std::array<std::unique_ptr<GravityController>, 2> controllers;
   PlannedTarget home;
@@ -33,6 +38,10 @@ struct Cell {
 
 /// The planning view of a built cell (true models, bases, coupler, collision queries).
 PlanningCell MakePlanningCell(const Cell& cell, const Scenario& scenario);
+
+/// The models and MJCF text BuildCell would build the cell from (the same for the same
+/// scenario). Throws InputError (bad models or joint parameters).
+CellModels DescribeCell(const Scenario& scenario);
 
 /// Builds the cell. Throws InputError (bad models, or operator.home not reachable from the
 /// seeds) or SimError (MuJoCo refused the scene).

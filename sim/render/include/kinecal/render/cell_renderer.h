@@ -52,22 +52,26 @@ std::string OverlayText(const Overlay& overlay);
 /// thread are fine, each makes its context current before it draws).
 class CellRenderer {
  public:
-  /// Builds the renderer for the cell that sim::BuildCell made from `scenario`: cell.mjcf for the
-  /// kinematics, cell.truth and the scenario's URDF files for the visual shapes.
+  /// Builds the renderer for the cell of `scenario` (sim::DescribeCell, or the sim::Cell that
+  /// sim::BuildCell made): cell.mjcf for the kinematics, cell.truth and the scenario's URDF files
+  /// for the visual shapes.
   /// Throws RenderError: kNoOsMesa / kContext when no GL context or offscreen buffer of the asked
   /// size can be made (the message says which), kModel when the scene cannot be decorated.
   /// Throws std::invalid_argument for a size outside 1..kMaxImageSide.
-  CellRenderer(const sim::Scenario& scenario, const sim::Cell& cell, const RenderOptions& options);
+  CellRenderer(const sim::Scenario& scenario, const sim::CellModels& cell,
+               const RenderOptions& options);
   ~CellRenderer();
   CellRenderer(const CellRenderer&) = delete;
   CellRenderer& operator=(const CellRenderer&) = delete;
 
   /// Replaces the cell (e.g. another episode of a dataset: other bases, coupler, deviations)
   /// with the same image options, keeping the GL context and the shaders llvmpipe compiled for
-  /// it: much cheaper than a new renderer. The pictures are those a new renderer would draw.
-  /// Throws like the constructor; after a throw the renderer must not be used (only destroyed
-  /// or loaded again).
-  void Load(const sim::Scenario& scenario, const sim::Cell& cell);
+  /// it, and MuJoCo's render context (uploaded textures, plane grids, offscreen buffers) when
+  /// the new scene needs the same one, which every cell of the decorated kind does: much cheaper
+  /// than a new renderer. The pictures are those a new renderer would draw. Returns whether the
+  /// render context was kept. Throws like the constructor; after a throw the renderer must not
+  /// be used (only destroyed or loaded again).
+  bool Load(const sim::Scenario& scenario, const sim::CellModels& cell);
 
   /// Largest accepted width or height.
   static constexpr int kMaxImageSide = 4096;

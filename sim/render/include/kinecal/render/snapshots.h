@@ -46,7 +46,7 @@ class SnapshotRecorder {
  public:
   /// Checks that an OSMesa context of the asked size can be made (RenderError kNoOsMesa /
   /// kContext otherwise, before any simulation runs), then starts the render thread, which
-  /// builds its own cell from `scenario` (sim::BuildCell), the renderer and llvmpipe's shaders
+  /// builds its own cell from `scenario` (sim::DescribeCell), the renderer and llvmpipe's shaders
   /// while the caller's simulation plans and starts: none of that set-up is on the simulation's
   /// path. An error of that set-up (e.g. a scene MuJoCo's renderer rejects) is rethrown by
   /// Finish. `scenario` is copied. Throws std::invalid_argument for an image size outside
