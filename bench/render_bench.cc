@@ -65,6 +65,13 @@ void BM_BuildCell(benchmark::State& state) {
 }
 BENCHMARK(BM_BuildCell)->Unit(benchmark::kMillisecond);
 
+// What a renderer needs of the cell (no simulator, no controllers, no home configuration).
+void BM_DescribeCell(benchmark::State& state) {
+  const sim::Scenario scenario = sim::LoadScenario(PaperPath());
+  for (auto _ : state) benchmark::DoNotOptimize(sim::DescribeCell(scenario).mjcf.size());
+}
+BENCHMARK(BM_DescribeCell)->Unit(benchmark::kMillisecond);
+
 void BM_RendererSetup(benchmark::State& state) {
   Paper p;
   for (auto _ : state) {

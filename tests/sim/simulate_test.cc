@@ -137,6 +137,24 @@ TEST(Simulate, DeviationsAreDrawnFromTheSeed) {
   EXPECT_TRUE(TrueDeltas(testing::ShortScenario("ideal"), 0, 6).empty());
 }
 
+// What a renderer builds its scene from is what the simulator runs: same text, same true robots.
+TEST(Simulate, DescribeCellIsTheCellBuildCellBuilds) {
+  const Scenario s = testing::ShortScenario("paper_ur10_pair");
+  const CellModels described = DescribeCell(s);
+  const Cell built = BuildCell(s);
+  EXPECT_EQ(described.mjcf, built.mjcf);
+  const Eigen::VectorXd q = built.home.q1;
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(described.true_deltas[i].delta_a, built.true_deltas[i].delta_a);
+    EXPECT_TRUE(described.truth[i].Fk(q).matrix().isApprox(built.truth[i].Fk(q).matrix(), 1e-15));
+    EXPECT_FALSE(described.truth[i].Fk(q).matrix().isApprox(described.nominal[i].Fk(q).matrix(),
+                                                             1e-9));  // deviations applied
+  }
+  Scenario other = s;
+  other.seed += 1;
+  EXPECT_NE(DescribeCell(other).mjcf, described.mjcf);  // the deviations follow the seed
+}
+
 // The observers kinecal::render uses for --snapshots and --frames.
 TEST(Simulate, ObserversSeeEveryStationaryPoseAndFramesAtTheirRate) {
   const Scenario s = testing::ShortScenario("ideal", 3, 2);
