@@ -6,9 +6,12 @@
 #include "kinecal/sim/experiment.h"
 
 #ifdef KINECAL_DATASET_HAVE_RENDER
+#include <condition_variable>
+#include <functional>
 #include <future>
 #include <memory>
 #include <mutex>
+#include <optional>
 
 #include "kinecal/render/camera.h"
 #include "kinecal/render/cell_renderer.h"
@@ -28,28 +31,52 @@ struct Snapshot {
 #ifdef KINECAL_DATASET_HAVE_RENDER
 struct Pictures {
   std::vector<render::CameraSpec> cameras;
-  std::unique_ptr<render::CellRenderer> renderer;
+  std::optional<render::CellScene> scene;  // the episode's cell, for the run's renderer
 };
 
 }  // namespace
 #endif
 
+// One renderer per run, lent to one episode at a time: only one renderer can draw at a time in
+// a process anyway (kinecal/render/cell_renderer.h), and one renderer compiles llvmpipe's
+// shaders once instead of once per worker.
 struct RendererPool::Impl {
 #ifdef KINECAL_DATASET_HAVE_RENDER
   std::mutex mutex;
-  std::vector<std::unique_ptr<render::CellRenderer>> idle;
+  std::condition_variable changed;
+  std::unique_ptr<render::CellRenderer> idle;  // the renderer while nobody has it
+  enum class State { kNone, kBeingMade, kMade } state = State::kNone;
 
-  std::unique_ptr<render::CellRenderer> Take() {
-    std::lock_guard<std::mutex> lock(mutex);
-    if (idle.empty()) return nullptr;
-    std::unique_ptr<render::CellRenderer> r = std::move(idle.back());
-    idle.pop_back();
-    return r;
+  // Makes the run's renderer with make() unless it exists or another thread is making it.
+  void MakeIfNone(const std::function<std::unique_ptr<render::CellRenderer>()>& make) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (state != State::kNone) return;
+      state = State::kBeingMade;
+    }
+    std::unique_ptr<render::CellRenderer> made;
+    try {
+      made = make();
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex);
+      state = State::kNone;  // a borrower then makes its own (and meets the error itself)
+      changed.notify_all();
+      throw;
+    }
+    Give(std::move(made));
+  }
+  // Waits until the renderer is free; null when there is none and none is being made.
+  std::unique_ptr<render::CellRenderer> Borrow() {
+    std::unique_lock<std::mutex> lock(mutex);
+    changed.wait(lock, [this] { return state == State::kNone || idle != nullptr; });
+    return std::move(idle);
   }
   void Give(std::unique_ptr<render::CellRenderer> r) {
     if (!r) return;
     std::lock_guard<std::mutex> lock(mutex);
-    idle.push_back(std::move(r));
+    state = State::kMade;
+    if (!idle) idle = std::move(r);  // (a second one, made when none was there, is dropped)
+    changed.notify_all();
   }
 #endif
 };
@@ -60,42 +87,64 @@ RendererPool::~RendererPool() = default;
 #ifdef KINECAL_DATASET_HAVE_RENDER
 namespace {
 
-// The cameras, the renderer's own cell (the scene text Simulate builds from the same scenario)
-// and the renderer: a pooled one loaded with this cell, or a new one with one warm-up picture
+// Every renderer of a run draws with these: the spec's size, no anti-aliasing, and no axes (what
+// a camera in the cell would see).
+render::RenderOptions ImageOptions(const ImageSpec& spec) {
+  render::RenderOptions options;
+  options.width = spec.width;
+  options.height = spec.height;
+  options.samples = 0;
+  options.draw_frames = false;
+  return options;
+}
+
+// The cameras and the episode's scene for the renderer (built from the scene text Simulate builds
+// from the same scenario), and the run's renderer if there is none yet, with one warm-up picture
 // per camera (llvmpipe compiles its shaders on a context's first draw). Runs on its own thread
-// while the episode simulates.
+// while the episode simulates; nothing here waits for the renderer.
 Pictures SetUpPictures(const sim::Scenario& scenario, const ImageSpec& spec,
                        RendererPool* renderers) {
   Pictures p;
   const std::vector<render::CameraSpec> all = render::ScenarioCameras(scenario);
   for (const std::string& name : spec.cameras) p.cameras.push_back(render::FindCamera(all, name));
   const sim::CellModels cell = sim::DescribeCell(scenario);  // no simulator: only its text
-  render::RenderOptions options;
-  options.width = spec.width;
-  options.height = spec.height;
-  options.samples = 0;
-  options.draw_frames = false;  // what a camera in the cell would see
-  if (renderers != nullptr) p.renderer = renderers->impl().Take();
-  // All renderers of a run have the same options (the spec's), so a pooled one fits.
-  if (p.renderer) {
-    (void)p.renderer->Load(scenario, cell);  // its context has drawn: shaders are compiled
-  } else {
-    p.renderer = std::make_unique<render::CellRenderer>(scenario, cell, options);
-    for (const render::CameraSpec& camera : p.cameras) (void)p.renderer->Render(camera);
+  p.scene.emplace(scenario, cell, ImageOptions(spec));
+  if (renderers != nullptr) {
+    renderers->impl().MakeIfNone([&] {
+      auto r = std::make_unique<render::CellRenderer>(scenario, cell, ImageOptions(spec));
+      for (const render::CameraSpec& camera : p.cameras) (void)r->Render(camera);
+      return r;
+    });
   }
   return p;
 }
 
+// Draws the snapshots with the run's renderer (borrowed for the time; a new one without a pool
+// or when none could be made) loaded with the episode's scene.
 void Render(Pictures& p, const std::vector<Snapshot>& snapshots,
-            std::array<EpisodeSession, 2>* sessions) {
+            RendererPool* renderers, std::array<EpisodeSession, 2>* sessions) {
+  std::unique_ptr<render::CellRenderer> renderer;
+  if (renderers != nullptr) renderer = renderers->impl().Borrow();
+  struct GiveBack {  // also when drawing throws: other episodes wait for this renderer
+    RendererPool* pool;
+    std::unique_ptr<render::CellRenderer>* r;
+    ~GiveBack() {
+      if (pool != nullptr) pool->impl().Give(std::move(*r));
+    }
+  } give_back{renderers, &renderer};
+  if (renderer) {
+    (void)renderer->Load(std::move(*p.scene));
+  } else {
+    renderer = std::make_unique<render::CellRenderer>(std::move(*p.scene));
+  }
   for (EpisodeSession& s : *sessions) s.images.rgb.assign(p.cameras.size(), {});
   for (const Snapshot& snap : snapshots) {
     SessionImages& images = (*sessions)[snap.session].images;
     images.pose.push_back(snap.pose);
     images.time_s.push_back(snap.t);
-    p.renderer->SetJointPositions(snap.q1, snap.q2);
+    renderer->SetJointPositions(snap.q1, snap.q2);
     for (std::size_t c = 0; c < p.cameras.size(); ++c) {
-      const render::Image image = p.renderer->Render(p.cameras[c]);
+      const render::Image image = renderer->Render(p.cameras[c]);
       images.rgb[c].insert(images.rgb[c].end(), image.rgb.begin(), image.rgb.end());
     }
   }
@@ -199,8 +248,7 @@ Episode RunEpisode(const sim::Scenario& scenario, const DatasetSpec& spec, std::
 #ifdef KINECAL_DATASET_HAVE_RENDER
   if (with_images) {
     Pictures p = pictures.get();  // rethrows a set-up error
-    Render(p, snapshots, &ep.sessions);
-    if (renderers != nullptr) renderers->impl().Give(std::move(p.renderer));
+    Render(p, snapshots, renderers, &ep.sessions);
   }
 #endif
   return ep;

@@ -85,6 +85,30 @@ TEST(CellRenderer, LoadingAnotherCellGivesThePicturesOfANewRenderer) {
   EXPECT_EQ(reused.RenderSilhouette(front).rgb, c.renderer->RenderSilhouette(front).rgb);
 }
 
+// A scene built beforehand (as kinecal dataset does while an episode simulates) draws what the
+// renderer's own set-up draws; a scene for other options is refused, not drawn at another size.
+TEST(CellRenderer, ASceneBuiltBeforehandIsLoadedOnlyWithTheRenderersOptions) {
+  PaperCell c;
+  const CameraSpec front = Camera(c, "front");
+  const Image own = c.renderer->Render(front);
+  CellScene scene(c.scenario, c.cell, c.renderer->options());
+  EXPECT_EQ(scene.options().width, c.renderer->options().width);
+  EXPECT_TRUE(c.renderer->Load(std::move(scene)));
+  EXPECT_THROW((void)scene.options(), std::logic_error);  // moved into the renderer
+  c.renderer->SetJointPositions(c.cell.home.q1, c.cell.home.q2);
+  EXPECT_EQ(c.renderer->Render(front).rgb, own.rgb);
+  RenderOptions bigger = c.renderer->options();
+  bigger.width *= 2;
+  EXPECT_THROW(c.renderer->Load(CellScene(c.scenario, c.cell, bigger)), std::invalid_argument);
+  RenderOptions no_axes = c.renderer->options();
+  no_axes.draw_frames = !no_axes.draw_frames;
+  EXPECT_THROW(c.renderer->Load(CellScene(c.scenario, c.cell, no_axes)), std::invalid_argument);
+  EXPECT_EQ(c.renderer->Render(front).rgb, own.rgb);  // a refused scene leaves the cell loaded
+  CellRenderer from_scene(CellScene(c.scenario, c.cell, c.renderer->options()));
+  from_scene.SetJointPositions(c.cell.home.q1, c.cell.home.q2);
+  EXPECT_EQ(from_scene.Render(front).rgb, own.rgb);
+}
+
 TEST(CellRenderer, DifferentCamerasAndPosesGiveDifferentPictures) {
   PaperCell c;
   const Image front = c.renderer->Render(Camera(c, "front"));

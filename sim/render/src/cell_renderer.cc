@@ -122,25 +122,19 @@ std::string OverlayText(const Overlay& o) {
   return out.str();
 }
 
-struct CellRenderer::Impl {
+struct CellScene::Data {
   RenderOptions options;
-  OsMesaContext& gl;  // CellRenderer's; outlives this scene
   sim::MjModelPtr model;
   sim::MjDataPtr data;
   std::unique_ptr<mjvScene, MjvSceneDeleter> scene;
-  std::unique_ptr<mjrContext, MjrContextDeleter> context;
   mjvOption vopt;
   std::array<std::vector<int>, 2> qpos_adr;
   std::vector<VisualShape> shapes;
   std::array<int, 2> base_body{}, flange_body{};
 
-  bool kept_context = false;  // the render context came from the previous cell's Impl
-
-  // `previous` (may be null): the Impl this one replaces in the same GL context; its render
-  // context is taken over when this model needs the same one (SameGlResources).
-  Impl(const sim::Scenario& scenario, const sim::CellModels& cell, const RenderOptions& o,
-       OsMesaContext& context_gl, Impl* previous)
-      : options(o), gl(context_gl) {
+  Data(const sim::Scenario& scenario, const sim::CellModels& cell, const RenderOptions& o)
+      : options(o) {
+    CheckImageSize(o);
     DecorSpec decor;
     decor.width = o.width;
     decor.height = o.height;
@@ -159,47 +153,8 @@ struct CellRenderer::Impl {
     scene.reset(new mjvScene);
     mjv_defaultScene(scene.get());
     mjv_makeScene(m, scene.get(), kMaxSceneGeoms);
-    // From here on OpenGL: the scene above (XML, URDF shapes) was built without holding others up.
-    const std::lock_guard<std::mutex> one_renderer(GlMutex());
-    gl.MakeCurrent();
-    if (previous != nullptr && previous->context &&
-        SameGlResources(previous->model.get(), m)) {
-      context = std::move(previous->context);  // textures, planes and buffers fit this model
-      kept_context = true;
-    } else {
-      context.reset(new mjrContext);
-      mjr_defaultContext(context.get());
-      ScopedMujocoErrorToException guard;
-      mjr_makeContext(m, context.get(), mjFONTSCALE_150);
-    }
-    mjr_setBuffer(mjFB_OFFSCREEN, context.get());
-    if (context->currentBuffer != mjFB_OFFSCREEN) {
-      throw RenderError(RenderErrorKind::kContext,
-                        "MuJoCo could not use its offscreen buffer (no framebuffer objects in "
-                        "this GL context: " + std::string(OsMesaContext::RendererName()) + ")");
-    }
-    if (context->offWidth != o.width || context->offHeight != o.height) {
-      throw RenderError(RenderErrorKind::kContext,
-                        "the offscreen buffer is " + std::to_string(context->offWidth) + "x" +
-                            std::to_string(context->offHeight) + ", not the asked " +
-                            std::to_string(o.width) + "x" + std::to_string(o.height));
-    }
     mj_forward(m, data.get());
   }
-
-  // mjr_freeContext deletes GL objects of the current context: make ours current first (another
-  // renderer in this thread may have drawn since).
-  ~Impl() {
-    const std::lock_guard<std::mutex> one_renderer(GlMutex());
-    try {
-      gl.MakeCurrent();
-    } catch (const RenderError&) {
-      // Nothing sensible to do in a destructor; the context goes away with OSMesa's below.
-    }
-    context.reset();  // mjr_freeContext, under the lock
-  }
-  Impl(const Impl&) = delete;
-  Impl& operator=(const Impl&) = delete;
 
   // Hides the physics shapes of robot i's links (their URDF visuals replace them), colours its
   // coupler half, and collects the visual shapes and frame bodies.
@@ -321,13 +276,70 @@ struct CellRenderer::Impl {
       g->segid = segid;
     }
   }
+};
+
+// The GL side of a renderer: MuJoCo's render context for the current cell, in CellRenderer's
+// OSMesa context.
+struct CellRenderer::Impl {
+  OsMesaContext& gl;  // CellRenderer's; outlives this scene
+  std::unique_ptr<CellScene::Data> cell;
+  std::unique_ptr<mjrContext, MjrContextDeleter> context;
+  bool kept_context = false;  // the render context came from the previous cell's Impl
+
+  // `previous` (may be null): the Impl this one replaces in the same GL context; its render
+  // context is taken over when this model needs the same one (SameGlResources).
+  Impl(std::unique_ptr<CellScene::Data> scene, OsMesaContext& context_gl, Impl* previous)
+      : gl(context_gl), cell(std::move(scene)) {
+    const mjModel* m = cell->model.get();
+    const RenderOptions& o = cell->options;
+    const std::lock_guard<std::mutex> one_renderer(GlMutex());
+    gl.MakeCurrent();
+    if (previous != nullptr && previous->context &&
+        SameGlResources(previous->cell->model.get(), m)) {
+      context = std::move(previous->context);  // textures, planes and buffers fit this model
+      kept_context = true;
+    } else {
+      context.reset(new mjrContext);
+      mjr_defaultContext(context.get());
+      ScopedMujocoErrorToException guard;
+      mjr_makeContext(m, context.get(), mjFONTSCALE_150);
+    }
+    mjr_setBuffer(mjFB_OFFSCREEN, context.get());
+    if (context->currentBuffer != mjFB_OFFSCREEN) {
+      throw RenderError(RenderErrorKind::kContext,
+                        "MuJoCo could not use its offscreen buffer (no framebuffer objects in "
+                        "this GL context: " + std::string(OsMesaContext::RendererName()) + ")");
+    }
+    if (context->offWidth != o.width || context->offHeight != o.height) {
+      throw RenderError(RenderErrorKind::kContext,
+                        "the offscreen buffer is " + std::to_string(context->offWidth) + "x" +
+                            std::to_string(context->offHeight) + ", not the asked " +
+                            std::to_string(o.width) + "x" + std::to_string(o.height));
+    }
+  }
+
+  // mjr_freeContext deletes GL objects of the current context: make ours current first (another
+  // renderer in this thread may have drawn since).
+  ~Impl() {
+    const std::lock_guard<std::mutex> one_renderer(GlMutex());
+    try {
+      gl.MakeCurrent();
+    } catch (const RenderError&) {
+      // Nothing sensible to do in a destructor; the context goes away with OSMesa's below.
+    }
+    context.reset();  // mjr_freeContext, under the lock
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
 
   Image Draw(const CameraSpec& camera, bool silhouette, const std::string& text) {
     const std::lock_guard<std::mutex> one_renderer(GlMutex());
     gl.MakeCurrent();
-    mjModel* m = model.get();
-    mjData* d = data.get();
+    mjModel* m = cell->model.get();
+    mjData* d = cell->data.get();
     mjrContext* con = context.get();
+    const RenderOptions& options = cell->options;
     mjr_setBuffer(mjFB_OFFSCREEN, con);
     if (con->currentBuffer != mjFB_OFFSCREEN) {
       throw RenderError(RenderErrorKind::kContext, "MuJoCo fell back from its offscreen buffer");
@@ -351,15 +363,15 @@ struct CellRenderer::Impl {
     cam.elevation = camera.elevation_rad * kRadToDeg;
     m->vis.global.fovy = static_cast<float>(camera.fovy_rad * kRadToDeg);
 
-    mjvOption opt = vopt;
+    mjvOption opt = cell->vopt;
     if (silhouette) opt.geomgroup[kFloorGroup] = 0;
-    mjvScene* scn = scene.get();
+    mjvScene* scn = cell->scene.get();
     mjv_updateScene(m, d, &opt, nullptr, &cam, mjCAT_ALL, scn);
-    AddShapes();
+    cell->AddShapes();
     if (options.draw_frames && !silhouette) {
       for (int i = 0; i < 2; ++i) {
-        AddAxes(base_body[i], options.base_axis_m);
-        AddAxes(flange_body[i], options.flange_axis_m);
+        cell->AddAxes(cell->base_body[i], options.base_axis_m);
+        cell->AddAxes(cell->flange_body[i], options.flange_axis_m);
       }
     }
     scn->flags[mjRND_SEGMENT] = silhouette;
@@ -385,11 +397,26 @@ void CheckImageSize(const RenderOptions& options) {
   }
 }
 
+CellScene::CellScene(const sim::Scenario& scenario, const sim::CellModels& cell,
+                     const RenderOptions& options)
+    : data_(std::make_unique<Data>(scenario, cell, options)) {}
+CellScene::~CellScene() = default;
+CellScene::CellScene(CellScene&&) noexcept = default;
+CellScene& CellScene::operator=(CellScene&&) noexcept = default;
+
+const RenderOptions& CellScene::options() const {
+  if (!data_) throw std::logic_error("CellScene: used after it was moved into a renderer");
+  return data_->options;
+}
+
 CellRenderer::CellRenderer(const sim::Scenario& scenario, const sim::CellModels& cell,
-                           const RenderOptions& options) {
-  CheckImageSize(options);
+                           const RenderOptions& options)
+    : CellRenderer(CellScene(scenario, cell, options)) {}
+
+CellRenderer::CellRenderer(CellScene scene) {
+  const RenderOptions& options = scene.options();
   gl_ = std::make_unique<OsMesaContext>(options.width, options.height);
-  impl_ = std::make_unique<Impl>(scenario, cell, options, *gl_, nullptr);
+  impl_ = std::make_unique<Impl>(std::move(scene.data_), *gl_, nullptr);
 }
 
 CellRenderer::~CellRenderer() {
@@ -397,25 +424,37 @@ CellRenderer::~CellRenderer() {
 }
 
 bool CellRenderer::Load(const sim::Scenario& scenario, const sim::CellModels& cell) {
-  const RenderOptions options = impl_->options;
-  std::unique_ptr<Impl> next = std::make_unique<Impl>(scenario, cell, options, *gl_, impl_.get());
+  return Load(CellScene(scenario, cell, options()));
+}
+
+bool CellRenderer::Load(CellScene scene) {
+  const RenderOptions& mine = options();
+  const RenderOptions& theirs = scene.options();
+  if (theirs.width != mine.width || theirs.height != mine.height ||
+      theirs.samples != mine.samples || theirs.draw_frames != mine.draw_frames ||
+      theirs.base_axis_m != mine.base_axis_m || theirs.flange_axis_m != mine.flange_axis_m) {
+    throw std::invalid_argument("CellRenderer::Load: the scene was built for other render "
+                                "options than this renderer's");
+  }
+  std::unique_ptr<Impl> next = std::make_unique<Impl>(std::move(scene.data_), *gl_, impl_.get());
   impl_ = std::move(next);  // frees the previous cell's render context unless `next` kept it
   return impl_->kept_context;
 }
 
 void CellRenderer::SetJointPositions(const Eigen::VectorXd& q1, const Eigen::VectorXd& q2) {
+  CellScene::Data& cell = *impl_->cell;
   const Eigen::VectorXd* q[2] = {&q1, &q2};
   for (int i = 0; i < 2; ++i) {
-    const std::vector<int>& adr = impl_->qpos_adr[i];
+    const std::vector<int>& adr = cell.qpos_adr[i];
     if (q[i]->size() != static_cast<Eigen::Index>(adr.size())) {
       throw std::invalid_argument("robot " + std::to_string(i + 1) + ": expected " +
                                   std::to_string(adr.size()) + " joint values, got " +
                                   std::to_string(q[i]->size()));
     }
-    for (std::size_t j = 0; j < adr.size(); ++j) impl_->data->qpos[adr[j]] = (*q[i])[j];
+    for (std::size_t j = 0; j < adr.size(); ++j) cell.data->qpos[adr[j]] = (*q[i])[j];
   }
-  mj_kinematics(impl_->model.get(), impl_->data.get());
-  mj_camlight(impl_->model.get(), impl_->data.get());
+  mj_kinematics(cell.model.get(), cell.data.get());
+  mj_camlight(cell.model.get(), cell.data.get());
 }
 
 Image CellRenderer::Render(const CameraSpec& camera, const Overlay& overlay) {
@@ -426,6 +465,6 @@ Image CellRenderer::RenderSilhouette(const CameraSpec& camera) {
   return impl_->Draw(camera, true, "");
 }
 
-const RenderOptions& CellRenderer::options() const { return impl_->options; }
+const RenderOptions& CellRenderer::options() const { return impl_->cell->options; }
 
 }  // namespace kinecal::render

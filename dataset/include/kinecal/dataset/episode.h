@@ -64,10 +64,12 @@ bool ImagesSupported();
 /// the available names. Without rendering support it checks nothing.
 void CheckImageSpec(const sim::Scenario& scenario, const ImageSpec& images);
 
-/// Renderers kept from one episode for the next (CellRenderer::Load keeps the GL context and the
-/// shaders llvmpipe compiled for it): one pool per dataset run, shared by its worker threads,
-/// never holding more renderers than episodes ran at once. Thread-safe. Which renderer an
-/// episode gets does not change its pictures.
+/// The renderer of a dataset run, shared by its worker threads: made once (its shaders compiled
+/// once) and lent to one episode at a time, which loads its own cell into it (CellRenderer::Load
+/// keeps the GL context and MuJoCo's render context). Episodes build their scenes while they
+/// simulate and wait only for the drawing of another episode's pictures, which could not run at
+/// the same time anyway (one renderer draws at a time in a process). Thread-safe. Which episode
+/// drew before does not change an episode's pictures.
 class RendererPool {
  public:
   RendererPool();

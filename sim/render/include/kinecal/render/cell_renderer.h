@@ -47,6 +47,27 @@ struct Overlay {
 /// The text line of an overlay ("calibration  pose 3  t 7.250 s  [front]").
 std::string OverlayText(const Overlay& overlay);
 
+/// A cell's scene as CellRenderer draws it: the decorated MuJoCo model of the true cell (floor,
+/// sky, lights), its kinematics and the URDF visual shapes. Built without OpenGL, so on any
+/// thread while a renderer draws something else; handed to a renderer by CellRenderer::Load.
+class CellScene {
+ public:
+  /// Throws RenderError(kModel) when the scene cannot be decorated, std::invalid_argument for
+  /// an image size outside 1..CellRenderer::kMaxImageSide.
+  CellScene(const sim::Scenario& scenario, const sim::CellModels& cell,
+            const RenderOptions& options);
+  ~CellScene();
+  CellScene(CellScene&&) noexcept;
+  CellScene& operator=(CellScene&&) noexcept;
+  /// The options it was built for. Throws std::logic_error after the scene was moved.
+  const RenderOptions& options() const;
+
+ private:
+  friend class CellRenderer;
+  struct Data;
+  std::unique_ptr<Data> data_;
+};
+
 /// Renders one cell. Owns its OSMesa context, MuJoCo's render context and a render-only copy of
 /// the scene; not thread-safe (one thread at a time may use a renderer; several renderers in one
 /// thread are fine, each makes its context current before it draws).
@@ -60,6 +81,8 @@ class CellRenderer {
   /// Throws std::invalid_argument for a size outside 1..kMaxImageSide.
   CellRenderer(const sim::Scenario& scenario, const sim::CellModels& cell,
                const RenderOptions& options);
+  /// The same from a scene built beforehand (with its options).
+  explicit CellRenderer(CellScene scene);
   ~CellRenderer();
   CellRenderer(const CellRenderer&) = delete;
   CellRenderer& operator=(const CellRenderer&) = delete;
@@ -72,6 +95,9 @@ class CellRenderer {
   /// render context was kept. Throws like the constructor; after a throw the renderer must not
   /// be used (only destroyed or loaded again).
   bool Load(const sim::Scenario& scenario, const sim::CellModels& cell);
+  /// The same with a scene built beforehand (e.g. on another thread): only the OpenGL part
+  /// happens here. Throws std::invalid_argument if the scene was built for other options.
+  bool Load(CellScene scene);
 
   /// Largest accepted width or height.
   static constexpr int kMaxImageSide = 4096;
