@@ -16,7 +16,12 @@ constexpr int kEndContype = 2;
 constexpr int kConaffinity = 1;
 
 // Planning and stepping memory (MuJoCo 2.2 preallocates constraint and contact buffers).
-constexpr int kNjmax = 600;
+// Stepping has contacts off (PairSimulator), so its constraint rows are at most the weld's 6, one
+// friction-loss row per joint and one per joint at a limit: 30 for two 6-dof arms. MuJoCo sizes
+// its stack by njmax squared (njmax 600: 15 MB, zeroed for every mjData; 100: 0.5 MB); a
+// constraint beyond njmax is a MuJoCo warning, which the simulation reports as an error.
+// Contacts are computed only by the planning's collision queries, up to kNconmax.
+constexpr int kNjmax = 100;
 constexpr int kNconmax = 200;
 
 std::string PoseAttributes(const Pose& T) {

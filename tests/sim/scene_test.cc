@@ -33,6 +33,20 @@ TEST(Scene, MujocoFlangesMatchCoreFkOfTrueModels) {
   }
 }
 
+// Stepping (contacts off) has at most the weld's 6 constraint rows, one friction-loss row per
+// joint and one per joint at a limit; the scene's njmax leaves room for twice that (a row beyond
+// it would be a MuJoCo warning, reported as a simulation error).
+TEST(Scene, ConstraintBufferHoldsTwiceTheRowsSteppingCanHave) {
+  const Scenario s = testing::ShortScenario("paper_ur10_pair");
+  const CellModels cell = DescribeCell(s);
+  const std::string key = "njmax=\"";
+  const std::size_t at = cell.mjcf.find(key);
+  ASSERT_NE(at, std::string::npos);
+  const int njmax = std::stoi(cell.mjcf.substr(at + key.size()));
+  const int nv = cell.truth[0].dof() + cell.truth[1].dof();
+  EXPECT_GE(njmax, 2 * (6 + 2 * nv));
+}
+
 // The weld's explicit relpose is T_E1_E2: at the home configuration (IK-closed) the closure error
 // is zero, not the pose at qpos0.
 TEST(Scene, WeldTargetIsTheScenarioCoupler) {
