@@ -163,6 +163,11 @@ TEST_F(EpisodeH5Test, TruthParametersPipelineAndImages) {
   ASSERT_TRUE(study::h5::ReadAttribute(ep.get(), "parameters", &value));
   EXPECT_EQ(value,
             R"({"method":"park_martin","operator.calibration":7.0,"robots.1.base.translation_m":[1.4,0.01,0.0]})");
+  // A value that is no number (a choice of names) is a string attribute of parameters/.
+  Handle parameters(H5Gopen2(ep.get(), "parameters", H5P_DEFAULT), H5Gclose, "parameters");
+  ASSERT_TRUE(study::h5::ReadAttribute(parameters.get(), "method", &value));
+  EXPECT_EQ(value, "park_martin");
+  EXPECT_LE(H5Lexists(parameters.get(), "method", H5P_DEFAULT), 0) << "not also a dataset";
   ASSERT_TRUE(study::h5::ReadAttribute(ep.get(), "status", &value));
   EXPECT_EQ(value, "ok");
   std::uint64_t seed = 0;
