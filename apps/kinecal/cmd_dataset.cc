@@ -1,4 +1,4 @@
-// kinecal dataset SCENARIO.yaml --episodes N [--jobs J] [--images] [--episode K] [--force]
+// kinecal dataset SCENARIO.yaml --episodes N [--seed S] [--jobs J] [--images] [--episode K] [--force]
 //   [--quiet] --out data.h5
 // Thin: parses arguments, runs kinecal::dataset, prints what was done. Layout: docs/dataset.md.
 #include <unistd.h>
@@ -16,6 +16,7 @@ RunFn AddDatasetCommand(CLI::App& app) {
   struct Args {
     std::string scenario, out;
     std::int64_t episodes = 0, only = -1, stop_after = -1;
+    std::optional<std::uint64_t> seed;
     int jobs = 0;
     bool images = false, force = false, quiet = false;
   };
@@ -26,6 +27,8 @@ RunFn AddDatasetCommand(CLI::App& app) {
   sub->add_option("scenario", args->scenario, "scenario YAML file (ranges in its dataset: section)")
       ->required();
   sub->add_option("--episodes", args->episodes, "episodes in the dataset")->required();
+  AddSeedOption(sub, &args->seed,
+                "seed (overrides the scenario's: another dataset from the same scenario)");
   sub->add_option("--jobs", args->jobs, "worker threads (default: the number of cores)");
   sub->add_flag("--images", args->images, "pictures of every stationary pose (dataset.images)");
   sub->add_option("--episode", args->only,
@@ -41,6 +44,7 @@ RunFn AddDatasetCommand(CLI::App& app) {
     // Signed on the command line, so that a negative count is refused rather than wrapped.
     o.episodes = args->episodes < 0 ? 0 : static_cast<std::uint64_t>(args->episodes);
     o.only = args->only;
+    o.seed = args->seed;
     o.jobs = JobsFromArg(args->jobs);
     o.images = args->images;
     if (o.images) {

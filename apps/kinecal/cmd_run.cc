@@ -15,8 +15,7 @@ namespace kinecal::cli {
 RunFn AddRunCommand(CLI::App& app) {
   struct Args {
     std::string scenario, out, method;
-    std::uint64_t seed = 0;
-    bool has_seed = false;
+    std::optional<std::uint64_t> seed;
     PictureArgs pictures;
   };
   auto args = std::make_shared<Args>();
@@ -24,13 +23,12 @@ RunFn AddRunCommand(CLI::App& app) {
       "run", "Simulate a scenario, calibrate from its logs, evaluate, and compare with the truth");
   sub->add_option("scenario", args->scenario, "scenario YAML file")->required();
   sub->add_option("--out", args->out, "output directory (logs, truth.json, report.json)")->required();
-  sub->add_option("--seed", args->seed, "seed (overrides the scenario's)")
-      ->each([args](const std::string&) { args->has_seed = true; });
+  AddSeedOption(sub, &args->seed, "seed (overrides the scenario's)");
   sub->add_option("--method", args->method, "solver method (overrides the scenario's method:)");
   AddPictureArgs(sub, &args->pictures);
   return [args]() {
     sim::Scenario scenario = sim::LoadScenario(args->scenario);
-    if (args->has_seed) scenario.seed = args->seed;
+    if (args->seed) scenario.seed = *args->seed;
     sim::ExperimentOptions options;
     options.out_dir = args->out;
     if (!args->method.empty()) {

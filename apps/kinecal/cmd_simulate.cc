@@ -13,8 +13,7 @@ namespace kinecal::cli {
 RunFn AddSimulateCommand(CLI::App& app) {
   struct Args {
     std::string scenario, out;
-    std::uint64_t seed = 0;
-    bool has_seed = false;
+    std::optional<std::uint64_t> seed;
     PictureArgs pictures;
   };
   auto args = std::make_shared<Args>();
@@ -22,12 +21,11 @@ RunFn AddSimulateCommand(CLI::App& app) {
       "simulate", "Simulate the two-robot experiment of a scenario and write its logs and truth");
   sub->add_option("scenario", args->scenario, "scenario YAML file")->required();
   sub->add_option("--out", args->out, "output directory")->required();
-  sub->add_option("--seed", args->seed, "seed (overrides the scenario's)")
-      ->each([args](const std::string&) { args->has_seed = true; });
+  AddSeedOption(sub, &args->seed, "seed (overrides the scenario's)");
   AddPictureArgs(sub, &args->pictures);
   return [args]() {
     sim::Scenario scenario = sim::LoadScenario(args->scenario);
-    if (args->has_seed) scenario.seed = args->seed;
+    if (args->seed) scenario.seed = *args->seed;
     sim::SimulateOptions options;
     PictureSession pictures;  // only --snapshots / --frames touch OpenGL
     if (const int code = pictures.Start("kinecal simulate", scenario, args->pictures, args->out,

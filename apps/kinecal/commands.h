@@ -4,7 +4,9 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "kinecal/solver.h"
@@ -29,6 +31,10 @@ using RunFn = std::function<int()>;
 void AddMethodOption(CLI::App* sub, std::string* method);
 /// The method a `--method` value names; throws InputError("--method", ...) if unknown.
 Method MethodFromArg(const std::string& name);
+
+/// Adds `--seed N` (overrides the scenario's seed) to a subcommand; `*seed` holds it when given.
+/// Anything but a decimal integer 0 .. 2^64-1 is a parse error (exit 2), not a wrapped number.
+void AddSeedOption(CLI::App* sub, std::optional<std::uint64_t>* seed, const std::string& help);
 /// The worker threads a `--jobs` value asks for: 0 (the default) means the number of cores;
 /// throws InputError("--jobs", ...) for a negative value.
 int JobsFromArg(int jobs);

@@ -2,6 +2,8 @@
 #include "commands.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdlib>
 #include <thread>
 
 #include "kinecal/input_error.h"
@@ -23,6 +25,25 @@ int JobsFromArg(int jobs) {
   }
   if (jobs > 0) return jobs;
   return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+void AddSeedOption(CLI::App* sub, std::optional<std::uint64_t>* seed, const std::string& help) {
+  sub->add_option_function<std::string>(
+         "--seed",
+         [seed](const std::string& text) {
+           const bool digits = !text.empty() && text.size() <= 20 &&
+                               std::all_of(text.begin(), text.end(),
+                                           [](char c) { return c >= '0' && c <= '9'; });
+           errno = 0;
+           const unsigned long long value = digits ? std::strtoull(text.c_str(), nullptr, 10) : 0;
+           if (!digits || errno == ERANGE) {
+             throw CLI::ValidationError("--seed", "expected an integer 0 .. 18446744073709551615, "
+                                                  "got '" + text + "'");
+           }
+           *seed = static_cast<std::uint64_t>(value);
+         },
+         help)
+      ->type_name("N");
 }
 
 Method MethodFromArg(const std::string& name) {

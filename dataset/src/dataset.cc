@@ -87,7 +87,7 @@ void Assemble(const DatasetOptions& o, const sim::Scenario& scenario, const std:
     WriteIntAttribute(f, "images", o.images ? 1 : 0);
     study::h5::WriteAttribute(f, "episode_seed_rule", "TrialSeed(seed, 0, episode)");
     study::h5::WriteAttribute(f, "regenerate",
-                              RegenerateCommand(o.scenario_path, o.episodes, o.images, "K"));
+                              RegenerateCommand(o.scenario_path, o.episodes, o.images, "K", o.seed));
     study::h5::WriteAttribute(f, "signature", signature);
     Handle episodes(study::h5::CreateGroup(f, "episodes"), H5Gclose, "creating /episodes");
     for (const std::uint64_t k : indices) {
@@ -107,9 +107,11 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
 }  // namespace
 
 std::string RegenerateCommand(const std::string& scenario_path, std::uint64_t episodes,
-                              bool images, const std::string& k) {
+                              bool images, const std::string& k,
+                              std::optional<std::uint64_t> seed) {
   return "kinecal dataset " + scenario_path + " --episodes " + std::to_string(episodes) +
-         (images ? " --images" : "") + " --episode " + k + " --out episode_" + k + ".h5";
+         (seed ? " --seed " + std::to_string(*seed) : "") + (images ? " --images" : "") +
+         " --episode " + k + " --out episode_" + k + ".h5";
 }
 
 DatasetOutcome RunDataset(const DatasetOptions& o) {
@@ -124,7 +126,8 @@ DatasetOutcome RunDataset(const DatasetOptions& o) {
     throw InputError("--episode", 0, "",
                      std::to_string(o.only) + " is not below --episodes " + std::to_string(o.episodes));
   }
-  const sim::Scenario scenario = sim::LoadScenario(o.scenario_path);
+  sim::Scenario scenario = sim::LoadScenario(o.scenario_path);
+  if (o.seed) scenario.seed = *o.seed;  // the episodes' seeds derive from it (EpisodeSeed)
   const DatasetSpec spec = ParseDatasetSpec(scenario);
   if (o.images) {
     if (!ImagesSupported()) {

@@ -101,6 +101,10 @@ TEST(CliDataset, BadRangesAreExitTwoWithFileLineAndField) {
       RunCli("dataset " + Scenario() + " --episodes 1 --jobs -1 --out " + dir + "/j.h5");
   EXPECT_EQ(jobs.exit_code, 2) << jobs.output;
   EXPECT_FALSE(fs::exists(dir + "/j.h5.parts"));
+  const RunResult seed =
+      RunCli("dataset " + Scenario() + " --episodes 1 --seed -1 --out " + dir + "/s.h5");
+  EXPECT_EQ(seed.exit_code, 2) << seed.output;
+  EXPECT_FALSE(fs::exists(dir + "/s.h5.parts"));
 }
 
 }  // namespace

@@ -32,6 +32,22 @@ TEST(CliSimulate, WritesLogsAndTruthIdenticallyForTheSameSeed) {
   EXPECT_EQ(ReadFile(a + "/calib_robot2.csv"), ReadFile(c + "/calib_robot2.csv"));
 }
 
+// A seed that is not an unsigned 64-bit integer is refused, not wrapped (-3 was 2^64 - 3).
+TEST(CliSimulate, ASeedOutsideUnsigned64BitsIsExit2) {
+  const std::string scenario = ShortScenarioFile("ideal", 3, 3);
+  for (const std::string seed : {"-3", "18446744073709551616", "7x", "0x10"}) {
+    SCOPED_TRACE(seed);
+    const std::string out = Tmp("cli_sim_seed");
+    const RunResult r = RunCli("simulate " + scenario + " --out " + out + " --seed " + seed);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("--seed: expected an integer 0 .. 18446744073709551615, got '" +
+                            seed + "'"),
+              std::string::npos)
+        << r.output;
+    EXPECT_FALSE(std::filesystem::exists(out));
+  }
+}
+
 TEST(CliSimulate, BadScenarioIsExit2WithFileAndLine) {
   const std::string path = Tmp("cli_sim_bad.yaml");
   WriteFileAtomic(path, ReplaceOnce(ReadFile(ShortScenarioFile("ideal", 3, 3)), "rate_hz: 125}",

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "kinecal/input_error.h"
+#include "kinecal/study/h5.h"
 #include "kinecal_testing.h"
 
 namespace kinecal::dataset {
@@ -115,11 +116,67 @@ TEST_F(DatasetTest, BadArgumentsAreInputErrors) {
   EXPECT_FALSE(fs::exists(o.out + ".parts"));
 }
 
+// The root and episode-0 attributes a --seed changes.
+struct SeedAttributes {
+  std::uint64_t seed = 0, episode_seed = 0;
+  std::string regenerate;
+};
+
+SeedAttributes ReadSeeds(const std::string& path) {
+  using study::h5::Handle;
+  SeedAttributes out;
+  Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "opening " + path);
+  Handle seed(H5Aopen(f.get(), "seed", H5P_DEFAULT), H5Aclose, "seed");
+  H5Aread(seed.get(), H5T_NATIVE_UINT64, &out.seed);
+  Handle ep(H5Gopen2(f.get(), "episodes/000000", H5P_DEFAULT), H5Gclose, "episode 0");
+  Handle ep_seed(H5Aopen(ep.get(), "seed", H5P_DEFAULT), H5Aclose, "episode seed");
+  H5Aread(ep_seed.get(), H5T_NATIVE_UINT64, &out.episode_seed);
+  study::h5::ReadAttribute(f.get(), "regenerate", &out.regenerate);
+  return out;
+}
+
+// --seed makes the dataset of the scenario with that seed (e.g. a validation split), says so in
+// the file, and is another dataset for resuming.
+TEST_F(DatasetTest, ASeedOptionMakesTheDatasetOfThatSeed) {
+  DatasetOptions flag = Options("flag.h5");
+  flag.episodes = 1;
+  flag.seed = 99;
+  ASSERT_TRUE(RunDataset(flag).complete);
+  std::string text = Bytes(flag.scenario_path);
+  const std::size_t at = text.find("\nseed: 7\n");
+  ASSERT_NE(at, std::string::npos) << "the shipped scenario's seed line";
+  text.replace(at, 9, "\nseed: 99\n");
+  DatasetOptions file = Options("file.h5");
+  file.episodes = 1;
+  // The copy finds the models where the scenario's relative paths (../models/...) lead.
+  fs::create_directories(dir_ / "scenarios");
+  fs::create_directory_symlink(testing::SourcePath("models"), dir_ / "models");
+  file.scenario_path = (dir_ / "scenarios" / "seed99.yaml").string();
+  std::ofstream(file.scenario_path) << text;
+  ASSERT_TRUE(RunDataset(file).complete);
+  DatasetOptions plain = Options("plain.h5");
+  plain.episodes = 1;
+  ASSERT_TRUE(RunDataset(plain).complete);
+
+  const SeedAttributes f = ReadSeeds(flag.out), g = ReadSeeds(file.out), p = ReadSeeds(plain.out);
+  EXPECT_EQ(f.seed, 99u);
+  EXPECT_EQ(p.seed, 7u);
+  EXPECT_EQ(f.episode_seed, g.episode_seed);
+  EXPECT_NE(f.episode_seed, p.episode_seed);
+  EXPECT_NE(f.regenerate.find(" --seed 99 "), std::string::npos) << f.regenerate;
+  EXPECT_EQ(p.regenerate.find("--seed"), std::string::npos) << p.regenerate;
+  // The same --out with another seed is another dataset.
+  flag.seed = 100;
+  EXPECT_THROW(RunDataset(flag), InputError);
+}
+
 TEST(RegenerateCommand, NamesTheScenarioEpisodesAndImages) {
   EXPECT_EQ(RegenerateCommand("s.yaml", 10, true, "3"),
             "kinecal dataset s.yaml --episodes 10 --images --episode 3 --out episode_3.h5");
   EXPECT_EQ(RegenerateCommand("s.yaml", 10, false, "K"),
             "kinecal dataset s.yaml --episodes 10 --episode K --out episode_K.h5");
+  EXPECT_EQ(RegenerateCommand("s.yaml", 10, false, "K", 42),
+            "kinecal dataset s.yaml --episodes 10 --seed 42 --episode K --out episode_K.h5");
 }
 
 }  // namespace

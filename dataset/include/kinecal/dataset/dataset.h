@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "kinecal/sim/scenario.h"
@@ -23,6 +24,9 @@ struct DatasetOptions {
   std::string scenario_path;
   std::uint64_t episodes = 0;    ///< episodes of the dataset (indices 0 .. episodes-1), 1..kMaxEpisodes
   std::int64_t only = -1;        ///< >= 0: write just this episode (regeneration)
+  /// Replaces the scenario's seed (another dataset from the same scenario, e.g. a validation
+  /// split); the file's `seed` attribute and `regenerate` command carry it.
+  std::optional<std::uint64_t> seed;
   int jobs = 1;
   bool images = false;
   std::string out;               ///< the .h5 file
@@ -44,9 +48,10 @@ struct DatasetOutcome {
 };
 
 /// The command that regenerates episode `k` of a dataset (root attribute `regenerate` holds it
-/// with K for k).
+/// with K for k); `seed`: the --seed the dataset was made with, if any.
 std::string RegenerateCommand(const std::string& scenario_path, std::uint64_t episodes,
-                              bool images, const std::string& k);
+                              bool images, const std::string& k,
+                              std::optional<std::uint64_t> seed = std::nullopt);
 
 /// Runs (or resumes) a dataset. Throws InputError for bad input (scenario, ranges, arguments,
 /// another dataset at `out` without `force`), std::runtime_error for I/O and HDF5 failures.
