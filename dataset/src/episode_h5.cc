@@ -82,6 +82,9 @@ void WriteImages(hid_t session, const SessionImages& images, const ImageSpec& sp
                {images.pose.size(), static_cast<hsize_t>(spec.height),
                 static_cast<hsize_t>(spec.width), 3},
                rgb.data());
+    const std::array<double, 9>& K = images.K.at(c);
+    Doubles(g.get(), spec.cameras[c] + "_K", std::vector<double>(K.begin(), K.end()), {3, 3});
+    Doubles(g.get(), spec.cameras[c] + "_T_W_C", images.T_W_C.at(c), {images.pose.size(), 4, 4});
   }
 }
 

@@ -57,6 +57,9 @@ Episode MakeEpisode(std::size_t n) {
     s.images.pose = {0, 1};
     s.images.time_s = {0.9, 1.9};
     s.images.rgb = {std::vector<std::uint8_t>(2 * 3 * 4 * 3, 7)};
+    s.images.K = {{2.0, 0.0, 1.5, 0.0, 2.0, 1.0, 0.0, 0.0, 1.0}};
+    s.images.T_W_C = {std::vector<double>(2 * 16, 0.25)};
+    s.images.T_W_C[0][16 + 3] = 1.5;  // second picture's x
   }
   return ep;
 }
@@ -181,6 +184,15 @@ TEST_F(EpisodeH5Test, TruthParametersPipelineAndImages) {
   const Info images = DatasetInfo(f.get(), "000012/calibration/images/front");
   EXPECT_EQ(images.dims, (std::vector<hsize_t>{2, 3, 4, 3}));
   EXPECT_EQ(images.type_size, 1u);
+  EXPECT_EQ(DatasetInfo(f.get(), "000012/calibration/images/front_K").dims,
+            (std::vector<hsize_t>{3, 3}));
+  EXPECT_EQ(ReadAll<double>(f.get(), "000012/calibration/images/front_K", H5T_NATIVE_DOUBLE)[2],
+            1.5) << "row-major: cx in row 0, column 2";
+  EXPECT_EQ(DatasetInfo(f.get(), "000012/calibration/images/front_T_W_C").dims,
+            (std::vector<hsize_t>{2, 4, 4}));
+  EXPECT_EQ(
+      ReadAll<double>(f.get(), "000012/calibration/images/front_T_W_C", H5T_NATIVE_DOUBLE)[19],
+      1.5) << "picture-major, then row-major 4x4";
 }
 
 TEST(WriteEpisode, AFailedSimulationKeepsItsStatusAndTruthOnly) {

@@ -128,6 +128,17 @@ def check_episode(name, e, images):
             check(front.shape == (k, 120, 160, 3) and front.dtype == np.uint8,
                   name + "/" + s + ": images/front (K,120,160,3) uint8, got %s" % (front.shape,))
             check(front[()].std() > 5, name + ": pictures are not blank")
+            K = im["front_K"][()]
+            T = im["front_T_W_C"][()]
+            check(K.shape == (3, 3) and K[0, 0] == K[1, 1] and K[0, 2] == 79.5 and K[1, 2] == 59.5,
+                  name + "/" + s + ": images/front_K, square pixels at the centre: %s" % (K,))
+            check(T.shape == (k, 4, 4) and T.dtype == np.float64,
+                  name + "/" + s + ": images/front_T_W_C (K,4,4), got %s" % (T.shape,))
+            R = T[:, :3, :3]
+            check(np.allclose(R @ R.transpose(0, 2, 1), np.eye(3), atol=1e-12) and
+                  np.allclose(np.linalg.det(R), 1.0), name + ": camera rotations are rotations")
+            # The front camera looks at a fixed point: the same pose for every picture.
+            check(np.allclose(T, T[0]), name + ": the fixed front camera does not move")
         else:
             check("images" not in g, name + ": no images without --images")
 
@@ -159,7 +170,7 @@ def main():
         check(f.attrs["scenario"] == text, "root: scenario text")
         check(int(f.attrs["seed"]) == int(re.search(r"^seed: (\d+)", text, re.M).group(1)), "root: seed")
         check(int(f.attrs["episodes"]) == EPISODES, "root: episodes")
-        check(int(f.attrs["layout_version"]) == 1, "root: layout_version")
+        check(int(f.attrs["layout_version"]) == 2, "root: layout_version")
         check(re.match(r"\d+\.\d+\.\d+", f.attrs["kinecal_version"]) is not None, "root: kinecal_version")
         regenerate = f.attrs["regenerate"]
         check("--episode K" in regenerate, "root: regenerate command: " + regenerate)

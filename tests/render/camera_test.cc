@@ -36,6 +36,37 @@ TEST(Camera, ShippedScenarioNamesFrontTopAndCoupler) {
   EXPECT_EQ(cams[3].lookat_body, "r1_coupler");
 }
 
+// The pinhole model of an orbit camera: the lookat point is on the optical axis at `distance`
+// and projects to the image centre; the camera's y axis (image down) points down in the world
+// for a level camera; f follows the vertical field of view; the model is a proper pose.
+TEST(Camera, OrbitModelLooksAtItsPointWithOpenCvAxes) {
+  CameraSpec c;
+  c.lookat_W = Eigen::Vector3d(0.7, -0.2, 0.4);
+  c.distance_m = 3.0;
+  c.azimuth_rad = 90 * kDeg;  // looking along +y
+  c.elevation_rad = -20 * kDeg;
+  c.fovy_rad = 50 * kDeg;
+  const CameraModel m = OrbitCameraModel(c, c.lookat_W, 160, 120);
+  const Eigen::Vector3d p_C = m.T_W_C.inverse() * c.lookat_W;
+  EXPECT_NEAR(p_C.x(), 0.0, kTol);
+  EXPECT_NEAR(p_C.y(), 0.0, kTol);
+  EXPECT_NEAR(p_C.z(), 3.0, kTol);
+  const Eigen::Vector3d uv = m.K * p_C / p_C.z();
+  EXPECT_NEAR(uv.x(), 79.5, kTol);  // centre of a 160-pixel row, pixel centres at integers
+  EXPECT_NEAR(uv.y(), 59.5, kTol);
+  EXPECT_NEAR(m.K(0, 0), 60.0 / std::tan(25 * kDeg), 1e-9);
+  EXPECT_EQ(m.K(0, 0), m.K(1, 1));
+  const Eigen::Matrix3d R = m.T_W_C.rotation();
+  EXPECT_NEAR(R.col(2).y(), std::cos(20 * kDeg), kTol);  // forward: along +y, tilted down
+  EXPECT_NEAR(R.col(2).z(), -std::sin(20 * kDeg), kTol);
+  EXPECT_NEAR(R.col(0).x(), 1.0, kTol);  // right: +x when looking along +y
+  EXPECT_LT(R.col(1).z(), 0.0);          // image down is world down
+  EXPECT_NEAR(R.determinant(), 1.0, kTol);
+  // A point above the lookat point is in the upper half of the picture.
+  const Eigen::Vector3d above = m.T_W_C.inverse() * (c.lookat_W + Eigen::Vector3d(0, 0, 0.5));
+  EXPECT_LT((m.K * above / above.z()).y(), 59.5);
+}
+
 TEST(Camera, DefaultLooksAtTheCellCentreFromAcrossTheBaseLine) {
   const sim::Scenario s = sim::LoadScenario(testing::PaperScenarioPath());
   const CameraSpec c = DefaultCamera(s);

@@ -109,6 +109,66 @@ TEST(CellRenderer, ASceneBuiltBeforehandIsLoadedOnlyWithTheRenderersOptions) {
   EXPECT_EQ(from_scene.Render(front).rgb, own.rgb);
 }
 
+// The camera model says where things are in the picture: points on the arms and the coupler,
+// projected with K and T_W_C, land on the silhouette; a point in the empty air above the cell
+// lands off it. A camera that tracks the coupler moves with it and keeps it in the centre.
+TEST(CellRenderer, TheCameraModelProjectsTheArmsOntoTheirPixels) {
+  PaperCell c;
+  struct Point {
+    const char* what;
+    Eigen::Vector3d p_W;
+    bool on_arm;
+  };
+  const Pose T_W_E1 = c.scenario.robots[0].T_W_M * c.cell.truth[0].Fk(c.cell.home.q1);
+  const Pose T_W_E2 = c.scenario.robots[1].T_W_M * c.cell.truth[1].Fk(c.cell.home.q2);
+  const Point points[] = {
+      {"flange 1", T_W_E1.translation(), true},
+      {"flange 2", T_W_E2.translation(), true},
+      {"base 1, 5 cm up", c.scenario.robots[0].T_W_M * Eigen::Vector3d(0, 0, 0.05), true},
+      {"air above and beside the coupler",
+       0.5 * (T_W_E1.translation() + T_W_E2.translation()) + Eigen::Vector3d(0, 0.7, 0.8), false},
+  };
+  for (const char* name : {"front", "top", "default"}) {
+    SCOPED_TRACE(name);
+    const CameraSpec cam = Camera(c, name);
+    const CameraModel model = c.renderer->Camera(cam);
+    const Image silhouette = c.renderer->RenderSilhouette(cam);
+    const std::vector<bool> mask = NonBlackMask(silhouette);
+    int checked = 0;
+    for (const Point& pt : points) {
+      const Eigen::Vector3d p_C = model.T_W_C.inverse() * pt.p_W;
+      ASSERT_GT(p_C.z(), 0.0) << pt.what << " is in front of the camera";
+      const Eigen::Vector3d uv = model.K * p_C / p_C.z();
+      const int u = static_cast<int>(std::lround(uv.x())), v = static_cast<int>(std::lround(uv.y()));
+      if (u < 1 || v < 1 || u >= silhouette.width - 1 || v >= silhouette.height - 1) continue;
+      ++checked;
+      bool any = false, all = true;  // the pixel and its 8 neighbours
+      for (int dv = -1; dv <= 1; ++dv) {
+        for (int du = -1; du <= 1; ++du) {
+          const bool on = mask[static_cast<std::size_t>((v + dv) * silhouette.width + (u + du))];
+          any = any || on;
+          all = all && on;
+        }
+      }
+      if (pt.on_arm) {
+        EXPECT_TRUE(any) << pt.what << " at (" << u << ", " << v << ")";
+      } else {
+        EXPECT_FALSE(all) << pt.what << " at (" << u << ", " << v << ")";
+        EXPECT_FALSE(mask[static_cast<std::size_t>(v * silhouette.width + u)]) << pt.what;
+      }
+    }
+    EXPECT_GE(checked, 3) << "most points are in view";
+  }
+  const CameraSpec coupler = Camera(c, "coupler");
+  const CameraModel before = c.renderer->Camera(coupler);
+  Eigen::VectorXd q1 = c.cell.home.q1;
+  q1[0] += 0.3;
+  c.renderer->SetJointPositions(q1, c.cell.home.q2);
+  const CameraModel after = c.renderer->Camera(coupler);
+  EXPECT_GT((after.T_W_C.translation() - before.T_W_C.translation()).norm(), 0.05);
+  EXPECT_EQ(after.K, before.K);
+}
+
 TEST(CellRenderer, DifferentCamerasAndPosesGiveDifferentPictures) {
   PaperCell c;
   const Image front = c.renderer->Render(Camera(c, "front"));

@@ -77,6 +77,23 @@ CameraSpec ReadCamera(const sim::Scenario& s, const std::string& name, const YAM
 
 }  // namespace
 
+CameraModel OrbitCameraModel(const CameraSpec& camera, const Eigen::Vector3d& lookat_W, int width,
+                             int height) {
+  const double ca = std::cos(camera.azimuth_rad), sa = std::sin(camera.azimuth_rad);
+  const double ce = std::cos(camera.elevation_rad), se = std::sin(camera.elevation_rad);
+  const Eigen::Vector3d forward(ce * ca, ce * sa, se);
+  const Eigen::Vector3d up(-se * ca, -se * sa, ce);
+  Eigen::Matrix3d R_W_C;
+  R_W_C.col(0) = forward.cross(up);  // right
+  R_W_C.col(1) = -up;                // down
+  R_W_C.col(2) = forward;
+  CameraModel model;
+  model.T_W_C = Pose(R_W_C, lookat_W - camera.distance_m * forward);
+  const double f = 0.5 * height / std::tan(0.5 * camera.fovy_rad);
+  model.K << f, 0.0, 0.5 * width - 0.5, 0.0, f, 0.5 * height - 0.5, 0.0, 0.0, 1.0;
+  return model;
+}
+
 CameraSpec DefaultCamera(const sim::Scenario& s) {
   const Eigen::Vector3d p1 = s.robots[0].T_W_M.translation(), p2 = s.robots[1].T_W_M.translation();
   const double home_z = s.op.T_W_E1_home.translation().z();

@@ -213,6 +213,18 @@ struct CellScene::Data {
     }
   }
 
+  // Where `camera` looks: its fixed point, or the current position of the body it tracks.
+  Eigen::Vector3d Lookat(const CameraSpec& camera) const {
+    if (camera.lookat_body.empty()) return camera.lookat_W;
+    const int body = mj_name2id(model.get(), mjOBJ_BODY, camera.lookat_body.c_str());
+    if (body < 0) {
+      throw RenderError(RenderErrorKind::kModel, "camera '" + camera.name +
+                                                     "': the scene has no body '" +
+                                                     camera.lookat_body + "'");
+    }
+    return sim::VecFromMj(data->xpos + 3 * body);
+  }
+
   mjvGeom* NewGeom() {
     mjvScene* scn = scene.get();
     if (scn->ngeom >= scn->maxgeom) return nullptr;
@@ -347,17 +359,8 @@ struct CellRenderer::Impl {
     mjvCamera cam;
     mjv_defaultCamera(&cam);
     cam.type = mjCAMERA_FREE;
-    if (camera.lookat_body.empty()) {
-      for (int k = 0; k < 3; ++k) cam.lookat[k] = camera.lookat_W[k];
-    } else {
-      const int body = mj_name2id(m, mjOBJ_BODY, camera.lookat_body.c_str());
-      if (body < 0) {
-        throw RenderError(RenderErrorKind::kModel, "camera '" + camera.name +
-                                                       "': the scene has no body '" +
-                                                       camera.lookat_body + "'");
-      }
-      for (int k = 0; k < 3; ++k) cam.lookat[k] = d->xpos[3 * body + k];
-    }
+    const Eigen::Vector3d lookat = cell->Lookat(camera);
+    for (int k = 0; k < 3; ++k) cam.lookat[k] = lookat[k];
     cam.distance = camera.distance_m;
     cam.azimuth = camera.azimuth_rad * kRadToDeg;
     cam.elevation = camera.elevation_rad * kRadToDeg;
@@ -463,6 +466,11 @@ Image CellRenderer::Render(const CameraSpec& camera, const Overlay& overlay) {
 
 Image CellRenderer::RenderSilhouette(const CameraSpec& camera) {
   return impl_->Draw(camera, true, "");
+}
+
+CameraModel CellRenderer::Camera(const CameraSpec& camera) const {
+  const CellScene::Data& cell = *impl_->cell;
+  return OrbitCameraModel(camera, cell.Lookat(camera), cell.options.width, cell.options.height);
 }
 
 const RenderOptions& CellRenderer::options() const { return impl_->cell->options; }

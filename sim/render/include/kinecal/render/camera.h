@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 
+#include "kinecal/se3.h"
 #include "kinecal/sim/scenario.h"
 
 namespace kinecal::render {
@@ -32,6 +33,23 @@ struct CameraSpec {
   double elevation_rad = 0.0;
   double fovy_rad = 0.785398163397448;  ///< 45 degrees
 };
+
+/// What a picture needs for vision: the pinhole model of an orbit camera in OpenCV's convention.
+/// Camera frame C: x right, y down, z forward (the viewing direction); pixel (u, v) = (column,
+/// row from the top), the centre of the top-left pixel at (0, 0). A point p_C projects to
+/// (u, v, 1)^T ~ K p_C. No lens distortion.
+struct CameraModel {
+  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();  ///< intrinsics [pixels]
+  Pose T_W_C;                                        ///< the camera in the world frame W
+};
+
+/// The model of `camera` looking at `lookat_W` (the camera's own lookat_W, or where its
+/// lookat_body is) for width x height pictures: MuJoCo's free camera at the orbit's position
+/// (lookat − distance·forward, forward = (cos el cos az, cos el sin az, sin el), up in the
+/// vertical plane) with square pixels, f = (height / 2) / tan(fovy / 2), principal point at the
+/// image centre.
+CameraModel OrbitCameraModel(const CameraSpec& camera, const Eigen::Vector3d& lookat_W, int width,
+                             int height);
 
 /// The camera looking at the centre of the cell (see the file comment), named "default".
 CameraSpec DefaultCamera(const sim::Scenario& scenario);

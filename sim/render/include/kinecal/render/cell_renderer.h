@@ -114,6 +114,11 @@ class CellRenderer {
   /// view without floor, axes, lights or overlay, through MuJoCo's segmentation rendering.
   Image RenderSilhouette(const CameraSpec& camera);
 
+  /// The pinhole model of the pictures `camera` draws at the current joint values (a camera
+  /// tracking a body moves with it): OrbitCameraModel at this renderer's image size. Throws
+  /// RenderError(kModel) like Render.
+  CameraModel Camera(const CameraSpec& camera) const;
+
   const RenderOptions& options() const;
 
  private:
