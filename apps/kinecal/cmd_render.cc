@@ -1,19 +1,25 @@
 // kinecal render SCENARIO.yaml --out DIR [--camera NAME]... [--size WxH] [--pose K]
 //   [--session calibration|evaluation] [--silhouette] [--msaa N] [--no-overlay] [--no-axes]
 // One PNG per camera (all the scenario's cameras unless --camera is given) of the cell at its
-// start pose, or at stationary pose K of a session (the session is simulated up to that pose).
+// start pose, or at stationary pose K of a session (the session is simulated up to that pose),
+// each with the camera's pinhole model beside it (<picture>.camera.json: K and T_W_C, OpenCV
+// convention, see kinecal/render/camera.h).
 #include <filesystem>
 #include <iostream>
 #include <limits>
 #include <optional>
 
 #include "commands.h"
+#include <nlohmann/json.hpp>
+
+#include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
 #include "kinecal/sim/scenario.h"
 #include "kinecal/sim/simulate.h"
 #include "render_args.h"
 
 #ifdef KINECAL_HAVE_RENDER
+#include "kinecal/render/camera.h"
 #include "kinecal/render/png_io.h"
 #include "kinecal/render/render_error.h"
 #include "kinecal/render/snapshots.h"
@@ -67,6 +73,23 @@ PoseState SimulateToPose(sim::Cell& cell, const sim::Scenario& scenario, const A
   return *state;
 }
 
+// The pinhole model of a picture, for vision tools (OpenCV, COLMAP, ...).
+nlohmann::json CameraJson(const std::string& name, const render::CameraModel& model,
+                          const render::RenderOptions& options) {
+  nlohmann::json K = nlohmann::json::array(), T = nlohmann::json::array();
+  const Eigen::Matrix4d T_W_C = model.T_W_C.matrix();
+  for (int r = 0; r < 3; ++r) K.push_back({model.K(r, 0), model.K(r, 1), model.K(r, 2)});
+  for (int r = 0; r < 4; ++r) T.push_back({T_W_C(r, 0), T_W_C(r, 1), T_W_C(r, 2), T_W_C(r, 3)});
+  return {{"camera", name},
+          {"width", options.width},
+          {"height", options.height},
+          {"K", K},
+          {"T_W_C", T},
+          {"convention", "OpenCV pinhole, no distortion: (u, v, 1) ~ K p_C, u the column and v the "
+                         "row from the top, (0, 0) the centre of the top-left pixel; camera frame "
+                         "x right, y down, z along the view; T_W_C = camera pose in the world"}};
+}
+
 int Run(const Args& args) {
   const sim::Scenario scenario = sim::LoadScenario(args.scenario);
   const render::RenderOptions options = ToRenderOptions(args.render);
@@ -94,6 +117,9 @@ int Run(const Args& args) {
     render::WritePng(path, args.silhouette ? renderer.RenderSilhouette(camera)
                                            : renderer.Render(camera, overlay));
     std::cout << path << "\n";
+    const std::string model_path = path.substr(0, path.size() - 4) + ".camera.json";
+    WriteFileAtomic(model_path,
+                    CameraJson(camera.name, renderer.Camera(camera), options).dump(2) + "\n");
   }
   return kExitOk;
 }

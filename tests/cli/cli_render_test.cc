@@ -2,6 +2,8 @@
 // messages.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
 
 #include "cli_run.h"
@@ -32,7 +34,32 @@ TEST(CliRender, OnePngPerCameraAtTheStartPose) {
     const render::Image im = render::ReadPng(out + "/" + cam + ".png");
     EXPECT_EQ(im.width, 96) << cam;
     EXPECT_EQ(im.height, 72) << cam;
+    // Beside each picture, its camera's pinhole model.
+    const nlohmann::json model =
+        nlohmann::json::parse(kinecal::ReadFile(out + "/" + cam + ".camera.json"));
+    EXPECT_EQ(model["camera"], cam);
+    EXPECT_EQ(model["width"], 96);
+    EXPECT_EQ(model["K"][0][2].get<double>(), 47.5) << cam;
+    EXPECT_EQ(model["K"][1][2].get<double>(), 35.5) << cam;
+    EXPECT_EQ(model["K"][0][0].get<double>(), model["K"][1][1].get<double>()) << cam;
+    Eigen::Matrix4d T;
+    for (int row = 0; row < 4; ++row) {
+      for (int col = 0; col < 4; ++col) T(row, col) = model["T_W_C"][row][col].get<double>();
+    }
+    EXPECT_TRUE((T.topLeftCorner<3, 3>() * T.topLeftCorner<3, 3>().transpose())
+                    .isApprox(Eigen::Matrix3d::Identity(), 1e-12)) << cam;
+    EXPECT_EQ(T.row(3), Eigen::RowVector4d(0, 0, 0, 1)) << cam;
   }
+  // The front camera looks at its lookat point (scenario: [0.7, 0, 0.5]) along its view axis.
+  const nlohmann::json front =
+      nlohmann::json::parse(kinecal::ReadFile(out + "/front.camera.json"));
+  Eigen::Vector3d z, p;
+  for (int row = 0; row < 3; ++row) {
+    z[row] = front["T_W_C"][row][2].get<double>();
+    p[row] = front["T_W_C"][row][3].get<double>();
+  }
+  const Eigen::Vector3d to_lookat = Eigen::Vector3d(0.7, 0.0, 0.5) - p;
+  EXPECT_NEAR(to_lookat.normalized().dot(z), 1.0, 1e-12);
 }
 
 TEST(CliRender, StationaryPoseKAndSilhouette) {
