@@ -47,16 +47,27 @@ TEST(ParallelFor, AnItemReturningFalseStopsThePool) {
   EXPECT_EQ(calls, 10);
 }
 
+// An exception stops the pool and is rethrown. With one thread that is exact (items after the
+// throwing one never start); with two, the other thread may take items until it sees the stop
+// (with trivial items it once took all of them under ASan), so only the rethrow is certain.
 TEST(ParallelFor, TheFirstExceptionIsRethrownAfterTheThreadsFinish) {
   std::atomic<int> calls{0};
-  EXPECT_THROW(ParallelFor(1000, 2,
-                           [&](std::size_t k) -> bool {
-                             ++calls;
-                             if (k == 3) throw std::runtime_error("item 3");
-                             return true;
-                           }),
-               std::runtime_error);
-  EXPECT_LT(calls, 1000);
+  auto item = [&](std::size_t k) -> bool {
+    ++calls;
+    if (k == 3) throw std::runtime_error("item 3");
+    return true;
+  };
+  EXPECT_THROW(ParallelFor(1000, 1, item), std::runtime_error);
+  EXPECT_EQ(calls, 4);
+  calls = 0;
+  try {
+    ParallelFor(1000, 2, item);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "item 3");
+  }
+  EXPECT_GE(calls, 4);  // items 0..3 ran
+  EXPECT_LE(calls, 1000);
 }
 
 }  // namespace
