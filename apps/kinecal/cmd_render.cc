@@ -9,11 +9,12 @@
 #include <limits>
 #include <optional>
 
-#include "commands.h"
 #include <nlohmann/json.hpp>
 
+#include "commands.h"
 #include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
+#include "kinecal/result_json.h"
 #include "kinecal/sim/scenario.h"
 #include "kinecal/sim/simulate.h"
 #include "render_args.h"
@@ -76,15 +77,13 @@ PoseState SimulateToPose(sim::Cell& cell, const sim::Scenario& scenario, const A
 // The pinhole model of a picture, for vision tools (OpenCV, COLMAP, ...).
 nlohmann::json CameraJson(const std::string& name, const render::CameraModel& model,
                           const render::RenderOptions& options) {
-  nlohmann::json K = nlohmann::json::array(), T = nlohmann::json::array();
-  const Eigen::Matrix4d T_W_C = model.T_W_C.matrix();
+  nlohmann::json K = nlohmann::json::array();
   for (int r = 0; r < 3; ++r) K.push_back({model.K(r, 0), model.K(r, 1), model.K(r, 2)});
-  for (int r = 0; r < 4; ++r) T.push_back({T_W_C(r, 0), T_W_C(r, 1), T_W_C(r, 2), T_W_C(r, 3)});
   return {{"camera", name},
           {"width", options.width},
           {"height", options.height},
           {"K", K},
-          {"T_W_C", T},
+          {"T_W_C", PoseToJson(model.T_W_C)},
           {"convention", "OpenCV pinhole, no distortion: (u, v, 1) ~ K p_C, u the column and v the "
                          "row from the top, (0, 0) the centre of the top-left pixel; camera frame "
                          "x right, y down, z along the view; T_W_C = camera pose in the world"}};

@@ -142,12 +142,7 @@ void Render(Pictures& p, const std::vector<Snapshot>& snapshots,
     s.images.T_W_C.assign(p.cameras.size(), {});
     s.images.K.clear();
     for (const render::CameraSpec& camera : p.cameras) {
-      const Eigen::Matrix3d K = renderer->Camera(camera).K;  // the same for every picture
-      std::array<double, 9> k{};
-      for (int r = 0; r < 3; ++r) {
-        for (int c = 0; c < 3; ++c) k[3 * r + c] = K(r, c);
-      }
-      s.images.K.push_back(k);
+      s.images.K.push_back(renderer->Camera(camera).K);  // the same for every picture
     }
   }
   for (const Snapshot& snap : snapshots) {
@@ -158,10 +153,7 @@ void Render(Pictures& p, const std::vector<Snapshot>& snapshots,
     for (std::size_t c = 0; c < p.cameras.size(); ++c) {
       const render::Image image = renderer->Render(p.cameras[c]);
       images.rgb[c].insert(images.rgb[c].end(), image.rgb.begin(), image.rgb.end());
-      const Eigen::Matrix4d T_W_C = renderer->Camera(p.cameras[c]).T_W_C.matrix();
-      for (int r = 0; r < 4; ++r) {
-        for (int k = 0; k < 4; ++k) images.T_W_C[c].push_back(T_W_C(r, k));
-      }
+      images.T_W_C[c].push_back(renderer->Camera(p.cameras[c]).T_W_C);
     }
   }
 }

@@ -19,14 +19,18 @@ constexpr hsize_t kChunkElements = 65536;
 
 const char* const kSessionNames[2] = {"calibration", "evaluation"};
 
-std::vector<double> Matrix(const Pose& pose) {
-  const Eigen::Matrix4d m = pose.matrix();
-  std::vector<double> v(16);
-  for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) v[4 * r + c] = m(r, c);
+// The entries of a fixed-size matrix, row after row (how the file stores matrices).
+template <typename Derived>
+std::vector<double> RowMajor(const Eigen::MatrixBase<Derived>& m) {
+  std::vector<double> v;
+  v.reserve(static_cast<std::size_t>(m.size()));
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    for (Eigen::Index c = 0; c < m.cols(); ++c) v.push_back(m(r, c));
   }
   return v;
 }
+
+std::vector<double> Matrix(const Pose& pose) { return RowMajor(pose.matrix()); }
 
 void Doubles(hid_t g, const std::string& name, const std::vector<double>& v,
              std::vector<hsize_t> dims = {}) {
@@ -82,9 +86,13 @@ void WriteImages(hid_t session, const SessionImages& images, const ImageSpec& sp
                {images.pose.size(), static_cast<hsize_t>(spec.height),
                 static_cast<hsize_t>(spec.width), 3},
                rgb.data());
-    const std::array<double, 9>& K = images.K.at(c);
-    Doubles(g.get(), spec.cameras[c] + "_K", std::vector<double>(K.begin(), K.end()), {3, 3});
-    Doubles(g.get(), spec.cameras[c] + "_T_W_C", images.T_W_C.at(c), {images.pose.size(), 4, 4});
+    Doubles(g.get(), spec.cameras[c] + "_K", RowMajor(images.K.at(c)), {3, 3});
+    std::vector<double> poses;
+    for (const Pose& T_W_C : images.T_W_C.at(c)) {
+      const std::vector<double> m = Matrix(T_W_C);
+      poses.insert(poses.end(), m.begin(), m.end());
+    }
+    Doubles(g.get(), spec.cameras[c] + "_T_W_C", poses, {images.T_W_C.at(c).size(), 4, 4});
   }
 }
 

@@ -57,9 +57,11 @@ Episode MakeEpisode(std::size_t n) {
     s.images.pose = {0, 1};
     s.images.time_s = {0.9, 1.9};
     s.images.rgb = {std::vector<std::uint8_t>(2 * 3 * 4 * 3, 7)};
-    s.images.K = {{2.0, 0.0, 1.5, 0.0, 2.0, 1.0, 0.0, 0.0, 1.0}};
-    s.images.T_W_C = {std::vector<double>(2 * 16, 0.25)};
-    s.images.T_W_C[0][16 + 3] = 1.5;  // second picture's x
+    Eigen::Matrix3d K;
+    K << 2.0, 0.0, 1.5, 0.0, 2.0, 1.0, 0.0, 0.0, 1.0;
+    s.images.K = {K};
+    s.images.T_W_C = {{Pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.25, 0.25, 0.25)),
+                       Pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(1.5, 0.25, 0.25))}};
   }
   return ep;
 }

@@ -153,20 +153,15 @@ TEST_F(EpisodeTest, PicturesOfEveryStationaryPose) {
     // Each camera's model: square pixels at the centre of the spec's size, one proper camera
     // pose per picture, all looking at the cell from above the floor.
     ASSERT_EQ(images.K.size(), spec_->images.cameras.size());
-    EXPECT_EQ(images.K[0][0], images.K[0][4]);
-    EXPECT_EQ(images.K[0][2], 0.5 * spec_->images.width - 0.5);
-    EXPECT_EQ(images.K[0][5], 0.5 * spec_->images.height - 0.5);
+    EXPECT_EQ(images.K[0](0, 0), images.K[0](1, 1));
+    EXPECT_EQ(images.K[0](0, 2), 0.5 * spec_->images.width - 0.5);
+    EXPECT_EQ(images.K[0](1, 2), 0.5 * spec_->images.height - 0.5);
     ASSERT_EQ(images.T_W_C.size(), spec_->images.cameras.size());
-    ASSERT_EQ(images.T_W_C[0].size(), images.pose.size() * 16);
-    for (std::size_t k = 0; k < images.pose.size(); ++k) {
-      const double* T = images.T_W_C[0].data() + 16 * k;
-      Eigen::Matrix3d R;
-      for (int r = 0; r < 3; ++r) {
-        for (int c = 0; c < 3; ++c) R(r, c) = T[4 * r + c];
-      }
-      EXPECT_NEAR(R.determinant(), 1.0, 1e-12);
-      EXPECT_GT(T[11], 0.0) << "camera above the floor";
-      EXPECT_EQ(T[15], 1.0);
+    ASSERT_EQ(images.T_W_C[0].size(), images.pose.size());
+    for (const Pose& T_W_C : images.T_W_C[0]) {
+      EXPECT_NEAR(T_W_C.rotation().determinant(), 1.0, 1e-12);
+      EXPECT_GT(T_W_C.translation().z(), 0.0) << "camera above the floor";
+      EXPECT_EQ(T_W_C.matrix()(3, 3), 1.0);
     }
   }
 }

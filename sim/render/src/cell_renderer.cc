@@ -344,7 +344,6 @@ struct CellRenderer::Impl {
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
 
-
   Image Draw(const CameraSpec& camera, bool silhouette, const std::string& text) {
     const std::lock_guard<std::mutex> one_renderer(GlMutex());
     gl.MakeCurrent();

@@ -38,10 +38,10 @@ struct SessionImages {
   /// top-down.
   std::vector<std::vector<std::uint8_t>> rgb;
   /// Per camera, the pinhole model of its pictures (OpenCV convention, kinecal/render/camera.h):
-  /// the intrinsics (3x3, row-major) and the camera pose T_W_C of every picture (pose.size() x
-  /// 4x4, row-major; a camera tracking a body moves with it).
-  std::vector<std::array<double, 9>> K;
-  std::vector<std::vector<double>> T_W_C;
+  /// the intrinsics and the camera pose T_W_C of every picture (a camera tracking a body moves
+  /// with it).
+  std::vector<Eigen::Matrix3d> K;
+  std::vector<std::vector<Pose>> T_W_C;
 };
 
 struct EpisodeSession {
