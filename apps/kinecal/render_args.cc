@@ -54,6 +54,13 @@ int PictureSession::Start(const std::string& command, const sim::Scenario& scena
                           sim::SimulateOptions* options) {
   if (!args.snapshots && args.frames_fps <= 0.0) return kExitOk;
 #ifdef KINECAL_HAVE_RENDER
+  if (args.frames_fps > render::kMaxFrameRateHz) {
+    char got[32];
+    std::snprintf(got, sizeof got, "%g", args.frames_fps);
+    throw InputError("command line", 0, "--frames",
+                     "at most " + std::to_string(static_cast<int>(render::kMaxFrameRateHz)) +
+                         " frames per simulated second, got " + got);
+  }
   render::SnapshotOptions so;
   so.dir = out_dir;
   so.render = ToRenderOptions(args.render);

@@ -39,7 +39,7 @@ bool WriteAll(int fd, const std::string& content) {
 void WriteFileAtomic(const std::string& path, const std::string& content) {
   // A unique temporary name beside the target (same file system, so rename is atomic), so that
   // two writers of one path never write into each other's temporary file.
-  std::string pattern = path + ".tmp-XXXXXX";
+  std::string pattern = path + kTemporarySuffix;
   std::vector<char> name(pattern.begin(), pattern.end());
   name.push_back('\0');
   const int fd = ::mkstemp(name.data());
@@ -57,6 +57,12 @@ void WriteFileAtomic(const std::string& path, const std::string& content) {
     std::remove(tmp.c_str());
     throw InputError(path, 0, "", "cannot rename temporary file: " + err);
   }
+}
+
+bool IsTemporaryName(const std::string& file_name) {
+  const std::string prefix(kTemporarySuffix, std::strlen(kTemporarySuffix) - 6);  // ".tmp-"
+  const std::size_t n = file_name.size();
+  return n > prefix.size() + 6 && file_name.compare(n - 6 - prefix.size(), prefix.size(), prefix) == 0;
 }
 
 std::string ReadFile(const std::string& path) {

@@ -26,4 +26,19 @@ bool ParseFiniteDouble(std::string_view field, double* value) {
   return res.ec == std::errc() && res.ptr == end && std::isfinite(*value);
 }
 
+bool IsPlainName(std::string_view name) {
+  if (name.empty() || name.size() > kMaxNameLength || name.front() == '.') return false;
+  for (const char c : name) {
+    const bool plain = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                       c == '_' || c == '-' || c == '.';
+    if (!plain) return false;
+  }
+  return true;
+}
+
+const char* PlainNameRule() {
+  return "a name becomes a file name: 1 to 64 of the letters A-Z a-z, digits, '_', '-' and '.', "
+         "not starting with '.'";
+}
+
 }  // namespace kinecal

@@ -14,6 +14,7 @@
 #include "kinecal/dataset/episode_h5.h"
 #include "kinecal/dataset/ranges.h"
 #include "kinecal/input_error.h"
+#include "kinecal/process.h"
 #include "kinecal/sim/experiment.h"
 #include "kinecal/study/h5.h"
 #include "kinecal/study/parallel.h"
@@ -109,7 +110,7 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
 std::string RegenerateCommand(const std::string& scenario_path, std::uint64_t episodes,
                               bool images, const std::string& k,
                               std::optional<std::uint64_t> seed) {
-  return "kinecal dataset " + scenario_path + " --episodes " + std::to_string(episodes) +
+  return "kinecal dataset " + ShellWord(scenario_path) + " --episodes " + std::to_string(episodes) +
          (seed ? " --seed " + std::to_string(*seed) : "") + (images ? " --images" : "") +
          " --episode " + k + " --out episode_" + k + ".h5";
 }
@@ -176,7 +177,8 @@ DatasetOutcome RunDataset(const DatasetOptions& o) {
   fs::create_directories(parts);
   if (!fs::exists(run_file)) WriteFileAtomic(run_file, signature + "\n");
   for (const fs::directory_entry& e : fs::directory_iterator(parts)) {
-    if (e.path().extension() == ".tmp") fs::remove(e.path());  // a killed run's episode in flight
+    // A killed run's episode in flight (h5::WriteFileAtomic's PART.h5.tmp-XXXXXX).
+    if (IsTemporaryName(e.path().filename().string())) fs::remove(e.path());
   }
 
   std::vector<std::uint64_t> indices;

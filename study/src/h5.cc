@@ -1,7 +1,15 @@
 #include "kinecal/study/h5.h"
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <stdexcept>
+#include <vector>
+
+#include "kinecal/atomic_file.h"
 
 namespace kinecal::study::h5 {
 
@@ -34,19 +42,47 @@ hid_t CreateGroup(hid_t parent, const std::string& name) {
   return H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT);
 }
 
+namespace {
+
+// Creates a new HDF5 file under a unique temporary name beside `path` (same file system, so the
+// rename is atomic) and returns it with its name. The name is made by mkstemp and the file is
+// created by HDF5 with H5F_ACC_EXCL (O_CREAT | O_EXCL), which never follows a symlink or opens a
+// file someone else made: a name taken between the two is given up for another.
+hid_t CreateUniqueTemporary(const std::string& path, std::string* tmp) {
+  constexpr int kAttempts = 8;
+  for (int attempt = 0; attempt < kAttempts; ++attempt) {
+    std::string pattern = path + kTemporarySuffix;
+    std::vector<char> name(pattern.begin(), pattern.end());
+    name.push_back('\0');
+    const int fd = ::mkstemp(name.data());
+    if (fd < 0) {
+      throw std::runtime_error("cannot create a temporary file beside it: " +
+                               std::string(std::strerror(errno)));
+    }
+    ::close(fd);
+    *tmp = name.data();
+    ::unlink(tmp->c_str());
+    const hid_t file = H5Fcreate(tmp->c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT);
+    if (file >= 0) return file;
+  }
+  throw std::runtime_error("HDF5: creating a temporary file beside it failed");
+}
+
+}  // namespace
+
 void WriteFileAtomic(const std::string& path, const std::function<void(hid_t file)>& write) {
-  const std::string tmp = path + ".tmp";
+  std::string tmp;
   try {
-    Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
-                "creating " + tmp);
+    Handle file(CreateUniqueTemporary(path, &tmp), H5Fclose, "creating " + path + ".tmp-*");
     write(file.get());
   } catch (const std::runtime_error& e) {
-    std::remove(tmp.c_str());
+    if (!tmp.empty()) std::remove(tmp.c_str());
     throw std::runtime_error(path + ": " + e.what());
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
     std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot rename " + tmp);
+    throw std::runtime_error(path + ": cannot rename " + tmp + ": " + reason);
   }
 }
 

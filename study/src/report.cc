@@ -1,7 +1,5 @@
 #include "kinecal/study/report.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -33,29 +31,31 @@ std::string Fmt(double x) {
   return buf;
 }
 
-// `s` in single quotes, each quote inside replaced by `escaped` ('' for gnuplot, '\'' for sh).
-std::string SingleQuoted(const std::string& s, const std::string& escaped) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      out += escaped;
-    } else {
-      out += c;
-    }
-  }
-  return out + "'";
+// A control character (0x00-0x1f, 0x7f) as a space: in a data file it would end a line or a
+// field, in a script a command.
+char Printable(char c) {
+  const auto u = static_cast<unsigned char>(c);
+  return (u < 0x20 || u == 0x7f) ? ' ' : c;
 }
 
-std::string GpQuote(const std::string& s) { return SingleQuoted(s, "''"); }
-
-// A data-file token: double-quoted, without quotes or whitespace inside.
+// A data-file token: double-quoted, without quotes, whitespace or control characters inside.
 std::string DataToken(const std::string& s) {
   std::string out = "\"";
-  for (char c : s) out += (c == '"' || c == ' ' || c == '\t') ? '_' : c;
+  for (char c : s) {
+    c = Printable(c);
+    out += (c == '"' || c == ' ') ? '_' : c;
+  }
   return out + "\"";
 }
 
-std::string ShellQuote(const std::string& s) { return SingleQuoted(s, "'\\''"); }
+// A comment line of a data file: control characters as spaces.
+std::string DataComment(const std::string& s) {
+  std::string out = "# ";
+  for (char c : s) out += Printable(c);
+  return out + "\n";
+}
+
+std::string GpQuote(const std::string& s) { return GnuplotString(s); }
 
 const char* kTerminal =
     "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) { set terminal pngcairo size 900,520 noenhanced } "
@@ -97,7 +97,7 @@ std::vector<std::pair<std::string, std::string>> WritePlotScript(
     double lo = INFINITY, hi = -INFINITY;
     const std::size_t series = per_point ? points.size() : 1;
     for (std::size_t p = 0; p < series; ++p) {
-      text += "# " + (per_point ? DescribeOverrides(points[p].sweep) : std::string("all points")) + "\n";
+      text += DataComment(per_point ? DescribeOverrides(points[p].sweep) : std::string("all points"));
       for (const TrialRow& r : rows) {
         if (!r.ok() || (per_point && static_cast<std::size_t>(r.point) != p)) continue;
         const double x = r.numbers[m];
@@ -135,27 +135,16 @@ std::vector<std::pair<std::string, std::string>> WritePlotScript(
 
 }  // namespace
 
-bool FindExecutable(const std::string& name, std::string* path) {
-  if (name.empty()) return false;
-  if (name.find('/') != std::string::npos) {
-    if (::access(name.c_str(), X_OK) != 0) return false;
-    *path = name;
-    return true;
-  }
-  const char* env = std::getenv("PATH");
-  std::string dirs = env ? env : "";
-  std::size_t start = 0;
-  while (start <= dirs.size()) {
-    const std::size_t end = std::min(dirs.find(':', start), dirs.size());
-    const std::string dir = dirs.substr(start, end - start);
-    const std::string candidate = (dir.empty() ? std::string(".") : dir) + "/" + name;
-    if (::access(candidate.c_str(), X_OK) == 0) {
-      *path = candidate;
-      return true;
+std::string GnuplotString(const std::string& text) {
+  std::string out = "'";
+  for (const char c : text) {
+    if (c == '\'') {
+      out += "''";
+    } else {
+      out += Printable(c);
     }
-    start = end + 1;
   }
-  return false;
+  return out + "'";
 }
 
 std::string WriteReport(const std::string& dir, const ReportInput& in,
@@ -219,9 +208,9 @@ std::string WriteReport(const std::string& dir, const ReportInput& in,
     const fs::path plots = fs::path(dir) / "plots";
     fs::create_directories(plots);
     const auto pngs = WritePlotScript(plots, in, rows, points);
-    const std::string cmd = "cd " + ShellQuote(plots.string()) + " && " + ShellQuote(gnuplot) +
-                            " plots.gp > gnuplot.log 2>&1";
-    const int rc = std::system(cmd.c_str());
+    const std::string log = (plots / "gnuplot.log").string();
+    std::remove(log.c_str());  // the log of this run only
+    const int rc = RunProgram({gnuplot, "plots.gp"}, {plots.string(), log});
     if (rc != 0) {
       md += "gnuplot failed (see plots/gnuplot.log); plots may be missing.\n";
     }

@@ -196,6 +196,10 @@ std::vector<std::pair<int, int>> ShardKeys(int points, int trials, int index, in
 
 StudyPlan PlanStudy(const StudySpec& spec) {
   if (spec.trials < 1) throw InputError("--trials", 0, "", "needs at least 1 trial per point");
+  if (spec.trials > kMaxTrialsPerPoint) {
+    throw InputError("--trials", 0, "", "at most " + std::to_string(kMaxTrialsPerPoint) +
+                                            " trials per point, got " + std::to_string(spec.trials));
+  }
   if (spec.shard_count < 1 || spec.shard_index < 0 || spec.shard_index >= spec.shard_count) {
     throw InputError("--shard", 0, "",
                      "expected I/N with 0 <= I < N, got " + std::to_string(spec.shard_index) + "/" +
@@ -224,6 +228,18 @@ StudyPlan PlanStudy(const StudySpec& spec) {
     plan.axes = spec.sweeps;
   }
   const std::size_t n_points = GridSize(plan.axes);
+  if (n_points > kMaxSweepPoints) {
+    throw InputError("--sweep", 0, "", "at most " + std::to_string(kMaxSweepPoints) +
+                                           " sweep points (the grid of the --sweep values), got " +
+                                           (n_points == kGridTooLarge ? std::string("more")
+                                                                      : std::to_string(n_points)));
+  }
+  if (static_cast<long long>(n_points) * spec.trials > kMaxStudyTrials) {
+    throw InputError("--trials", 0, "", "at most " + std::to_string(kMaxStudyTrials) +
+                                            " trials in a study, got " +
+                                            std::to_string(n_points) + " points x " +
+                                            std::to_string(spec.trials));
+  }
   for (std::size_t p = 0; p < n_points; ++p) {
     const std::vector<Override> coords = GridPoint(plan.axes, p);
     std::string text;

@@ -155,7 +155,11 @@ Override ParseSetArg(const std::string& arg, const std::string& option) {
 
 std::size_t GridSize(const std::vector<SweepAxis>& axes) {
   std::size_t n = 1;
-  for (const SweepAxis& a : axes) n *= a.values.size();
+  for (const SweepAxis& a : axes) {
+    if (a.values.empty()) return 0;
+    if (n > kGridTooLarge / a.values.size()) return kGridTooLarge;
+    n *= a.values.size();
+  }
   return n;
 }
 

@@ -119,5 +119,55 @@ TEST(CliRender, BadInputExitsWithTwoAndSaysWhy) {
   EXPECT_NE(r.output.find("unknown camera 'side'"), std::string::npos) << r.output;
 }
 
+// `scenario` with its cameras: section replaced by `cameras_yaml`, as NAME.yaml.
+std::string WithCameras(const std::string& scenario, const std::string& cameras_yaml,
+                        const std::string& name) {
+  std::string text = ReadFile(scenario);
+  const std::size_t start = text.find("\ncameras:");
+  if (start != std::string::npos) {
+    std::size_t end = start + 1;
+    while ((end = text.find('\n', end)) != std::string::npos && end + 1 < text.size() &&
+           (text[end + 1] == ' ' || text[end + 1] == '-')) {
+      ++end;
+    }
+    text.erase(start + 1, end == std::string::npos ? std::string::npos : end - start);
+  }
+  const std::string path = ::testing::TempDir() + "/" + name + ".yaml";
+  WriteFileAtomic(path, text + cameras_yaml);
+  return path;
+}
+
+// A camera name becomes file names: one that leads out of --out is exit 2 naming the field, for
+// render, simulate --snapshots and --frames, and nothing is written anywhere.
+TEST(CliRender, ACameraNameCannotWriteOutsideOut) {
+  const std::string root = OutDir("cli_render_escape");
+  const std::string out = root + "/a/b/out";
+  fs::create_directories(root + "/a/b");
+  const std::string scenario = WithCameras(
+      ShortPaper("cli_render_escape_base"),
+      "cameras:\n  ../../escaped_cam: {lookat_m: [0.7, 0, 0.5], distance_m: 2}\n", "cli_render_escape");
+  for (const std::string& command :
+       {"render " + scenario + " --out " + out + " --size 32x24 --msaa 0",
+        "simulate " + scenario + " --out " + out + " --snapshots --size 32x24",
+        "simulate " + scenario + " --out " + out + " --frames 2 --size 32x24"}) {
+    const auto r = RunKinecalCli(command);
+    EXPECT_EQ(r.exit_code, 2) << command << "\n" << r.output;
+    EXPECT_NE(r.output.find("cameras.../../escaped_cam"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("file name"), std::string::npos) << r.output;
+    for (const auto& e : fs::recursive_directory_iterator(root)) {
+      EXPECT_EQ(e.path().filename().string().find("escaped_cam"), std::string::npos) << e.path();
+    }
+  }
+}
+
+TEST(CliRender, FramesPerSecondAreBounded) {
+  const std::string out = OutDir("cli_render_frames");
+  const auto r = RunKinecalCli("simulate " + kPaper + " --out " + out + " --frames 100000");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--frames"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("at most 60 frames per simulated second"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out + "/frames"));
+}
+
 }  // namespace
 }  // namespace kinecal

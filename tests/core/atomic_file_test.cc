@@ -57,6 +57,26 @@ TEST(AtomicFileTest, AFailedWriteNamesThePathAndLeavesNothing) {
   EXPECT_EQ(entries, 1);
 }
 
+TEST(AtomicFileTest, TemporaryNamesAreThoseOfTheMkstempPattern) {
+  EXPECT_TRUE(IsTemporaryName("results.h5.tmp-a1B2c3"));
+  EXPECT_TRUE(IsTemporaryName("x.tmp-XXXXXX"));
+  for (const char* other : {"results.h5", "results.h5.tmp", "x.tmp-abc", "x.tmp-abcdefg", ".tmp-abcdef",
+                            "episode_000001.h5", "tmp-abcdef"}) {
+    EXPECT_FALSE(IsTemporaryName(other)) << other;
+  }
+}
+
+TEST(AtomicFileTest, ASymlinkAtTheTargetIsReplacedNotFollowed) {
+  const std::string dir = testing::FreshTempDir("atomic_file_symlink");
+  const std::string victim = dir + "/victim", path = dir + "/out.txt";
+  WriteFileAtomic(victim, "keep");
+  fs::create_symlink(victim, path);
+  WriteFileAtomic(path, "new");
+  EXPECT_EQ(ReadFile(victim), "keep");
+  EXPECT_FALSE(fs::is_symlink(path));
+  EXPECT_EQ(ReadFile(path), "new");
+}
+
 TEST(AtomicFileTest, ReadingAMissingFileNamesIt) {
   const std::string path = testing::FreshTempDir("atomic_file_missing") + "/absent.csv";
   try {

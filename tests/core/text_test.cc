@@ -33,5 +33,19 @@ TEST(TextTest, ParseFiniteDoubleAcceptsWholeNumbersOnly) {
   }
 }
 
+TEST(TextTest, IsPlainNameAcceptsOnlyNamesThatStayOneFileInTheFolder) {
+  for (const char* good : {"front", "coupler_cam", "cam-2", "a.b", "A9", "x"}) {
+    EXPECT_TRUE(IsPlainName(good)) << good;
+  }
+  for (const char* bad : {"", ".", "..", "../../escaped_cam", "a/b", "/abs", ".hidden", "a b",
+                          "a\\b", "frame_%05d", "x\ny", "tab\there", "$(touch x)", "`id`",
+                          "na\xc3\xafve"}) {
+    EXPECT_FALSE(IsPlainName(bad)) << bad;
+  }
+  EXPECT_TRUE(IsPlainName(std::string(kMaxNameLength, 'a')));
+  EXPECT_FALSE(IsPlainName(std::string(kMaxNameLength + 1, 'a')));
+  EXPECT_NE(std::string(PlainNameRule()).find("64"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace kinecal

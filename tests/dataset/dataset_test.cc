@@ -179,5 +179,11 @@ TEST(RegenerateCommand, NamesTheScenarioEpisodesAndImages) {
             "kinecal dataset s.yaml --episodes 10 --seed 42 --episode K --out episode_K.h5");
 }
 
+TEST(RegenerateCommand, AScenarioPathThatAShellWouldParseIsQuoted) {
+  // The command is for a person to paste: a path with shell syntax in it stays one word.
+  EXPECT_EQ(RegenerateCommand("my cell; rm -rf x.yaml", 2, false, "0"),
+            "kinecal dataset 'my cell; rm -rf x.yaml' --episodes 2 --episode 0 --out episode_0.h5");
+}
+
 }  // namespace
 }  // namespace kinecal::dataset

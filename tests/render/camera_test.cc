@@ -124,5 +124,25 @@ TEST(Camera, MalformedEntriesAreInputErrorsWithTheLine) {
   }
 }
 
+// A camera's name becomes file names (NAME.png, snapshots/..._NAME.png, frames/SESSION/NAME/):
+// one that could leave the output folder, or is not a plain file name, is refused at its line.
+TEST(Camera, ANameThatIsNotAPlainFileNameIsRefusedAtItsLine) {
+  for (const char* name : {"../../escaped_cam", "sub/cam", "'..'", "\".hidden\"", "\"a b\"",
+                           "\"frame_%05d\"", "\"x\\ny\""}) {
+    const std::string yaml =
+        std::string("cameras:\n  ok: {lookat_m: [0, 0, 0], distance_m: 1}\n  ") + name +
+        ": {lookat_m: [0, 0, 0], distance_m: 1}\n";
+    try {
+      ScenarioCameras(WithCameras(yaml));
+      ADD_FAILURE() << "accepted: " << name;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "cams.yaml");
+      EXPECT_GT(e.line(), 0) << name;
+      EXPECT_EQ(e.field().rfind("cameras.", 0), 0u) << e.field();
+      EXPECT_NE(std::string(e.what()).find("file name"), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace kinecal::render

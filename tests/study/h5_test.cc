@@ -2,18 +2,33 @@
 #include "kinecal/study/h5.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "kinecal/atomic_file.h"
 
 namespace kinecal::study::h5 {
 namespace {
 
 std::string TempPath(const std::string& name) {
   return ::testing::TempDir() + "h5_test_" + std::to_string(::getpid()) + "_" + name;
+}
+
+// The number of temporary files (kinecal::IsTemporaryName) beside `path`.
+int Temporaries(const std::string& path) {
+  const std::filesystem::path p(path);
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(p.parent_path())) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(p.filename().string(), 0) == 0 && IsTemporaryName(name)) ++n;
+  }
+  return n;
 }
 
 std::string Bytes(const std::string& path) {
@@ -60,14 +75,34 @@ TEST(H5, WriteFileAtomicLeavesNoFileWhenTheWriterFails) {
                                }),
                std::runtime_error);
   EXPECT_FALSE(std::ifstream(path).good());
-  EXPECT_FALSE(std::ifstream(path + ".tmp").good());
+  EXPECT_EQ(Temporaries(path), 0);
   WriteFileAtomic(path, [](hid_t file) { WriteAttribute(file, "a", "1"); });
   Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open");
   std::string value;
   EXPECT_TRUE(ReadAttribute(f.get(), "a", &value));
   EXPECT_EQ(value, "1");
-  EXPECT_FALSE(std::ifstream(path + ".tmp").good());
+  EXPECT_EQ(Temporaries(path), 0);
   std::remove(path.c_str());
+}
+
+// A symlink planted where a temporary file or the result goes: the file it points to is never
+// written, and the result is a new regular file.
+TEST(H5, WriteFileAtomicNeverWritesThroughASymlink) {
+  const std::string path = TempPath("symlink.h5"), victim = TempPath("victim");
+  { std::ofstream(victim) << "keep"; }
+  for (const std::string& link : {path + ".tmp", path + ".tmp-000000", path}) {
+    std::remove(link.c_str());
+    ASSERT_EQ(::symlink(victim.c_str(), link.c_str()), 0) << link;
+  }
+  WriteFileAtomic(path, [](hid_t file) { WriteAttribute(file, "a", "1"); });
+  EXPECT_EQ(Bytes(victim), "keep");
+  struct stat st {};
+  ASSERT_EQ(::lstat(path.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISREG(st.st_mode));
+  EXPECT_EQ(Bytes(path).substr(1, 3), "HDF");
+  for (const std::string& f : {path, path + ".tmp", path + ".tmp-000000", victim}) {
+    std::remove(f.c_str());
+  }
 }
 
 TEST(H5, NegativeIdsAndStatusesThrowNamingTheStep) {

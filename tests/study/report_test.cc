@@ -67,5 +67,50 @@ TEST(WriteReport, GnuplotDrawsBoxPlotsAndHistograms) {
   EXPECT_EQ(md.find("gnuplot failed"), std::string::npos) << ReadFile(dir + "/plots/gnuplot.log");
 }
 
+TEST(GnuplotString, IsOneSingleQuotedLiteralWithoutControlCharacters) {
+  EXPECT_EQ(GnuplotString("plain"), "'plain'");
+  EXPECT_EQ(GnuplotString("it's"), "'it''s'");
+  EXPECT_EQ(GnuplotString("a\nsystem \"touch PWNED\"\r\tb"), "'a system \"touch PWNED\"  b'");
+  EXPECT_EQ(GnuplotString("`id` $(id) @m \\ ;"), "'`id` $(id) @m \\ ;'");
+  EXPECT_EQ(GnuplotString(""), "''");
+}
+
+// Every text a plot shows that comes from input (scenario name, swept keys and values) with
+// gnuplot syntax in it: gnuplot draws the plots and runs none of it.
+TEST(WriteReport, TextFromTheScenarioNeverRunsAsGnuplotCommands) {
+  std::string gnuplot;
+  if (!FindExecutable("gnuplot", &gnuplot)) GTEST_SKIP() << "gnuplot not installed";
+  const std::string dir = testing::FreshDir("report_hostile");
+  const std::vector<std::string> hostile = {
+      "x\nsystem \"touch PWNED_name\"\n",
+      "k'\nsystem 'touch PWNED_key'\n#",
+      "v`touch PWNED_backquote`",
+      "v$(touch PWNED_dollar); system \"touch PWNED_semicolon\"",
+      "v\\\nsystem \"touch PWNED_backslash\"\n@x",
+  };
+  ReportInput in = Input();
+  in.scenario_name = hostile[0];
+  in.axes = {{hostile[1], {hostile[2], hostile[3]}}, {"b", {hostile[4]}}};
+  std::vector<TrialRow> rows = Rows();
+  for (TrialRow& r : rows) r.sweep = {r.point == 0 ? hostile[2] : hostile[3], hostile[4]};
+  const std::string md = WriteReport(dir, in, rows, Summarize(rows, in.axes), ReportOptions{});
+  const std::string log = ReadFile(dir + "/plots/gnuplot.log");
+  EXPECT_EQ(md.find("gnuplot failed"), std::string::npos) << log;
+  EXPECT_TRUE(log.empty()) << log;
+  for (const char* png : {"plots/box_0_err_M_mm.png", "plots/box_1_err_M_deg.png",
+                          "plots/hist_err_M_mm.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + png)) << png;
+  }
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    EXPECT_EQ(e.path().filename().string().find("PWNED"), std::string::npos) << e.path();
+  }
+  for (const auto& e : std::filesystem::directory_iterator(".")) {
+    EXPECT_EQ(e.path().filename().string().find("PWNED"), std::string::npos) << e.path();
+  }
+  // Nothing from the input starts a line of the script.
+  const std::string gp = ReadFile(dir + "/plots/plots.gp");
+  EXPECT_EQ(gp.find("\nsystem"), std::string::npos) << gp;
+}
+
 }  // namespace
 }  // namespace kinecal::study

@@ -188,6 +188,40 @@ TEST(Study, SweepErrorsNameTheKeyBeforeAnyTrial) {
   EXPECT_NE(e.find("cannot be swept"), std::string::npos) << e;
 }
 
+TEST(Study, WhatAStudyMayAskForIsBoundedBeforeAnyWork) {
+  const std::string dir = testing::FreshDir("study_bounds");
+  StudySpec spec;
+  spec.scenario_path = testing::ShortPaperScenario(dir);
+  auto error_of = [&](const StudySpec& s) -> std::string {
+    try {
+      PlanStudy(s);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  StudySpec many = spec;
+  many.trials = kMaxTrialsPerPoint + 1;
+  std::string e = error_of(many);
+  EXPECT_NE(e.find("at most " + std::to_string(kMaxTrialsPerPoint)), std::string::npos) << e;
+  // 100^5 points: refused by counting, not by planning 10^10 scenarios.
+  StudySpec grid = spec;
+  std::vector<std::string> values;
+  for (int i = 0; i < 100; ++i) values.push_back(std::to_string(0.5 + 0.001 * i));
+  for (const char* key : {"operator.dwell_s", "operator.hold_s", "robots.*.sampling.latency_s",
+                          "robots.*.sampling.encoder_noise_rad", "robots.*.sampling.latency_jitter_s"}) {
+    grid.sweeps.push_back({key, values});
+  }
+  e = error_of(grid);
+  EXPECT_NE(e.find("at most " + std::to_string(kMaxSweepPoints) + " sweep points"), std::string::npos) << e;
+  StudySpec total = spec;
+  total.sweeps = {{"operator.dwell_s", std::vector<std::string>(100, "0.9")}};
+  total.trials = static_cast<int>(kMaxStudyTrials / 100) + 1;
+  e = error_of(total);
+  EXPECT_NE(e.find("trials in a study"), std::string::npos) << e;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/trials.csv"));
+}
+
 TEST(Study, AnotherStudyInTheSameDirectoryIsRefused) {
   const std::string dir = testing::FreshDir("other_study");
   const std::string scenario = testing::ShortPaperScenario(dir);

@@ -45,6 +45,13 @@ TEST(Grid, LastAxisVariesFastest) {
   EXPECT_TRUE(GridPoint({}, 0).empty());
 }
 
+TEST(Grid, AGridTooLargeToCountSaysSoInsteadOfWrapping) {
+  const SweepAxis wide{"a", std::vector<std::string>(1u << 16, "1")};
+  EXPECT_EQ(GridSize({wide, wide, wide}), std::size_t{1} << 48);
+  EXPECT_EQ(GridSize({wide, wide, wide, wide}), kGridTooLarge);  // 2^64 would wrap to 0
+  EXPECT_EQ(GridSize({wide, wide, wide, wide, wide}), kGridTooLarge);
+}
+
 TEST(ApplyOverrides, WildcardIndexAndNewKeys) {
   const std::string out = ApplyOverrides(
       kYaml, {{"robots.*.sampling.encoder_noise_rad", "3e-5"},

@@ -6,6 +6,14 @@
 
 namespace kinecal {
 
+/// What WriteFileAtomic (and study::h5::WriteFileAtomic) append to the target's path for the
+/// mkstemp pattern of its temporary file.
+constexpr const char* kTemporarySuffix = ".tmp-XXXXXX";
+
+/// Whether `file_name` (no folder) is such a temporary file: it ends in ".tmp-" and six
+/// characters. A run killed while writing leaves one; nothing else is named so.
+bool IsTemporaryName(const std::string& file_name);
+
 /// Writes `content` to `path` atomically. Throws InputError (naming the path) on failure.
 void WriteFileAtomic(const std::string& path, const std::string& content);
 

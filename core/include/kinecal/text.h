@@ -48,4 +48,15 @@ std::vector<std::string> SplitCsvLine(std::string_view line);
 /// unspecified then.
 bool ParseFiniteDouble(std::string_view field, double* value);
 
+/// The longest name that may become part of a file name (a camera's, a session's).
+constexpr std::size_t kMaxNameLength = 64;
+
+/// Whether `name` may become a file name or part of one inside an output folder: 1 to
+/// kMaxNameLength characters of [A-Za-z0-9_-] and dots, not starting with a dot (so never "..",
+/// a hidden file, a path separator, a space, a '%' pattern or a control character).
+bool IsPlainName(std::string_view name);
+
+/// What IsPlainName accepts, in words, for error messages.
+const char* PlainNameRule();
+
 }  // namespace kinecal

@@ -7,6 +7,7 @@
 
 #include "kinecal/input_error.h"
 #include "kinecal/render/render_error.h"
+#include "kinecal/text.h"
 
 namespace kinecal::render {
 namespace {
@@ -122,6 +123,7 @@ std::vector<CameraSpec> ScenarioCameras(const sim::Scenario& s) {
   if (!section.IsMap()) Fail(s, section, "cameras", "expected a map from camera name to settings");
   for (const auto& kv : section) {
     const std::string name = kv.first.as<std::string>();
+    if (!IsPlainName(name)) Fail(s, kv.first, "cameras." + name, PlainNameRule());
     CameraSpec c = ReadCamera(s, name, kv.second, "cameras." + name);
     if (name == "default") {
       cameras[0] = c;

@@ -1,9 +1,5 @@
 #include "kinecal/render/snapshots.h"
 
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
@@ -13,13 +9,13 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include "kinecal/input_error.h"
+#include "kinecal/process.h"
 #include "kinecal/render/png_io.h"
 #include "osmesa_context.h"
-
-extern char** environ;
 
 namespace kinecal::render {
 namespace {
@@ -49,18 +45,6 @@ void CreateDirectories(const fs::path& dir) {
   if (ec) throw InputError(dir.string(), 0, "", "cannot create directory: " + ec.message());
 }
 
-// Runs argv[0] (searched on PATH) and waits; returns its exit status, or -1 if it did not start.
-int RunProgram(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawnp(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  int status = 0;
-  if (waitpid(pid, &status, 0) < 0) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 }  // namespace
 
 std::string SnapshotFileName(const std::string& session, int pose, const std::string& camera) {
@@ -70,18 +54,8 @@ std::string SnapshotFileName(const std::string& session, int pose, const std::st
 }
 
 std::string FindFfmpeg() {
-  const char* path = std::getenv("PATH");
-  if (path == nullptr) return "";
-  std::string dirs = path;
-  std::size_t start = 0;
-  while (start <= dirs.size()) {
-    const std::size_t end = std::min(dirs.find(':', start), dirs.size());
-    const std::string dir = dirs.substr(start, end - start);
-    const std::string candidate = (dir.empty() ? std::string(".") : dir) + "/ffmpeg";
-    if (access(candidate.c_str(), X_OK) == 0) return candidate;
-    start = end + 1;
-  }
-  return "";
+  std::string path;
+  return FindExecutable("ffmpeg", &path) ? path : "";
 }
 
 struct SnapshotRecorder::Impl {
@@ -211,6 +185,11 @@ struct SnapshotRecorder::Impl {
 SnapshotRecorder::SnapshotRecorder(const sim::Scenario& scenario, const SnapshotOptions& options)
     : impl_(std::make_unique<Impl>()) {
   CheckImageSize(options.render);
+  if (!(options.frame_rate_hz >= 0.0 && options.frame_rate_hz <= kMaxFrameRateHz)) {
+    throw std::invalid_argument("frame rate " + std::to_string(options.frame_rate_hz) +
+                                " is outside 0.." + std::to_string(kMaxFrameRateHz) +
+                                " frames per simulated second");
+  }
   // The errors a user can meet (no OSMesa, no context of this size) surface here, at once.
   { const OsMesaContext probe(options.render.width, options.render.height); }
   impl_->options = options;

@@ -38,9 +38,10 @@ hid_t UntimedCreationList(hid_t list_class);
 /// Creates group `name` under `parent`, without time stamps.
 hid_t CreateGroup(hid_t parent, const std::string& name);
 
-/// Creates the HDF5 file `path` atomically: `write` fills PATH.tmp (created empty), which is
-/// then closed and renamed to `path`, so a reader never sees a half-written file. On any failure
-/// the temporary file is removed and std::runtime_error ("PATH: what") is thrown.
+/// Creates the HDF5 file `path` atomically: `write` fills a new file of a unique name
+/// PATH.tmp-XXXXXX (created exclusively: never through a symlink or into another writer's file),
+/// which is then closed and renamed to `path`, so a reader never sees a half-written file. On any
+/// failure the temporary file is removed and std::runtime_error ("PATH: what") is thrown.
 void WriteFileAtomic(const std::string& path, const std::function<void(hid_t file)>& write);
 
 /// Writes a scalar UTF-8 string attribute.

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "kinecal/process.h"
 #include "kinecal/study/summary.h"
 #include "kinecal/study/sweep.h"
 #include "kinecal/study/trial_table.h"
@@ -29,8 +30,12 @@ struct ReportInput {
   std::string budget_markdown;  ///< empty unless a --budget study
 };
 
-/// Whether `gnuplot` (name or path) can be run.
-bool FindExecutable(const std::string& name, std::string* path);
+/// `text` as a gnuplot string literal that is only ever data: single-quoted (no backquote,
+/// macro or escape processing inside), each quote doubled, and each control character (a newline
+/// would end the command and start another) replaced by a space. Every text a plot shows that
+/// comes from a file or the command line (scenario name, swept keys and values) goes through it,
+/// and gnuplot runs without a shell (kinecal/process.h).
+std::string GnuplotString(const std::string& text);
 
 /// Writes DIR/report.md (and DIR/plots/*.png when gnuplot runs) and returns the Markdown.
 std::string WriteReport(const std::string& dir, const ReportInput& input,

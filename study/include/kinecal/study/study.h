@@ -27,6 +27,12 @@
 
 namespace kinecal::study {
 
+/// Bounds of what a study may ask for (each refused with exit 2, naming the bound): trials per
+/// point, sweep points, and rows of the trial table in all.
+inline constexpr int kMaxTrialsPerPoint = 1000000;
+inline constexpr std::size_t kMaxSweepPoints = 10000;
+inline constexpr long long kMaxStudyTrials = 10000000;
+
 /// What a study is: everything that determines its rows (not how it is run).
 struct StudySpec {
   std::string scenario_path;

@@ -30,7 +30,11 @@ SweepAxis ParseSweepArg(const std::string& arg, const std::string& option = "--s
 /// Parses `KEY=VALUE` (one value; commas are kept). Throws InputError like ParseSweepArg.
 Override ParseSetArg(const std::string& arg, const std::string& option = "--set");
 
-/// Number of points of the grid the axes span (1 without axes: the scenario itself).
+/// What GridSize returns for a grid too large to count in a size_t.
+inline constexpr std::size_t kGridTooLarge = static_cast<std::size_t>(-1);
+
+/// Number of points of the grid the axes span (1 without axes: the scenario itself), or
+/// kGridTooLarge when the product overflows.
 std::size_t GridSize(const std::vector<SweepAxis>& axes);
 /// The coordinates of grid point `index` (the last axis varies fastest), one per axis.
 std::vector<Override> GridPoint(const std::vector<SweepAxis>& axes, std::size_t index);

@@ -17,6 +17,10 @@
 
 namespace kinecal::render {
 
+/// The highest frame rate of a frame sequence (frames per simulated second): a film's rate and
+/// then some; it bounds the frames of a session to 60 per simulated second.
+inline constexpr double kMaxFrameRateHz = 60.0;
+
 struct SnapshotOptions {
   std::string dir;                  ///< output directory (subdirectories are created)
   std::vector<CameraSpec> cameras;  ///< every picture is taken from each of these
@@ -24,6 +28,7 @@ struct SnapshotOptions {
   bool overlay = true;              ///< session, pose index and time in the corner
   bool stationary = true;           ///< a PNG at every stationary pose
   double frame_rate_hz = 0.0;       ///< > 0: frame sequences at this rate of simulated time
+                                    ///< (at most kMaxFrameRateHz)
 };
 
 /// What a recorder wrote.
@@ -50,7 +55,7 @@ class SnapshotRecorder {
   /// while the caller's simulation plans and starts: none of that set-up is on the simulation's
   /// path. An error of that set-up (e.g. a scene MuJoCo's renderer rejects) is rethrown by
   /// Finish. `scenario` is copied. Throws std::invalid_argument for an image size outside
-  /// 1..CellRenderer::kMaxImageSide.
+  /// 1..CellRenderer::kMaxImageSide or a frame rate outside 0..kMaxFrameRateHz.
   SnapshotRecorder(const sim::Scenario& scenario, const SnapshotOptions& options);
   ~SnapshotRecorder();
   SnapshotRecorder(const SnapshotRecorder&) = delete;
