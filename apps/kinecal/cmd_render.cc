@@ -98,9 +98,7 @@ int Run(const Args& args) {
   if (args.pose >= 0) state = SimulateToPose(cell, scenario, args);
   render::CellRenderer renderer(scenario, cell, options);
   renderer.SetJointPositions(state.q1, state.q2);
-  std::error_code ec;
-  std::filesystem::create_directories(args.out, ec);
-  if (ec) throw InputError(args.out, 0, "--out", "cannot create directory: " + ec.message());
+  CreateOutputDirectory(args.out);
   for (const render::CameraSpec& camera : cameras) {
     render::Overlay overlay;
     std::string file = camera.name + ".png";

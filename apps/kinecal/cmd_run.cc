@@ -50,7 +50,7 @@ RunFn AddRunCommand(CLI::App& app) {
       std::cerr << "kinecal run: " << args->scenario << ": " << report.message << "\n";
       return int{kExitBadInput};
     }
-    std::filesystem::create_directories(args->out);
+    CreateOutputDirectory(args->out);
     WriteFileAtomic((std::filesystem::path(args->out) / "report.json").string(),
                     sim::ExperimentJson(report, true).dump(2) + "\n");
     switch (report.status) {

@@ -16,7 +16,8 @@ namespace kinecal::cli {
 /// Exit codes shared by all subcommands.
 enum ExitCode : int {
   kExitOk = 0,
-  kExitFailure = 1,     ///< unexpected internal error
+  kExitFailure = 1,     ///< output that cannot be written (the path and the reason on stderr), or
+                        ///< an unexpected internal error
   kExitBadInput = 2,    ///< bad input: file:line: message on stderr, no output file written
   kExitDegenerate = 3,  ///< degenerate data (too few poses, rotation about one axis, ...)
   kExitDiverged = 4,    ///< the simulation diverged

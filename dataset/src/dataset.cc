@@ -75,8 +75,16 @@ void WritePart(const std::string& path, const Episode& ep, const std::string& si
   });
 }
 
+// Room for the assembled file, checked before it is written: HDF5 1.10's H5Ocopy crashes in its
+// error path when a write fails half way (a full disk). The file is a little smaller than its
+// parts together (one superblock instead of one each).
+constexpr std::uintmax_t kAssemblyMarginBytes = 64 * 1024;
+
 void Assemble(const DatasetOptions& o, const sim::Scenario& scenario, const std::string& signature,
               const fs::path& parts, const std::vector<std::uint64_t>& indices) {
+  std::uintmax_t bytes = kAssemblyMarginBytes;
+  for (const std::uint64_t k : indices) bytes += fs::file_size(parts / PartName(k));
+  CheckRoomFor(o.out, bytes);
   study::h5::WriteFileAtomic(o.out, [&](hid_t f) {
     study::h5::WriteAttribute(f, "kinecal_version", study::kVersion);
     WriteIntAttribute(f, "layout_version", kLayoutVersion);
@@ -173,7 +181,7 @@ DatasetOutcome RunDataset(const DatasetOptions& o) {
       fs::remove_all(parts);
     }
   }
-  fs::create_directories(parts);
+  CreateOutputDirectory(parts.string());
   if (!fs::exists(run_file)) WriteFileAtomic(run_file, signature + "\n");
   for (const fs::directory_entry& e : fs::directory_iterator(parts)) {
     if (e.path().extension() == ".tmp") fs::remove(e.path());  // a killed run's episode in flight

@@ -2,9 +2,10 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <utility>
+#include <vector>
 
 #include "kinecal/atomic_file.h"
-#include "kinecal/input_error.h"
 #include "kinecal/result_json.h"
 
 namespace kinecal::sim {
@@ -118,19 +119,20 @@ std::string LogPath(const std::string& dir, const std::string& session, int robo
 }
 
 void WriteSimulationOutputs(const SimulationResult& r, const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError(dir, 0, "--out", "cannot create directory: " + ec.message());
+  CreateOutputDirectory(dir);
   const std::filesystem::path d(dir);
+  // All or nothing: a full disk leaves no set of logs without its truth.
+  std::vector<std::pair<std::string, std::string>> files;
   for (int robot = 0; robot < 2; ++robot) {
-    WriteFileAtomic(LogPath(dir, "calib", robot), RtdeCsv(r.calibration.packets[robot]));
-    WriteFileAtomic(LogPath(dir, "eval", robot), RtdeCsv(r.evaluation.packets[robot]));
+    files.emplace_back(LogPath(dir, "calib", robot), RtdeCsv(r.calibration.packets[robot]));
+    files.emplace_back(LogPath(dir, "eval", robot), RtdeCsv(r.evaluation.packets[robot]));
   }
-  WriteFileAtomic((d / "truth.json").string(), TruthJson(r).dump(2) + "\n");
-  WriteFileAtomic((d / "true_joints_calib.csv").string(), TrajectoryCsv(r.calibration));
-  WriteFileAtomic((d / "true_joints_eval.csv").string(), TrajectoryCsv(r.evaluation));
-  WriteFileAtomic((d / "scenario.yaml").string(), ScenarioToYaml(r.scenario, r.true_deltas));
-  WriteFileAtomic((d / "scene.xml").string(), r.mjcf);
+  files.emplace_back((d / "truth.json").string(), TruthJson(r).dump(2) + "\n");
+  files.emplace_back((d / "true_joints_calib.csv").string(), TrajectoryCsv(r.calibration));
+  files.emplace_back((d / "true_joints_eval.csv").string(), TrajectoryCsv(r.evaluation));
+  files.emplace_back((d / "scenario.yaml").string(), ScenarioToYaml(r.scenario, r.true_deltas));
+  files.emplace_back((d / "scene.xml").string(), r.mjcf);
+  WriteFilesAtomic(files);
 }
 
 }  // namespace kinecal::sim

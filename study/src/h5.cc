@@ -1,31 +1,86 @@
 #include "kinecal/study/h5.h"
 
+#include <atomic>
+#include <cerrno>
+#include <cstdlib>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 
+#include "kinecal/atomic_file.h"
+
 namespace kinecal::study::h5 {
+namespace {
+
+// The operating system's reason for the failure on HDF5's error stack ("...: No space left on
+// device"), empty if the failure was not an I/O error; the file drivers put it in their
+// descriptions as "error message = '...'".
+herr_t FindSystemReason(unsigned /*n*/, const H5E_error2_t* e, void* data) {
+  auto* reason = static_cast<std::string*>(data);
+  static const std::string kKey = "error message = '";
+  const std::string desc = e->desc != nullptr ? e->desc : "";
+  const std::size_t at = desc.find(kKey);
+  if (reason->empty() && at != std::string::npos) {
+    const std::size_t begin = at + kKey.size();
+    *reason = ": " + desc.substr(begin, desc.find('\'', begin) - begin);
+  }
+  return 0;
+}
+
+std::string Failed(const std::string& what) {
+  std::string reason;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, FindSystemReason, &reason);
+  return "HDF5: " + what + " failed" + reason;
+}
+
+// A file whose H5Fclose failed (after a failed write, e.g. a full disk: the close flushes again
+// and fails again) is freed by HDF5 but keeps its id, and H5close, run by HDF5 at exit, closes
+// that id again: a segfault, or "infinite loop closing library". So HDF5 does not close itself
+// at exit; this process does, unless a file failed so.
+std::atomic<bool> g_failed_close{false};
+
+void CloseLibraryAtExit() {
+  if (!g_failed_close) H5close();
+}
+
+const bool kCloseRegistered = [] {
+  H5dont_atexit();  // before the library's first use: this runs at static initialisation
+  return std::atexit(CloseLibraryAtExit) == 0;
+}();
+
+// Closes a file that could not be written; the caller removes it by name.
+void Abandon(hid_t file) {
+  if (H5Fclose(file) < 0) g_failed_close = true;
+}
+
+}  // namespace
 
 Handle::Handle(hid_t id, herr_t (*close)(hid_t), const std::string& what)
     : id_(id), close_(close) {
-  if (id_ < 0) throw std::runtime_error("HDF5: " + what + " failed");
+  if (id_ < 0) throw std::runtime_error(Failed(what));
 }
 
 Handle::~Handle() { close_(id_); }
 
 void Check(herr_t status, const std::string& what) {
-  if (status < 0) throw std::runtime_error("HDF5: " + what + " failed");
+  if (status < 0) throw std::runtime_error(Failed(what));
 }
 
 hid_t StringType() {
   const hid_t t = H5Tcopy(H5T_C_S1);
-  H5Tset_size(t, H5T_VARIABLE);
-  H5Tset_cset(t, H5T_CSET_UTF8);
+  if (t >= 0 && (H5Tset_size(t, H5T_VARIABLE) < 0 || H5Tset_cset(t, H5T_CSET_UTF8) < 0)) {
+    H5Tclose(t);
+    return -1;  // as a failed H5Tcopy: the caller's Handle throws
+  }
   return t;
 }
 
 hid_t UntimedCreationList(hid_t list_class) {
   const hid_t list = H5Pcreate(list_class);
-  if (list >= 0) H5Pset_obj_track_times(list, 0);
+  if (list >= 0 && H5Pset_obj_track_times(list, 0) < 0) {
+    H5Pclose(list);
+    return -1;
+  }
   return list;
 }
 
@@ -36,17 +91,30 @@ hid_t CreateGroup(hid_t parent, const std::string& name) {
 
 void WriteFileAtomic(const std::string& path, const std::function<void(hid_t file)>& write) {
   const std::string tmp = path + ".tmp";
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // this thread's errors: reported by exceptions
   try {
-    Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
-                "creating " + tmp);
-    write(file.get());
+    const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (file < 0) throw std::runtime_error(Failed("creating " + tmp));
+    try {
+      write(file);  // its objects are closed (by their Handles) before the file
+      Check(H5Fflush(file, H5F_SCOPE_LOCAL), "writing " + tmp);
+    } catch (...) {
+      Abandon(file);
+      throw;
+    }
+    // The close writes what the flush left (the superblock's end of file): checked too.
+    if (H5Fclose(file) < 0) {
+      g_failed_close = true;
+      throw std::runtime_error(Failed("closing " + tmp));
+    }
   } catch (const std::runtime_error& e) {
     std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": " + e.what());
+    throw OutputError(path, e.what());
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
     std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot rename " + tmp);
+    throw OutputError(path, "cannot rename " + tmp + " to it: " + reason);
   }
 }
 

@@ -17,6 +17,7 @@ class Writer {
  public:
   Writer(hid_t group, std::size_t n) : group_(group), n_(n) {
     dcpl_ = h5::UntimedCreationList(H5P_DATASET_CREATE);
+    if (dcpl_ < 0) throw std::runtime_error("HDF5: dataset creation list failed");
   }
   ~Writer() { H5Pclose(dcpl_); }
 

@@ -296,7 +296,7 @@ StudyOutcome RunStudy(const StudySpec& spec, const StudyOptions& options) {
   if (options.jobs < 1) throw InputError("--jobs", 0, "", "needs at least 1 job");
   const StudyPlan plan = PlanStudy(spec);
   const fs::path dir(options.out_dir);
-  fs::create_directories(dir);
+  CreateOutputDirectory(dir.string());
   const std::string study_path = (dir / "study.json").string();
   const nlohmann::json study = StudyJson(plan);
   if (fs::exists(study_path)) {
@@ -407,8 +407,9 @@ FinishedStudy FinishStudy(const std::string& dir, const ReportOptions& report) {
 
   std::string csv = CsvHeader(keys);
   for (const TrialRow& r : rows) csv += CsvLine(r);
-  WriteFileAtomic((fs::path(dir) / "results.csv").string(), csv);
 
+  // results.h5 first, then results.csv and summary.json together: an output that cannot be
+  // written (a full disk) leaves no results.csv without its results.h5.
   nlohmann::json sweep_spec = {{"sets", f.json.at("sets")}, {"axes", f.json.at("axes")},
                                {"trials", f.trials}, {"budget", f.budget},
                                {"shard", f.json.at("shard")}};
@@ -444,7 +445,8 @@ FinishedStudy FinishStudy(const std::string& dir, const ReportOptions& report) {
     s["budget"] = ToJson(table);
     in.budget_markdown = BudgetMarkdown(table);
   }
-  WriteFileAtomic((fs::path(dir) / "summary.json").string(), s.dump(2) + "\n");
+  WriteFilesAtomic({{(fs::path(dir) / "results.csv").string(), csv},
+                    {(fs::path(dir) / "summary.json").string(), s.dump(2) + "\n"}});
   WriteReport(dir, in, rows, fin.points, report);
   fin.rows = std::move(rows);
   return fin;
@@ -484,7 +486,7 @@ FinishedStudy MergeStudies(const std::vector<std::string>& dirs, const std::stri
       rows.emplace(std::make_pair(r.point, r.trial), std::move(r));
     }
   }
-  fs::create_directories(out_dir);
+  CreateOutputDirectory(out_dir);
   nlohmann::json merged = files.front().json;
   merged["shard"] = {{"index", 0}, {"count", 1}};
   merged["merged_from"] = dirs;

@@ -197,7 +197,7 @@ void WriteAll(int fd, const std::string& s, const std::string& path) {
     const ssize_t n = ::write(fd, s.data() + off, s.size() - off);
     if (n < 0) {
       if (errno == EINTR) continue;
-      throw std::runtime_error(path + ": write failed: " + std::strerror(errno));
+      throw OutputError(path, std::string("cannot write: ") + std::strerror(errno));
     }
     off += static_cast<std::size_t>(n);
   }
@@ -216,9 +216,9 @@ TrialLog::TrialLog(const std::string& path, const std::string& header, std::size
   for (const TrialRow& r : existing_) done_.insert({r.point, r.trial});
   torn_bytes_ = text.size() - complete;
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (fd_ < 0) Fail(path, 0, std::string("cannot open for appending: ") + std::strerror(errno));
+  if (fd_ < 0) throw OutputError(path, std::string("cannot open for appending: ") + std::strerror(errno));
   if (torn_bytes_ > 0 && ::ftruncate(fd_, static_cast<off_t>(complete)) != 0) {
-    Fail(path, 0, std::string("cannot cut the torn last line: ") + std::strerror(errno));
+    throw OutputError(path, std::string("cannot cut the torn last line: ") + std::strerror(errno));
   }
   if (complete == 0) WriteAll(fd_, header, path_);
 }

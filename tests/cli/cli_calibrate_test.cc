@@ -146,6 +146,19 @@ TEST(CliCalibrateTest, BadInputExitsTwoWithFileLineAndNoOutput) {
   EXPECT_EQ(testing::RunCli("calibrate" + Robots() + " --log1 " + testing::Tmp("good1.txt")).exit_code, 2);
 }
 
+// Output that cannot be written (here: the disk is full) is exit 1 with the path and the reason.
+TEST(CliCalibrateTest, AResultThatCannotBeWrittenIsExitOne) {
+  const std::string logs = WriteRtdePair(Session(kCalibrationSeed), "full", "");
+  const std::string out = testing::Tmp("full.json");
+  std::remove(out.c_str());
+  // Files of the process may not grow beyond 200 bytes: the result does not fit.
+  const testing::RunResult r =
+      testing::RunCliWithFileSizeLimit("calibrate" + Robots() + logs + " --out " + out, 200);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find(out + ": cannot write: File too large"), std::string::npos) << r.output;
+  EXPECT_FALSE(testing::Exists(out));
+}
+
 TEST(CliCalibrateTest, TooShortDwellsExitThreeSayingHowLongToHold) {
   testing::SessionSpec spec;
   spec.dwell_s = 0.6;

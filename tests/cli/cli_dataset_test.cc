@@ -67,6 +67,34 @@ TEST(CliDataset, AStoppedRunExitsSixAndTheSameCommandFinishesIt) {
   EXPECT_TRUE(fs::exists(dir + "/d.h5"));
 }
 
+// A full disk (here: files may not grow beyond 900 kB, so the episodes' parts fit and the
+// assembled file does not) is exit 1 with the file and the reason, not a segfault in HDF5;
+// nothing is left under the final name or a temporary one, and the same command with space
+// resumes from the parts.
+TEST(CliDataset, OutputThatCannotBeWrittenIsExit1AndTheSameCommandResumes) {
+  const std::string dir = FreshTempDir("cli_dataset_full");
+  const std::string cmd = "dataset " + Scenario() + " --episodes 2 --jobs 1 --quiet --out " + dir + "/d.h5";
+  RunResult r = RunCliWithFileSizeLimit(cmd, 900000);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find(dir + "/d.h5: cannot write: File too large"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir + "/d.h5"));
+  for (const auto& e : fs::directory_iterator(dir)) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
+  r = RunCli(cmd);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("0 episodes run (0 failed), 2 already done"), std::string::npos)
+      << r.output;
+  EXPECT_TRUE(fs::exists(dir + "/d.h5"));
+  // Not even an episode's part fits: exit 1 as well.
+  r = RunCliWithFileSizeLimit(cmd + "x", 10000);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("episode_000000.h5: HDF5: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("failed: File too large"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir + "/d.h5x"));
+}
+
 TEST(CliDataset, BadRangesAreExitTwoWithFileLineAndField) {
   const std::string dir = FreshTempDir("cli_dataset_bad");
   std::string text = ReadFile(Scenario());

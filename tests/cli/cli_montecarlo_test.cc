@@ -58,5 +58,18 @@ TEST(CliMontecarlo, BadSweepKeyIsExitTwoNamingTheKey) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/j"));
 }
 
+// Output that cannot be written is exit 1 naming the path and the reason (a full disk while the
+// study is finished: study_test.cc; the MPI runtime of montecarlo cannot start under a small
+// file size limit, so it is not tested through the CLI).
+TEST(CliMontecarlo, AnOutputFolderThatCannotBeMadeIsExit1) {
+  const std::string dir = FreshDir("cli_out_file");
+  const std::string scenario = ShortPaperScenario(dir);
+  const RunResult r = RunCli("montecarlo " + scenario + " --trials 1 --no-plots --out " + scenario);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find(scenario + ": cannot create directory: Not a directory"),
+            std::string::npos)
+      << r.output;
+}
+
 }  // namespace
 }  // namespace kinecal::testing

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "cli_run.h"
+#include "cli_testing.h"
 #include "kinecal/atomic_file.h"
 #include "kinecal/render/png_io.h"
 #include "kinecal/sim/simulate.h"
@@ -117,6 +118,24 @@ TEST(CliRender, BadInputExitsWithTwoAndSaysWhy) {
   r = RunKinecalCli("simulate " + kPaper + " --out " + out + " --snapshots --camera side");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("unknown camera 'side'"), std::string::npos) << r.output;
+}
+
+// Output that cannot be written is exit 1 (it was 2) naming the path and the reason, and no
+// picture is left half-written.
+TEST(CliRender, OutputThatCannotBeWrittenIsExit1WithThePathAndTheReason) {
+  const std::string file = OutDir("cli_render_out_file");
+  kinecal::WriteFileAtomic(file, "x");
+  auto r = RunKinecalCli("render " + kPaper + " --out " + file + " --size 96x72 --msaa 0");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find(file + ": cannot create directory: Not a directory"), std::string::npos)
+      << r.output;
+  const std::string out = OutDir("cli_render_full");
+  const testing::RunResult full = testing::RunCliWithFileSizeLimit(
+      "render " + kPaper + " --out " + out + " --size 96x72 --msaa 0 --camera front", 256);
+  EXPECT_EQ(full.exit_code, 1) << full.output;
+  EXPECT_NE(full.output.find(out + "/front.png: cannot write: File too large"), std::string::npos)
+      << full.output;
+  EXPECT_TRUE(fs::is_empty(out));
 }
 
 }  // namespace

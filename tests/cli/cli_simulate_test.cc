@@ -60,6 +60,28 @@ TEST(CliSimulate, BadScenarioIsExit2WithFileAndLine) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
+// A full disk (here: files may not grow beyond 4 kB, so the logs do not fit) is exit 1 naming the
+// file and the reason, and no output is left: not some logs without the others or the truth.
+TEST(CliSimulate, OutputThatCannotBeWrittenIsExit1AndLeavesNoneOfTheFiles) {
+  const std::string scenario = ShortScenarioFile("ideal", 3, 3);
+  const std::string out = Tmp("cli_sim_full");
+  std::filesystem::remove_all(out);
+  RunResult r = RunCliWithFileSizeLimit("simulate " + scenario + " --out " + out, 4096);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find(out + "/calib_robot1.csv: cannot write: File too large"),
+            std::string::npos)
+      << r.output;
+  ASSERT_TRUE(std::filesystem::is_directory(out));
+  EXPECT_TRUE(std::filesystem::is_empty(out));
+  // --out names a file: exit 1, as any output that cannot be written.
+  WriteFileAtomic(Tmp("cli_sim_file"), "x");
+  r = RunCli("simulate " + scenario + " --out " + Tmp("cli_sim_file"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find(Tmp("cli_sim_file") + ": cannot create directory: Not a directory"),
+            std::string::npos)
+      << r.output;
+}
+
 TEST(CliSimulate, DivergenceIsExit4WithWhatAndWhen) {
   const std::string path =
       ShortScenarioFile("ideal", 3, 3, "physics: {max_closure_error_mm: 1.0e-6}\n");

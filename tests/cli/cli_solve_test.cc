@@ -51,6 +51,27 @@ TEST(CliSolveTest, BadInputExitsTwoWithFileLineAndNoOutput) {
   EXPECT_EQ(RunCli("solve " + csv + " --method nope").exit_code, 2);
 }
 
+// Output that cannot be written is exit 1 naming the path and the system's reason; nothing is
+// left under the output's name.
+TEST(CliSolveTest, OutputThatCannotBeWrittenIsExitOneWithThePathAndTheReason) {
+  const RobotModel model = RobotModel::FromUrdfFile(testing::SourcePath("models/ur10/ur10.urdf"));
+  const auto samples = testing::MakeCoupledSamples(model, model, testing::TrueT_M1_M2(),
+                                                   testing::TrueT_E1_E2(), 12, 5);
+  const std::string csv = Tmp("pairs_out.csv");
+  std::ofstream(csv) << FormatPosePairsCsv(testing::PairsFromSamples(model, model, samples, 0, 1));
+  const std::string missing = Tmp("no_such_dir") + "/result.json";
+  RunResult r = RunCli("solve " + csv + " --out " + missing);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find(missing + ": cannot write: No such file or directory"), std::string::npos)
+      << r.output;
+  const std::string full = Tmp("full_result.json");
+  std::remove(full.c_str());
+  r = testing::RunCliWithFileSizeLimit("solve " + csv + " --out " + full, 100);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find(full + ": cannot write: File too large"), std::string::npos) << r.output;
+  EXPECT_FALSE(Exists(full));
+}
+
 TEST(CliSolveTest, DegenerateDataExitsThreeWithReason) {
   const std::string csv = Tmp("planar.csv");
   std::vector<PosePair> pairs;

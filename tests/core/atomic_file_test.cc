@@ -5,6 +5,8 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "kinecal/input_error.h"
 #include "kinecal_testing.h"
@@ -35,26 +37,74 @@ TEST(AtomicFileTest, WritesReadsBackAndReplacesWithoutLeavingTemporaries) {
   EXPECT_EQ(st.st_mode & 0777, 0644u);
 }
 
-TEST(AtomicFileTest, AFailedWriteNamesThePathAndLeavesNothing) {
+TEST(AtomicFileTest, AFailedWriteIsAnOutputErrorNamingThePathAndReasonAndLeavesNothing) {
   const std::string dir = testing::FreshTempDir("atomic_file_fail");
   const std::string path = dir + "/no_such_dir/out.txt";
   try {
     WriteFileAtomic(path, "x");
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), path);
-    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    FAIL() << "expected OutputError";
+  } catch (const OutputError& e) {
+    EXPECT_EQ(e.path(), path);
+    EXPECT_EQ(std::string(e.what()), path + ": cannot write: No such file or directory");
   }
   EXPECT_TRUE(fs::is_empty(dir));
   // The target is a directory: the rename fails and the temporary file is removed.
   fs::create_directories(dir + "/target");
-  EXPECT_THROW(WriteFileAtomic(dir + "/target", "x"), InputError);
+  EXPECT_THROW(WriteFileAtomic(dir + "/target", "x"), OutputError);
   int entries = 0;
   for (const auto& e : fs::directory_iterator(dir)) {
     ++entries;
     EXPECT_EQ(e.path().filename(), "target");
   }
   EXPECT_EQ(entries, 1);
+}
+
+// In a child process whose files may not grow beyond 16 bytes (as on a full disk), writes
+// `files`; 0 if WriteFilesAtomic threw OutputError saying `expected`.
+int WriteFilesWithSizeLimit(const std::vector<std::pair<std::string, std::string>>& files,
+                            const std::string& expected) {
+  return testing::InChildWithFileSizeLimit(16, [&] {
+    try {
+      WriteFilesAtomic(files);
+    } catch (const OutputError& e) {
+      return std::string(e.what()) == expected ? 0 : 2;
+    }
+    return 1;
+  });
+}
+
+TEST(AtomicFileTest, SeveralFilesAreWrittenAllOrNone) {
+  const std::string dir = testing::FreshTempDir("atomic_file_several");
+  WriteFilesAtomic({{dir + "/a", "first"}, {dir + "/b", "second"}});
+  EXPECT_EQ(ReadFile(dir + "/a"), "first");
+  EXPECT_EQ(ReadFile(dir + "/b"), "second");
+  // The second file does not fit: neither is replaced, no temporary is left.
+  EXPECT_EQ(WriteFilesWithSizeLimit({{dir + "/a", "new"}, {dir + "/b", std::string(100, 'x')}},
+                                    dir + "/b: cannot write: File too large"),
+            0);
+  EXPECT_EQ(ReadFile(dir + "/a"), "first");
+  EXPECT_EQ(ReadFile(dir + "/b"), "second");
+  int entries = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    ++entries;
+    (void)e;
+  }
+  EXPECT_EQ(entries, 2);
+}
+
+TEST(AtomicFileTest, AnOutputDirectoryIsCreatedOrTheReasonGiven) {
+  const std::string dir = testing::FreshTempDir("atomic_file_dir");
+  CreateOutputDirectory(dir + "/a/b");
+  EXPECT_TRUE(fs::is_directory(dir + "/a/b"));
+  CreateOutputDirectory(dir + "/a/b");  // exists: nothing to do
+  WriteFileAtomic(dir + "/file", "x");
+  try {
+    CreateOutputDirectory(dir + "/file");
+    FAIL() << "expected OutputError";
+  } catch (const OutputError& e) {
+    EXPECT_EQ(std::string(e.what()), dir + "/file: cannot create directory: Not a directory");
+  }
+  EXPECT_THROW(CreateOutputDirectory(dir + "/file/sub"), OutputError);
 }
 
 TEST(AtomicFileTest, ReadingAMissingFileNamesIt) {

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
 
 namespace kinecal::render {
@@ -40,7 +41,7 @@ TEST(PngIo, ErrorsNameTheFile) {
     EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
   }
   EXPECT_THROW(ReadPng(TmpPath("missing.png")), InputError);
-  EXPECT_THROW(WritePng(TmpPath("no_such_dir/x.png"), Image(2, 2)), InputError);
+  EXPECT_THROW(WritePng(TmpPath("no_such_dir/x.png"), Image(2, 2)), OutputError);
   EXPECT_THROW(WritePng(TmpPath("empty.png"), Image()), std::invalid_argument);
 }
 

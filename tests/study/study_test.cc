@@ -48,6 +48,42 @@ std::string Comparable(const std::string& dir) {
   return out;
 }
 
+// A full disk while the study is finished (here: a child process whose files may not grow
+// beyond 8 kB, so study.json and trials.csv fit and results.h5 does not) is an OutputError
+// naming results.h5 and the reason; results.csv is not left without results.h5, no temporary
+// is left, and the study resumes with space without running its trials again.
+TEST(Study, AFullDiskWhileFinishingIsAnOutputErrorAndTheStudyResumes) {
+  const std::string dir = testing::FreshDir("full");
+  const std::string scenario = testing::ShortPaperScenario(dir);
+  StudySpec spec;
+  spec.scenario_path = scenario;
+  spec.trials = 1;
+  const int child = testing::InChildWithFileSizeLimit(8192, [&] {
+    try {
+      RunStudy(spec, Options(dir + "/s", 1));
+    } catch (const OutputError& e) {
+      const std::string what = e.what();
+      return what.rfind(dir + "/s/results.h5: HDF5: ", 0) == 0 &&
+                     what.find("failed: File too large") != std::string::npos
+                 ? 0
+                 : 2;
+    }
+    return 1;
+  });
+  EXPECT_EQ(child, 0) << "0: OutputError naming results.h5 with the reason";
+  EXPECT_TRUE(fs::exists(dir + "/s/trials.csv"));
+  EXPECT_FALSE(fs::exists(dir + "/s/results.h5"));
+  EXPECT_FALSE(fs::exists(dir + "/s/results.csv"));
+  for (const auto& e : fs::directory_iterator(dir + "/s")) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
+  const StudyOutcome resumed = RunStudy(spec, Options(dir + "/s", 1));
+  EXPECT_EQ(resumed.run, 0u);
+  EXPECT_EQ(resumed.skipped, 1u);
+  EXPECT_TRUE(fs::exists(dir + "/s/results.h5"));
+  EXPECT_TRUE(fs::exists(dir + "/s/results.csv"));
+}
+
 TEST(Study, SameResultsWithOneAndTwoJobsAndFailedTrialsAreRows) {
   const std::string dir = testing::FreshDir("jobs");
   const std::string scenario = testing::ShortPaperScenario(dir);

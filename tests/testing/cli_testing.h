@@ -3,11 +3,14 @@
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
 #include <fstream>
 #include <string>
+
+#include "kinecal_testing.h"
 
 namespace kinecal::testing {
 
@@ -25,6 +28,31 @@ inline RunResult RunCli(const std::string& args) {
   size_t n;
   while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
   const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+/// Runs `kinecal ARGS` as RunCli under LimitFileSize(max_file_bytes): as on a full disk.
+inline RunResult RunCliWithFileSizeLimit(const std::string& args, std::size_t max_file_bytes) {
+  const std::string cmd = std::string(KINECAL_CLI) + " " + args + " 2>&1";
+  int fds[2];
+  if (::pipe(fds) != 0) return {-1, "pipe failed"};
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::close(fds[0]);
+    ::dup2(fds[1], STDOUT_FILENO);
+    ::close(fds[1]);
+    LimitFileSize(max_file_bytes);
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(fds[1]);
+  std::string out;
+  std::array<char, 4096> buf;
+  ssize_t n;
+  while ((n = ::read(fds[0], buf.data(), buf.size())) > 0) out.append(buf.data(), n);
+  ::close(fds[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 

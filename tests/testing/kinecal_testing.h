@@ -2,9 +2,14 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <csignal>
 #include <filesystem>
+#include <functional>
 #include <random>
 #include <string>
 
@@ -30,6 +35,35 @@ inline std::string FreshTempDir(const std::string& name) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+/// Limits every file the calling process (and what it execs) writes to `max_file_bytes`
+/// (RLIMIT_FSIZE, SIGXFSZ ignored): a write past the limit fails with EFBIG ("File too large") as
+/// a write to a full disk fails with ENOSPC, without a small file system to mount. For a child
+/// process only.
+inline void LimitFileSize(std::size_t max_file_bytes) {
+  const rlimit limit{static_cast<rlim_t>(max_file_bytes), static_cast<rlim_t>(max_file_bytes)};
+  ::setrlimit(RLIMIT_FSIZE, &limit);
+  std::signal(SIGXFSZ, SIG_IGN);  // kept across exec
+}
+
+/// Runs `body` in a child process under LimitFileSize(max_file_bytes); returns the value it
+/// returns (its exit status), or -1 if it did not exit normally.
+inline int InChildWithFileSizeLimit(std::size_t max_file_bytes, const std::function<int()>& body) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    LimitFileSize(max_file_bytes);
+    int code = 100;
+    try {
+      code = body();
+    } catch (...) {
+      code = 101;
+    }
+    ::_exit(code);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 /// gtest predicate: poses agree within rot_tol [rad] and trans_tol [m].

@@ -15,6 +15,7 @@
 #include <mutex>
 #include <thread>
 
+#include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
 #include "kinecal/render/png_io.h"
 #include "osmesa_context.h"
@@ -43,11 +44,7 @@ std::string FrameFileName(int frame) {
   return name;
 }
 
-void CreateDirectories(const fs::path& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw InputError(dir.string(), 0, "", "cannot create directory: " + ec.message());
-}
+void CreateDirectories(const fs::path& dir) { CreateOutputDirectory(dir.string()); }
 
 // Runs argv[0] (searched on PATH) and waits; returns its exit status, or -1 if it did not start.
 int RunProgram(const std::vector<std::string>& args) {

@@ -20,7 +20,8 @@ namespace kinecal::sim {
 nlohmann::json TruthJson(const SimulationResult& result);
 /// Simulation statistics (closure errors, times, steps); with wall-time fields when asked.
 nlohmann::json SimStatsJson(const SimulationResult& result, bool with_wall_time);
-/// Writes every file above into `dir` (created if missing). Throws InputError on I/O failure.
+/// Writes every file above into `dir` (created if missing), all or none. Throws OutputError
+/// (naming the path and the reason) if one cannot be written.
 void WriteSimulationOutputs(const SimulationResult& result, const std::string& dir);
 
 /// Names of the log files in an output directory.

@@ -12,7 +12,8 @@
 namespace kinecal::study::h5 {
 
 /// Owns an hid_t and closes it with the matching H5*close. Throws std::runtime_error
-/// ("HDF5: <what> failed") when constructed from a negative id.
+/// ("HDF5: <what> failed", with the operating system's reason when HDF5 gives one, e.g. ": No
+/// space left on device") when constructed from a negative id.
 class Handle {
  public:
   Handle(hid_t id, herr_t (*close)(hid_t), const std::string& what);
@@ -26,21 +27,21 @@ class Handle {
   herr_t (*close_)(hid_t);
 };
 
-/// Throws std::runtime_error ("HDF5: <what> failed") when status < 0.
+/// Throws std::runtime_error ("HDF5: <what> failed[: reason]", as Handle) when status < 0.
 void Check(herr_t status, const std::string& what);
 
-/// A new variable-length UTF-8 string type (close with H5Tclose).
+/// A new variable-length UTF-8 string type (close with H5Tclose); negative on failure.
 hid_t StringType();
 
-/// A group (or dataset) creation property list with object time stamps off.
+/// A group (or dataset) creation property list with object time stamps off; negative on failure.
 hid_t UntimedCreationList(hid_t list_class);
 
 /// Creates group `name` under `parent`, without time stamps.
 hid_t CreateGroup(hid_t parent, const std::string& name);
 
 /// Creates the HDF5 file `path` atomically: `write` fills PATH.tmp (created empty), which is
-/// then closed and renamed to `path`, so a reader never sees a half-written file. On any failure
-/// the temporary file is removed and std::runtime_error ("PATH: what") is thrown.
+/// then flushed, closed (each checked) and renamed to `path`, so a reader never sees a half-written
+/// file. On any failure the temporary file is removed and OutputError ("PATH: what") is thrown.
 void WriteFileAtomic(const std::string& path, const std::function<void(hid_t file)>& write);
 
 /// Writes a scalar UTF-8 string attribute.

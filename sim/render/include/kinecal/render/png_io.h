@@ -8,7 +8,7 @@
 
 namespace kinecal::render {
 
-/// Writes `image` to `path`. Throws InputError naming the path if it cannot be written, and
+/// Writes `image` to `path`. Throws OutputError naming the path if it cannot be written, and
 /// std::invalid_argument for an empty or inconsistent image.
 void WritePng(const std::string& path, const Image& image);
 
