@@ -91,8 +91,11 @@ RunFn AddCalibrateCommand(CLI::App& app) {
               << DescribeCounts(report.counts) << DescribeSolveResult(report.solve);
     nlohmann::json j = ToJson(report);
     int code = report.ok() ? kExitOk : kExitFailure;
-    if (report.solve.status == SolveStatus::kDegenerate) {
-      std::cerr << "kinecal calibrate: " << report.solve.message << "\n";
+    if (report.solve.status != SolveStatus::kOk) {
+      // Degenerate data, or a solver that did not converge on them: both say the data do not
+      // determine the result (exit 3), the JSON's status tells which.
+      std::cerr << "kinecal calibrate: " << StatusName(report.solve.status) << ": "
+                << report.solve.message << "\n";
       code = kExitDegenerate;
     }
     if (report.ok() && !held_out.empty()) {

@@ -37,6 +37,11 @@ struct Args {
 };
 
 #ifdef KINECAL_HAVE_RENDER
+// The simulation diverged on the way to --pose (exit 4).
+struct Diverged : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // The true joint values at the end of the dwell at pose K, simulated from the session start.
 struct PoseState {
   Eigen::VectorXd q1, q2;
@@ -65,7 +70,7 @@ PoseState SimulateToPose(sim::Cell& cell, const sim::Scenario& scenario, const A
   sim::SessionResult session;
   std::string message;
   if (!sim::RunSession(cell, scenario, prefix, args.session, options, &session, &message)) {
-    throw std::runtime_error("simulating to pose " + std::to_string(args.pose) + ": " + message);
+    throw Diverged("simulating to pose " + std::to_string(args.pose) + ": " + message);
   }
   if (!state) {
     throw std::runtime_error("the pair did not come to rest at " + args.session + " pose " +
@@ -98,6 +103,18 @@ int Run(const Args& args) {
   if (args.pose >= 0) state = SimulateToPose(cell, scenario, args);
   render::CellRenderer renderer(scenario, cell, options);
   renderer.SetJointPositions(state.q1, state.q2);
+  // Every camera is checked before any picture is drawn: one that tracks a body the scene does
+  // not have is bad input of the scenario, not an error after the other pictures were written.
+  for (const render::CameraSpec& camera : cameras) {
+    try {
+      (void)renderer.Camera(camera);
+    } catch (const render::RenderError& e) {
+      if (camera.lookat_body.empty()) throw;
+      throw InputError(scenario.source, camera.line, "cameras." + camera.name + ".lookat_body",
+                       "the generated scene has no body '" + camera.lookat_body +
+                           "' (e.g. r1_coupler, r2_coupler)");
+    }
+  }
   CreateOutputDirectory(args.out);
   for (const render::CameraSpec& camera : cameras) {
     render::Overlay overlay;
@@ -142,6 +159,9 @@ RunFn AddRenderCommand(CLI::App& app) {
 #ifdef KINECAL_HAVE_RENDER
     try {
       return Run(*args);
+    } catch (const Diverged& e) {
+      std::cerr << "kinecal render: simulation diverged: " << e.what() << "\n";
+      return int{kExitDiverged};
     } catch (const render::RenderError& e) {
       std::cerr << "kinecal render: " << e.what() << "\n";
       return int{e.kind() == render::RenderErrorKind::kUnknownCamera ? kExitBadInput

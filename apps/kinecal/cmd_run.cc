@@ -61,6 +61,9 @@ RunFn AddRunCommand(CLI::App& app) {
       case S::kDegenerate:
         std::cerr << "kinecal run: degenerate calibration data: " << report.message << "\n";
         return int{kExitDegenerate};
+      case S::kNotConverged:
+        std::cerr << "kinecal run: not-converged: " << report.message << "\n";
+        return int{kExitDegenerate};
       default:
         std::cerr << "kinecal run: " << report.message << "\n";
         return int{kExitFailure};

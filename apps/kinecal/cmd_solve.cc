@@ -33,7 +33,11 @@ RunFn AddSolveCommand(CLI::App& app) {
       std::cerr << "kinecal solve: degenerate data: " << result.message << "\n";
       return static_cast<int>(kExitDegenerate);
     }
-    return result.ok() ? static_cast<int>(kExitOk) : static_cast<int>(kExitFailure);
+    if (result.status == SolveStatus::kNotConverged) {
+      std::cerr << "kinecal solve: not-converged: " << result.message << "\n";
+      return static_cast<int>(kExitDegenerate);
+    }
+    return static_cast<int>(kExitOk);
   };
 }
 

@@ -19,7 +19,8 @@ enum ExitCode : int {
   kExitFailure = 1,     ///< output that cannot be written (the path and the reason on stderr), or
                         ///< an unexpected internal error
   kExitBadInput = 2,    ///< bad input: file:line: message on stderr, no output file written
-  kExitDegenerate = 3,  ///< degenerate data (too few poses, rotation about one axis, ...)
+  kExitDegenerate = 3,  ///< degenerate data (too few poses, rotation about one axis, ...), or
+                        ///< the solver did not converge on them (status not-converged)
   kExitDiverged = 4,    ///< the simulation diverged
   kExitRegression = 5,  ///< montecarlo --compare: a figure is worse than the baseline allows
   kExitIncomplete = 6,  ///< merge: trials of the study are missing from the shards; dataset:

@@ -9,6 +9,7 @@
 
 #include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
+#include "kinecal/robot_model.h"
 
 namespace kinecal::sim {
 namespace {
@@ -205,12 +206,34 @@ SamplingSpec ReadSampling(const Reader& r, const YAML::Node& n, const std::strin
   return s;
 }
 
+// The simulation drives arms of kDof revolute joints from base to tool0 (UR arms: the RTDE logs
+// have actual_q_0..5). Any other URDF is refused here, naming the URDF, the joint at fault and
+// where the scenario names it, rather than failing later inside the simulation.
+void CheckSimulatedArm(const Reader& r, const YAML::Node& node, const std::string& field,
+                       const std::string& urdf_path) {
+  const RobotModel model = RobotModel::FromUrdfFile(urdf_path);
+  const std::string where = " (" + field + " of " + r.file() + ":" +
+                            std::to_string(node.Mark().line + 1) + ")";
+  for (const JointInfo& j : model.joints()) {
+    if (j.type != JointInfo::Type::kRevolute) {
+      throw InputError(urdf_path, 0, "joint " + j.name,
+                       "prismatic: the simulation drives revolute joints only" + where);
+    }
+  }
+  if (model.dof() != kDof) {
+    throw InputError(urdf_path, 0, "joint",
+                     std::to_string(model.dof()) + " moving joints from 'base' to 'tool0'; the "
+                     "simulation needs " + std::to_string(kDof) + " revolute joints" + where);
+  }
+}
+
 RobotSpec ReadRobot(const Reader& r, const YAML::Node& n, const std::string& path) {
   r.CheckKeys(n, path,
               {"urdf", "base", "q_seed_deg", "deviations", "payload_error_kg", "sampling",
                "damping", "frictionloss", "armature"});
   RobotSpec s;
   s.urdf_path = r.Path(n, "urdf", path);
+  CheckSimulatedArm(r, n["urdf"], path + ".urdf", s.urdf_path);
   s.T_W_M = r.ReadPose(r.Child(n, "base", path, true), path + ".base");
   const std::vector<double> seed =
       r.Vector(r.Child(n, "q_seed_deg", path, true), path + ".q_seed_deg", kDof, kDegToRad);

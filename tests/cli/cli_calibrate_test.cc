@@ -159,6 +159,24 @@ TEST(CliCalibrateTest, AResultThatCannotBeWrittenIsExitOne) {
   EXPECT_FALSE(testing::Exists(out));
 }
 
+// A solver that does not converge (here: one Levenberg-Marquardt iteration allowed) is exit 3
+// with the reason on stderr, as degenerate data; the JSON says not-converged. It was exit 1
+// with nothing on stderr.
+TEST(CliCalibrateTest, ASolverThatDoesNotConvergeIsExit3WithTheReason) {
+  const std::string logs = WriteRtdePair(Session(kCalibrationSeed), "nc", "");
+  Write(testing::Tmp("one_iteration.yaml"), "solve:\n  max_iterations: 1\n");
+  const std::string out = testing::Tmp("nc.json");
+  std::remove(out.c_str());
+  const testing::RunResult r = testing::RunCli("calibrate" + Robots() + logs + " --config " +
+                                               testing::Tmp("one_iteration.yaml") + " --out " + out);
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("kinecal calibrate: not-converged: Levenberg-Marquardt did not converge"),
+            std::string::npos)
+      << r.output;
+  ASSERT_TRUE(testing::Exists(out));
+  EXPECT_EQ(ReadJson(out)["status"], "not-converged");
+}
+
 TEST(CliCalibrateTest, TooShortDwellsExitThreeSayingHowLongToHold) {
   testing::SessionSpec spec;
   spec.dwell_s = 0.6;

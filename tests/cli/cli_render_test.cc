@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "cli_run.h"
@@ -25,6 +26,16 @@ std::string OutDir(const std::string& name) {
   const std::string dir = ::testing::TempDir() + "/" + name;
   fs::remove_all(dir);
   return dir;
+}
+
+// The paper scenario's text with its model paths made absolute, to be changed and written
+// elsewhere.
+std::string PaperScenarioText() {
+  std::string text = kinecal::ReadFile(kPaper);
+  for (std::size_t at = text.find("../models"); at != std::string::npos; at = text.find("../models", at)) {
+    text.replace(at, 9, testing::SourcePath("models"));
+  }
+  return text;
 }
 
 TEST(CliRender, OnePngPerCameraAtTheStartPose) {
@@ -118,6 +129,41 @@ TEST(CliRender, BadInputExitsWithTwoAndSaysWhy) {
   r = RunKinecalCli("simulate " + kPaper + " --out " + out + " --snapshots --camera side");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("unknown camera 'side'"), std::string::npos) << r.output;
+}
+
+// A scenario that diverges on the way to --pose is exit 4 (it was 1), as for simulate and run.
+TEST(CliRender, ADivergingSimulationIsExit4) {
+  const std::string out = OutDir("cli_render_diverged");
+  std::string text = PaperScenarioText();
+  const std::string path = OutDir("cli_render_diverged.yaml");
+  kinecal::WriteFileAtomic(path, text + "physics: {max_closure_error_mm: 1.0e-6}\n");
+  const auto r = RunKinecalCli("render " + path + " --out " + out + " --pose 1 --size 64x48 --msaa 0");
+  EXPECT_EQ(r.exit_code, 4) << r.output;
+  EXPECT_NE(r.output.find("kinecal render: simulation diverged: simulating to pose 1: "),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// A camera that tracks a body the scene does not have is exit 2 naming the scenario's line and
+// field, and no picture is drawn (it was exit 1 after the other cameras' pictures were written).
+TEST(CliRender, ACameraTrackingAnUnknownBodyIsExit2BeforeAnyPicture) {
+  const std::string out = OutDir("cli_render_bad_body");
+  std::string text = PaperScenarioText();
+  const std::size_t at = text.find("lookat_body: r1_coupler");
+  ASSERT_NE(at, std::string::npos);
+  const int line = static_cast<int>(std::count(text.begin(), text.begin() + at, '\n')) + 1;
+  text.replace(at, 23, "lookat_body: r1_couplr");
+  const std::string path = OutDir("cli_render_bad_body.yaml");
+  kinecal::WriteFileAtomic(path, text);
+  const auto r = RunKinecalCli("render " + path + " --out " + out + " --size 64x48 --msaa 0");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(path + ":" + std::to_string(line) +
+                          ": field 'cameras.coupler.lookat_body': the generated scene has no "
+                          "body 'r1_couplr'"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 // Output that cannot be written is exit 1 (it was 2) naming the path and the reason, and no

@@ -1,6 +1,7 @@
 // End-to-end tests of `kinecal simulate`: exit codes, output files, messages.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -80,6 +81,48 @@ TEST(CliSimulate, OutputThatCannotBeWrittenIsExit1AndLeavesNoneOfTheFiles) {
   EXPECT_NE(r.output.find(Tmp("cli_sim_file") + ": cannot create directory: Not a directory"),
             std::string::npos)
       << r.output;
+}
+
+// An arm the simulation cannot drive (5 moving joints, or a prismatic one) is exit 2 naming the
+// URDF, the joint and where the scenario names it; it was exit 1 ("joint parameters need 5
+// values") or, for the prismatic joint, a simulation of something else.
+TEST(CliSimulate, AUrdfThatIsNotASixRevoluteJointArmIsExit2NamingIt) {
+  const std::string ur10 = ReadFile(SourcePath("models/ur10/ur10.urdf"));
+  const std::string joint = "name=\"wrist_3_joint\" type=\"revolute\"";
+  const struct {
+    const char* name;
+    const char* type;
+    std::string expected;
+  } cases[] = {
+      {"five", "fixed",
+       ": field 'joint': 5 moving joints from 'base' to 'tool0'; the simulation needs 6 revolute "
+       "joints (robots[0].urdf of "},
+      {"prismatic", "prismatic",
+       ": field 'joint wrist_3_joint': prismatic: the simulation drives revolute joints only "
+       "(robots[0].urdf of "},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string urdf = Tmp(std::string("cli_sim_") + c.name + ".urdf");
+    WriteFileAtomic(urdf, ReplaceOnce(ur10, joint,
+                                      std::string("name=\"wrist_3_joint\" type=\"") + c.type + "\""));
+    const std::string scenario = ShortScenarioFile("ideal", 3, 3);
+    const std::string text = ReadFile(scenario);
+    const std::size_t first = text.find(SourcePath("models/ur10/ur10.urdf"));
+    ASSERT_NE(first, std::string::npos);
+    const int line = static_cast<int>(std::count(text.begin(), text.begin() + first, '\n')) + 1;
+    const std::string path = Tmp(std::string("cli_sim_") + c.name + ".yaml");
+    WriteFileAtomic(path, ReplaceOnce(text, SourcePath("models/ur10/ur10.urdf"), urdf));
+    const std::string out = Tmp(std::string("cli_sim_") + c.name + "_out");
+    const RunResult r = RunCli("simulate " + path + " --out " + out);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    // The scenario's paths are resolved and normalised ("a//b" -> "a/b").
+    const std::string resolved = std::filesystem::path(urdf).lexically_normal().string();
+    EXPECT_NE(r.output.find(resolved + c.expected + path + ":" + std::to_string(line) + ")"),
+              std::string::npos)
+        << r.output;
+    EXPECT_FALSE(std::filesystem::exists(out));
+  }
 }
 
 TEST(CliSimulate, DivergenceIsExit4WithWhatAndWhen) {

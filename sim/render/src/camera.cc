@@ -49,6 +49,7 @@ CameraSpec ReadCamera(const sim::Scenario& s, const std::string& name, const YAM
   }
   CameraSpec c;
   c.name = name;
+  c.line = n.Mark().line + 1;
   const YAML::Node lookat = n["lookat_m"], body = n["lookat_body"];
   if (lookat.IsDefined() == body.IsDefined()) {
     Fail(s, n, path, "give exactly one of lookat_m and lookat_body");

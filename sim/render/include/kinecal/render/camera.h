@@ -32,6 +32,7 @@ struct CameraSpec {
   double azimuth_rad = 0.0;
   double elevation_rad = 0.0;
   double fovy_rad = 0.785398163397448;  ///< 45 degrees
+  int line = 0;  ///< line of its entry in the scenario's cameras: section (0: not from a file)
 };
 
 /// What a picture needs for vision: the pinhole model of an orbit camera in OpenCV's convention.
