@@ -50,7 +50,7 @@ RunFn AddRunCommand(CLI::App& app) {
       std::cerr << "kinecal run: " << args->scenario << ": " << report.message << "\n";
       return int{kExitBadInput};
     }
-    std::filesystem::create_directories(args->out);
+    CreateOutputDirectory(args->out);
     WriteFileAtomic((std::filesystem::path(args->out) / "report.json").string(),
                     sim::ExperimentJson(report, true).dump(2) + "\n");
     switch (report.status) {
@@ -60,6 +60,9 @@ RunFn AddRunCommand(CLI::App& app) {
         return int{kExitDiverged};
       case S::kDegenerate:
         std::cerr << "kinecal run: degenerate calibration data: " << report.message << "\n";
+        return int{kExitDegenerate};
+      case S::kNotConverged:
+        std::cerr << "kinecal run: not-converged: " << report.message << "\n";
         return int{kExitDegenerate};
       default:
         std::cerr << "kinecal run: " << report.message << "\n";

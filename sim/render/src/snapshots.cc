@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
 #include "kinecal/process.h"
 #include "kinecal/render/png_io.h"
@@ -39,11 +40,7 @@ std::string FrameFileName(int frame) {
   return name;
 }
 
-void CreateDirectories(const fs::path& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw InputError(dir.string(), 0, "", "cannot create directory: " + ec.message());
-}
+void CreateDirectories(const fs::path& dir) { CreateOutputDirectory(dir.string()); }
 
 }  // namespace
 
