@@ -1,5 +1,5 @@
 # Google Benchmark programs. Run e.g. build/bench/solver_bench --benchmark_repetitions=5.
-add_executable(solver_bench solver_bench.cc)
+add_executable(solver_bench solver_bench.cc ${PROJECT_SOURCE_DIR}/tests/testing/heap_counter.cc)
 target_link_libraries(solver_bench PRIVATE kinecal::core benchmark::benchmark kinecal_warnings)
 target_include_directories(solver_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/testing)
 target_compile_definitions(solver_bench PRIVATE

@@ -5,7 +5,10 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <sstream>
+#include <utility>
 
 namespace kinecal {
 namespace {
@@ -22,24 +25,46 @@ struct Motion {
   Eigen::Vector3d alpha, beta;  ///< log(R_A), log(R_B) (Gašpar et al. Eq. 9), computed once
 };
 
-/// Relative-to-first (Gašpar et al. Eqs. 5-7) or all i<j motion pairs.
-std::vector<Motion> MakeMotions(const std::vector<PosePair>& pairs, bool all_pairs) {
-  std::vector<Motion> motions;
-  const size_t n = pairs.size();
-  motions.reserve(all_pairs ? n * (n - 1) / 2 : (n > 0 ? n - 1 : 0));
-  const size_t first_limit = all_pairs ? n : 1;
-  for (size_t i = 0; i < first_limit; ++i) {
-    const Pose inv1 = pairs[i].T_M1_E1.inverse();
-    const Pose inv2 = pairs[i].T_M2_E2.inverse();
-    for (size_t j = i + 1; j < n; ++j) {
-      Motion m{pairs[j].T_M1_E1 * inv1, pairs[j].T_M2_E2 * inv2, {}, {}};
-      m.alpha = LogSO3(m.A.rotation());
-      m.beta = LogSO3(m.B.rotation());
-      motions.push_back(m);
+/// The relative-to-first (Gašpar et al. Eqs. 5-7) or all i<j motions of a set of samples,
+/// generated on demand in a fixed order (i, then j) and never stored: all-pairs solvers
+/// accumulate their normal equations over ForEach, so memory stays O(n) for n(n-1)/2 motions.
+class Motions {
+ public:
+  Motions(const std::vector<PosePair>& pairs, bool all_pairs)
+      : pairs_(pairs), first_limit_(all_pairs ? pairs.size() : std::min<size_t>(pairs.size(), 1)) {
+    inv1_.reserve(first_limit_);
+    inv2_.reserve(first_limit_);
+    for (size_t i = 0; i < first_limit_; ++i) {
+      inv1_.push_back(pairs[i].T_M1_E1.inverse());
+      inv2_.push_back(pairs[i].T_M2_E2.inverse());
     }
   }
-  return motions;
-}
+
+  /// Number of motions: n(n-1)/2 for all pairs, n-1 relative to the first sample.
+  std::int64_t size() const {
+    const auto n = static_cast<std::int64_t>(pairs_.size());
+    return first_limit_ == pairs_.size() ? n * (n - 1) / 2 : std::max<std::int64_t>(n - 1, 0);
+  }
+
+  /// Calls visit(motion) for every motion, always in the same order.
+  template <typename Visit>
+  void ForEach(Visit&& visit) const {
+    const size_t n = pairs_.size();
+    for (size_t i = 0; i < first_limit_; ++i) {
+      for (size_t j = i + 1; j < n; ++j) {
+        Motion m{pairs_[j].T_M1_E1 * inv1_[i], pairs_[j].T_M2_E2 * inv2_[i], {}, {}};
+        m.alpha = LogSO3(m.A.rotation());
+        m.beta = LogSO3(m.B.rotation());
+        visit(m);
+      }
+    }
+  }
+
+ private:
+  const std::vector<PosePair>& pairs_;
+  size_t first_limit_;
+  std::vector<Pose> inv1_, inv2_;  ///< inverse(T_M1_E1[i]), inverse(T_M2_E2[i]), i < first_limit_
+};
 
 /// Condition threshold for the 3x3 / 6x6 normal equations of the translation solves.
 constexpr double kMinNormalEigenRatio = 1e-12;
@@ -47,26 +72,38 @@ constexpr double kMinNormalEigenRatio = 1e-12;
 /// rotation-vector or quaternion sign is ambiguous near pi [rad].
 constexpr double kUnambiguousMaxAngle = 150.0 * M_PI / 180.0;
 
-/// Least-squares p_X from (I - R_A) p_X = p_A - R_X p_B (Gašpar et al. Eq. 11).
-bool SolveTranslationAxxb(const std::vector<Motion>& motions, const Eigen::Matrix3d& R_X,
-                          Eigen::Vector3d* p_X, std::string* why) {
-  Eigen::Matrix3d CtC = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d CtD = Eigen::Vector3d::Zero();
-  for (const auto& m : motions) {
+/// Least-squares p_X from (I - R_A) p_X = p_A - R_X p_B (Gašpar et al. Eq. 11), with C = I - R_A,
+/// D = p_A - R_X p_B. The normal equations are accumulated before R_X is known (in a rotation
+/// solver's first pass over the motions): C^T D = sum C^T p_A - sum_b G_b R_X e_b with
+/// G_b = sum p_B(b) C^T, which is the same sum regrouped.
+class TranslationAxxb {
+ public:
+  void Add(const Motion& m) {
     const Eigen::Matrix3d C = Eigen::Matrix3d::Identity() - m.A.rotation();
-    const Eigen::Vector3d D = m.A.translation() - R_X * m.B.translation();
-    CtC += C.transpose() * C;
-    CtD += C.transpose() * D;
+    const Eigen::Vector3d& p_B = m.B.translation();
+    CtC_ += C.transpose() * C;
+    Ctp_A_ += C.transpose() * m.A.translation();
+    for (int b = 0; b < 3; ++b) G_.block<3, 3>(0, 3 * b) += p_B(b) * C.transpose();
   }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(CtC);
-  if (es.eigenvalues()(0) <= kMinNormalEigenRatio * std::max(es.eigenvalues()(2), 1e-300)) {
-    *why = "translation of T_M1_M2 is unobservable: C^T C is singular (rotation axes do not "
-           "span enough directions)";
-    return false;
+
+  bool Solve(const Eigen::Matrix3d& R_X, Eigen::Vector3d* p_X, std::string* why) const {
+    Eigen::Vector3d CtD = Ctp_A_;
+    for (int b = 0; b < 3; ++b) CtD -= G_.block<3, 3>(0, 3 * b) * R_X.col(b);
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(CtC_);
+    if (es.eigenvalues()(0) <= kMinNormalEigenRatio * std::max(es.eigenvalues()(2), 1e-300)) {
+      *why = "translation of T_M1_M2 is unobservable: C^T C is singular (rotation axes do not "
+             "span enough directions)";
+      return false;
+    }
+    *p_X = CtC_.ldlt().solve(CtD);
+    return true;
   }
-  *p_X = CtC.ldlt().solve(CtD);
-  return true;
-}
+
+ private:
+  Eigen::Matrix3d CtC_ = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d Ctp_A_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix<double, 3, 9> G_ = Eigen::Matrix<double, 3, 9>::Zero();  ///< [G_0 G_1 G_2]
+};
 
 /// Recovers Y = T_E1_E2 given X by averaging Y_n = inverse(T_M1_E1[n]) X T_M2_E2[n]
 /// (chordal mean of rotations, arithmetic mean of translations).
@@ -78,7 +115,7 @@ Pose RecoverY(const std::vector<PosePair>& pairs, const Pose& X) {
     Rs.push_back(Y.rotation());
     t += Y.translation();
   }
-  return Pose(ChordalMean(Rs), t / static_cast<double>(pairs.size()));
+  return Pose::FromProjected(ChordalMean(Rs), t / static_cast<double>(pairs.size()));
 }
 
 /// Least-squares translations of AX=YB with fixed rotations:
@@ -100,8 +137,8 @@ bool SolveTranslationAxyb(const std::vector<PosePair>& pairs, const Eigen::Matri
     return false;
   }
   const Vector6d t = H.ldlt().solve(g);
-  *X = Pose(R_X, t.head<3>());
-  *Y = Pose(R_Y, t.tail<3>());
+  *X = Pose::FromProjected(R_X, t.head<3>());
+  *Y = Pose::FromProjected(R_Y, t.tail<3>());
   return true;
 }
 
@@ -143,198 +180,187 @@ Matrix4d QuatR(const Vector4d& q) {
 Eigen::Matrix3d QuatToRotation(const Vector4d& q) {
   return Eigen::Quaterniond(q(0), q(1), q(2), q(3)).normalized().toRotationMatrix();
 }
+/// Sign of B's quaternion relative to A's for one motion: +1 or -1 so that
+/// q_A ~ q_X q_B q_X^-1 for an estimate R_X (without one both are taken with w >= 0, which is right
+/// away from pi).
+double AlignSign(const Motion& m, const Eigen::Matrix3d& R_X) {
+  // q_X q_B q_X^-1 = (w_B, R_X v_B): compare it with q_A.
+  const Vector4d qa = QuatVec(m.A.rotation());
+  const Vector4d qb = QuatVec(m.B.rotation());
+  const Eigen::Vector3d v_img = R_X * qb.tail<3>();
+  const Vector4d qb_img(qb(0), v_img.x(), v_img.y(), v_img.z());
+  return qa.dot(qb_img) >= 0.0 ? 1.0 : -1.0;
+}
 
-/// Per-motion sign of B's quaternion relative to A's: +1 or -1 so that q_A ~ q_X q_B q_X^-1
-/// (first guess: both with w >= 0, which is right away from pi; refined from an estimate).
-std::vector<double> AlignSigns(const std::vector<Motion>& motions, const Eigen::Matrix3d* R_X) {
-  std::vector<double> signs(motions.size(), 1.0);
-  if (!R_X) return signs;
-  for (size_t k = 0; k < motions.size(); ++k) {
-    // q_X q_B q_X^-1 = (w_B, R_X v_B): compare it with q_A.
-    const Vector4d qa = QuatVec(motions[k].A.rotation());
-    const Vector4d qb = QuatVec(motions[k].B.rotation());
-    const Eigen::Vector3d v_img = *R_X * qb.tail<3>();
-    const Vector4d qb_img(qb(0), v_img.x(), v_img.y(), v_img.z());
-    signs[k] = qa.dot(qb_img) >= 0.0 ? 1.0 : -1.0;
-  }
-  return signs;
+/// For near-pi motions the sign of log(R) is ambiguous: flip beta so that alpha . (R_X beta) >= 0
+/// for an estimate R_X (without one, +1).
+double RotationVectorSign(const Motion& m, const Eigen::Matrix3d& R_X) {
+  return m.alpha.dot(R_X * m.beta) < 0 ? -1.0 : 1.0;
 }
 
 bool Shah(const std::vector<PosePair>& pairs, Pose* T_E1_E2, Pose* T_M1_M2, std::string* why);
 
-/// Selects motions rotating less than kUnambiguousMaxAngle (their rotation-vector and quaternion
-/// signs are unambiguous).
-std::vector<Motion> UnambiguousMotions(const std::vector<Motion>& motions) {
-  std::vector<Motion> out;
-  out.reserve(motions.size());
-  for (const auto& m : motions) {
-    if (m.alpha.norm() < kUnambiguousMaxAngle) out.push_back(m);
-  }
-  return out;
-}
-
-/// A rotation estimate of X used only to resolve the near-pi sign ambiguity of AX=XB methods when
-/// the motions below kUnambiguousMaxAngle are too few or too poorly spread to give one; computed
-/// by Shah's method on the absolute poses, which has no such ambiguity (may be null).
-
-/// First-pass rotation for sign resolution: `solve` on the unambiguous motions if that works,
-/// else the reference estimate.
-template <typename SolveFn>
-bool SignReferenceRotation(const std::vector<Motion>& motions, SolveFn solve,
-                           const std::vector<PosePair>& pairs, Eigen::Matrix3d* R_X,
-                           std::string* why) {
-  const std::vector<Motion> first = UnambiguousMotions(motions);
-  if (first.size() >= 2 && solve(first, R_X, why)) return true;
-  Pose shah_X, shah_Y;
-  std::string shah_why;
-  if (Shah(pairs, &shah_Y, &shah_X, &shah_why)) {
-    *R_X = shah_X.rotation();
-    return true;
-  }
-  return solve(motions, R_X, why);
-}
-
-/// The two passes of a sign-sensitive AX=XB rotation solver: `solve(motions, signs, R, why)`
-/// with `signs(motions, nullptr)` for a reference rotation (SignReferenceRotation), then on every
-/// motion with `signs(motions, &reference)`.
-template <typename SignedSolve, typename Signs>
-bool SolveWithResolvedSigns(const std::vector<Motion>& motions, const std::vector<PosePair>& pairs,
-                            SignedSolve solve, Signs signs, Eigen::Matrix3d* R_X,
+/// The two passes of a sign-sensitive AX=XB rotation solver, streamed over the motions.
+/// `Accumulator` holds one method's normal equations: Add(motion, sign), Solve(R_X, why).
+/// Pass 1 accumulates, unsigned, the motions rotating less than kUnambiguousMaxAngle (their
+/// rotation-vector and quaternion signs are unambiguous) and hands every motion to `each_motion`
+/// (the translation's normal equations); its solution is the reference rotation that resolves the
+/// signs. When those motions are fewer than two or too poorly spread, the reference is Shah's
+/// method on the absolute poses, which has no such ambiguity, or failing that every motion
+/// unsigned (one more pass). Pass 2 accumulates every motion with sign(motion, reference) into
+/// `*solved`, whose solution is the answer.
+template <typename Accumulator, typename Sign, typename EachMotion>
+bool SolveWithResolvedSigns(const Motions& motions, const std::vector<PosePair>& pairs, Sign sign,
+                            EachMotion each_motion, Accumulator* solved, Eigen::Matrix3d* R_X,
                             std::string* why) {
-  auto unsigned_solve = [&](const std::vector<Motion>& m, Eigen::Matrix3d* R, std::string* w) {
-    return solve(m, signs(m, nullptr), R, w);
-  };
-  if (!SignReferenceRotation(motions, unsigned_solve, pairs, R_X, why)) return false;
-  return solve(motions, signs(motions, R_X), R_X, why);
+  Accumulator first;
+  std::int64_t unambiguous = 0;
+  motions.ForEach([&](const Motion& m) {
+    each_motion(m);
+    if (m.alpha.norm() < kUnambiguousMaxAngle) {
+      first.Add(m, 1.0);
+      ++unambiguous;
+    }
+  });
+  if (unambiguous < 2 || !first.Solve(R_X, why)) {
+    Pose shah_X, shah_Y;
+    std::string shah_why;
+    if (Shah(pairs, &shah_Y, &shah_X, &shah_why)) {
+      *R_X = shah_X.rotation();
+    } else {
+      Accumulator all;
+      motions.ForEach([&](const Motion& m) { all.Add(m, 1.0); });
+      if (!all.Solve(R_X, why)) return false;
+    }
+  }
+  const Eigen::Matrix3d reference = *R_X;
+  motions.ForEach([&](const Motion& m) { solved->Add(m, sign(m, reference)); });
+  return solved->Solve(R_X, why);
 }
 
-// ---- AX=XB rotation solvers --------------------------------------------------------------------
+// ---- AX=XB rotation solvers: normal equations accumulated motion by motion --------------------
 
 /// Park & Martin 1994: R_X = (M^T M)^(-1/2) M^T with M = sum beta_j alpha_j^T. (Gašpar et al.
 /// print Eq. 10 as (M^T M)^(-1/2) M; with their M the transpose is what makes alpha = R_X beta.)
-bool ParkMartinRotation(const std::vector<Motion>& motions, const std::vector<double>& signs,
-                        Eigen::Matrix3d* R_X, std::string* why) {
-  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
-  for (size_t k = 0; k < motions.size(); ++k) {
-    M += (signs[k] * motions[k].beta) * motions[k].alpha.transpose();
-  }
-  const Eigen::Matrix3d MtM = M.transpose() * M;
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(MtM);
-  const Eigen::Vector3d ev = es.eigenvalues();
-  if (ev(0) <= 1e-14 * std::max(ev(2), 1e-300)) {
-    *why = "M^T M is singular: the rotation axes do not span three directions";
-    return false;
-  }
-  const Eigen::Matrix3d inv_sqrt =
-      es.eigenvectors() * ev.cwiseSqrt().cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
-  const Eigen::Matrix3d R = inv_sqrt * M.transpose();
-  if (R.determinant() < 0) {
-    *why = "(M^T M)^(-1/2) M^T has det -1: the rotation data are inconsistent";
-    return false;
-  }
-  *R_X = ProjectToSO3(R);  // removes round-off only
-  return true;
-}
+class ParkMartinRotation {
+ public:
+  void Add(const Motion& m, double sign) { M_ += (sign * m.beta) * m.alpha.transpose(); }
 
-/// For near-pi motions the sign of log(R) is ambiguous: flip beta so that alpha . (R_X beta) >= 0
-/// (all +1 without an estimate R_X).
-std::vector<double> RotationVectorSigns(const std::vector<Motion>& motions,
-                                        const Eigen::Matrix3d* R_X) {
-  std::vector<double> signs(motions.size(), 1.0);
-  if (!R_X) return signs;
-  for (size_t k = 0; k < motions.size(); ++k) {
-    if (motions[k].alpha.dot(*R_X * motions[k].beta) < 0) signs[k] = -1.0;
+  bool Solve(Eigen::Matrix3d* R_X, std::string* why) const {
+    const Eigen::Matrix3d MtM = M_.transpose() * M_;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(MtM);
+    const Eigen::Vector3d ev = es.eigenvalues();
+    if (ev(0) <= 1e-14 * std::max(ev(2), 1e-300)) {
+      *why = "M^T M is singular: the rotation axes do not span three directions";
+      return false;
+    }
+    const Eigen::Matrix3d inv_sqrt = es.eigenvectors() *
+                                     ev.cwiseSqrt().cwiseInverse().asDiagonal() *
+                                     es.eigenvectors().transpose();
+    const Eigen::Matrix3d R = inv_sqrt * M_.transpose();
+    if (R.determinant() < 0) {
+      *why = "(M^T M)^(-1/2) M^T has det -1: the rotation data are inconsistent";
+      return false;
+    }
+    *R_X = ProjectToSO3(R);  // removes round-off only
+    return true;
   }
-  return signs;
-}
 
-bool ParkMartin(const std::vector<Motion>& motions, const std::vector<PosePair>& pairs,
-                Eigen::Matrix3d* R_X, std::string* why) {
-  return SolveWithResolvedSigns(motions, pairs, ParkMartinRotation, RotationVectorSigns, R_X, why);
-}
+ private:
+  Eigen::Matrix3d M_ = Eigen::Matrix3d::Zero();
+};
 
 /// Tsai & Lenz 1989 with modified Rodrigues vectors P = 2 sin(theta/2) n:
 /// skew(P_A + P_B) P'_X = P_B - P_A, P'_X = tan(theta_X / 2) n_X. P'_X diverges when X rotates by
 /// pi (robots facing each other!), so X is solved as X' = X R0 for the R0 in {I, Rx(pi), Ry(pi),
-/// Rz(pi)} that keeps |P'_X| smallest: A X' = X' B' with B' = R0^T B R0.
-bool TsaiLenzSigned(const std::vector<Motion>& motions, const std::vector<double>& signs,
-                    Eigen::Matrix3d* R_X, std::string* why) {
-  const Eigen::Matrix3d candidates[4] = {
-      Eigen::Matrix3d::Identity(),
-      Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix(),
-      Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix(),
-      Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix()};
-  auto modified_rodrigues = [](const Eigen::Vector3d& w) {
-    const double theta = w.norm();
-    if (theta < kSmallAngle) return Eigen::Vector3d(w);  // 2 sin(theta/2) ~ theta
-    return Eigen::Vector3d(2.0 * std::sin(0.5 * theta) / theta * w);
-  };
-  double best_norm = std::numeric_limits<double>::infinity();
-  bool any = false;
-  for (const auto& R0 : candidates) {
-    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d g = Eigen::Vector3d::Zero();
-    for (size_t k = 0; k < motions.size(); ++k) {
-      const Motion& m = motions[k];
-      const Eigen::Vector3d P_A = modified_rodrigues(m.alpha);
+/// Rz(pi)} that keeps |P'_X| smallest: A X' = X' B' with B' = R0^T B R0. The four systems are
+/// accumulated side by side.
+class TsaiLenzRotation {
+ public:
+  void Add(const Motion& m, double sign) {
+    const Eigen::Vector3d P_A = ModifiedRodrigues(m.alpha);
+    const Eigen::Vector3d signed_P_B = sign * ModifiedRodrigues(m.beta);
+    for (int c = 0; c < kCandidates; ++c) {
       // The Rodrigues vector of B' = R0^T B R0 is R0^T P_B; conjugating the vector (rather than
       // taking the log of B') keeps the sign chosen for B near pi.
-      const Eigen::Vector3d P_B = R0.transpose() * (signs[k] * modified_rodrigues(m.beta));
+      const Eigen::Vector3d P_B = Candidates()[c].transpose() * signed_P_B;
       const Eigen::Matrix3d S = Hat(P_A + P_B);
-      H += S.transpose() * S;
-      g += S.transpose() * (P_B - P_A);
+      H_[c] += S.transpose() * S;
+      g_[c] += S.transpose() * (P_B - P_A);
     }
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(H);
-    if (es.eigenvalues()(0) <= 1e-14 * std::max(es.eigenvalues()(2), 1e-300)) continue;
-    const Eigen::Vector3d Pp = H.ldlt().solve(g);
-    if (!Pp.allFinite() || Pp.norm() >= best_norm) continue;
-    best_norm = Pp.norm();
-    const double theta = 2.0 * std::atan(Pp.norm());
-    const Eigen::Matrix3d R_Xp =
-        Pp.norm() < kSmallAngle ? ExpSO3(2.0 * Pp)
-                                : Eigen::AngleAxisd(theta, Pp.normalized()).toRotationMatrix();
-    *R_X = R_Xp * R0.transpose();
-    any = true;
   }
-  if (!any) *why = "Tsai-Lenz system is singular for every pre-rotation";
-  return any;
-}
 
-bool TsaiLenz(const std::vector<Motion>& motions, const std::vector<PosePair>& pairs,
-              Eigen::Matrix3d* R_X, std::string* why) {
-  return SolveWithResolvedSigns(motions, pairs, TsaiLenzSigned, RotationVectorSigns, R_X, why);
-}
+  bool Solve(Eigen::Matrix3d* R_X, std::string* why) const {
+    double best_norm = std::numeric_limits<double>::infinity();
+    bool any = false;
+    for (int c = 0; c < kCandidates; ++c) {
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(H_[c]);
+      if (es.eigenvalues()(0) <= 1e-14 * std::max(es.eigenvalues()(2), 1e-300)) continue;
+      const Eigen::Vector3d Pp = H_[c].ldlt().solve(g_[c]);
+      if (!Pp.allFinite() || Pp.norm() >= best_norm) continue;
+      best_norm = Pp.norm();
+      const double theta = 2.0 * std::atan(Pp.norm());
+      const Eigen::Matrix3d R_Xp =
+          Pp.norm() < kSmallAngle ? ExpSO3(2.0 * Pp)
+                                  : Eigen::AngleAxisd(theta, Pp.normalized()).toRotationMatrix();
+      *R_X = R_Xp * Candidates()[c].transpose();
+      any = true;
+    }
+    if (!any) *why = "Tsai-Lenz system is singular for every pre-rotation";
+    return any;
+  }
+
+ private:
+  static constexpr int kCandidates = 4;
+  static const Eigen::Matrix3d* Candidates() {
+    static const Eigen::Matrix3d kR0[kCandidates] = {
+        Eigen::Matrix3d::Identity(),
+        Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix(),
+        Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix(),
+        Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix()};
+    return kR0;
+  }
+  static Eigen::Vector3d ModifiedRodrigues(const Eigen::Vector3d& w) {
+    const double theta = w.norm();
+    if (theta < kSmallAngle) return w;  // 2 sin(theta/2) ~ theta
+    return 2.0 * std::sin(0.5 * theta) / theta * w;
+  }
+  Eigen::Matrix3d H_[kCandidates] = {Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero(),
+                                     Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero()};
+  Eigen::Vector3d g_[kCandidates] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                     Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+};
 
 /// Horaud & Dornaika 1995 (linear form): q_A q_X = q_X q_B, i.e. (L(q_A) - R(q_B)) q_X = 0;
 /// q_X is the eigenvector of the smallest eigenvalue of sum (L - R)^T (L - R).
-bool HoraudRotationSigned(const std::vector<Motion>& motions, const std::vector<double>& signs,
-                          Eigen::Matrix3d* R_X, std::string* why) {
-  Matrix4d S = Matrix4d::Zero();
-  for (size_t k = 0; k < motions.size(); ++k) {
-    const Matrix4d D = QuatL(QuatVec(motions[k].A.rotation())) -
-                       QuatR(signs[k] * QuatVec(motions[k].B.rotation()));
-    S += D.transpose() * D;
+class HoraudRotation {
+ public:
+  void Add(const Motion& m, double sign) {
+    const Matrix4d D = QuatL(QuatVec(m.A.rotation())) - QuatR(sign * QuatVec(m.B.rotation()));
+    S_ += D.transpose() * D;
   }
-  Eigen::SelfAdjointEigenSolver<Matrix4d> es(S);
-  if (es.eigenvalues()(1) <= 1e-14 * std::max(es.eigenvalues()(3), 1e-300)) {
-    *why = "quaternion system has a null space of dimension > 1 (rotation about one axis)";
-    return false;
-  }
-  *R_X = QuatToRotation(es.eigenvectors().col(0));
-  return true;
-}
 
-bool Horaud(const std::vector<Motion>& motions, const std::vector<PosePair>& pairs,
-            Eigen::Matrix3d* R_X, std::string* why) {
-  return SolveWithResolvedSigns(motions, pairs, HoraudRotationSigned, AlignSigns, R_X, why);
-}
+  bool Solve(Eigen::Matrix3d* R_X, std::string* why) const {
+    Eigen::SelfAdjointEigenSolver<Matrix4d> es(S_);
+    if (es.eigenvalues()(1) <= 1e-14 * std::max(es.eigenvalues()(3), 1e-300)) {
+      *why = "quaternion system has a null space of dimension > 1 (rotation about one axis)";
+      return false;
+    }
+    *R_X = QuatToRotation(es.eigenvectors().col(0));
+    return true;
+  }
+
+ private:
+  Matrix4d S_ = Matrix4d::Zero();
+};
 
 /// Andreff et al. 2001 (rotation part): (I (x) R_A - R_B^T (x) I) vec(R_X) = 0, column-major vec;
-/// vec(R_X) is the null vector of the stacked system, rescaled to det +1 and projected.
-bool Andreff(const std::vector<Motion>& motions, Eigen::Matrix3d* R_X, std::string* why) {
-  Matrix9d S = Matrix9d::Zero();
-  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
-  for (const auto& m : motions) {
+/// vec(R_X) is the null vector of the stacked system, rescaled to det +1 and projected. Free of
+/// sign ambiguities: one pass.
+class AndreffRotation {
+ public:
+  void Add(const Motion& m) {
+    const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
     Matrix9d K;
     const Eigen::Matrix3d& R_A = m.A.rotation();
     const Eigen::Matrix3d R_Bt = m.B.rotation().transpose();
@@ -343,34 +369,40 @@ bool Andreff(const std::vector<Motion>& motions, Eigen::Matrix3d* R_X, std::stri
         K.block<3, 3>(3 * r, 3 * c) = I(r, c) * R_A - R_Bt(r, c) * I;
       }
     }
-    S += K.transpose() * K;
+    S_ += K.transpose() * K;
   }
-  Eigen::SelfAdjointEigenSolver<Matrix9d> es(S);
-  if (es.eigenvalues()(1) <= 1e-14 * std::max(es.eigenvalues()(8), 1e-300)) {
-    *why = "Kronecker system has a null space of dimension > 1 (rotation about one axis)";
-    return false;
+
+  bool Solve(Eigen::Matrix3d* R_X, std::string* why) const {
+    Eigen::SelfAdjointEigenSolver<Matrix9d> es(S_);
+    if (es.eigenvalues()(1) <= 1e-14 * std::max(es.eigenvalues()(8), 1e-300)) {
+      *why = "Kronecker system has a null space of dimension > 1 (rotation about one axis)";
+      return false;
+    }
+    if (!RotationFromVec9(es.eigenvectors().col(0), R_X)) {
+      *why = "Kronecker null vector is not a rotation";
+      return false;
+    }
+    return true;
   }
-  if (!RotationFromVec9(es.eigenvectors().col(0), R_X)) {
-    *why = "Kronecker null vector is not a rotation";
-    return false;
-  }
-  return true;
-}
+
+ private:
+  Matrix9d S_ = Matrix9d::Zero();
+};
 
 /// Daniilidis 1999: unit dual quaternions a = (q_A, q'_A), q' = 1/2 t q. Each motion gives six
 /// rows of T (6 x 8) acting on (q_X, q'_X); the solution lies in the span of the two right
-/// singular vectors of the smallest singular values, fixed by |q| = 1 and q . q' = 0.
-bool DaniilidisSigned(const std::vector<Motion>& motions, const std::vector<double>& signs,
-                      Pose* X, std::string* why) {
-  Eigen::Matrix<double, 8, 8> S = Eigen::Matrix<double, 8, 8>::Zero();
-  for (size_t k = 0; k < motions.size(); ++k) {
-    const Vector4d qa = QuatVec(motions[k].A.rotation());
-    const Vector4d qb = signs[k] * QuatVec(motions[k].B.rotation());
+/// singular vectors of the smallest singular values, fixed by |q| = 1 and q . q' = 0. Solves the
+/// whole of X: Solve gives its rotation, X() the pose.
+class DaniilidisPose {
+ public:
+  void Add(const Motion& m, double sign) {
+    const Vector4d qa = QuatVec(m.A.rotation());
+    const Vector4d qb = sign * QuatVec(m.B.rotation());
     auto dual = [](const Vector4d& q, const Eigen::Vector3d& t) {
       return Vector4d(0.5 * QuatL(Vector4d(0, t.x(), t.y(), t.z())) * q);
     };
-    const Vector4d da = dual(qa, motions[k].A.translation());
-    const Vector4d db = dual(qb, motions[k].B.translation());
+    const Vector4d da = dual(qa, m.A.translation());
+    const Vector4d db = dual(qb, m.B.translation());
     Eigen::Matrix<double, 6, 8> T = Eigen::Matrix<double, 6, 8>::Zero();
     const Eigen::Vector3d av = qa.tail<3>(), bv = qb.tail<3>();
     const Eigen::Vector3d dav = da.tail<3>(), dbv = db.tail<3>();
@@ -380,9 +412,25 @@ bool DaniilidisSigned(const std::vector<Motion>& motions, const std::vector<doub
     T.block<3, 3>(3, 1) = Hat(dav + dbv);
     T.block<3, 1>(3, 4) = av - bv;
     T.block<3, 3>(3, 5) = Hat(av + bv);
-    S += T.transpose() * T;
+    S_ += T.transpose() * T;
   }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 8, 8>> es(S);
+
+  bool Solve(Eigen::Matrix3d* R_X, std::string* why) {
+    if (!SolvePose(why)) return false;
+    *R_X = X_.rotation();
+    return true;
+  }
+  const Pose& X() const { return X_; }
+
+ private:
+  bool SolvePose(std::string* why);
+
+  Eigen::Matrix<double, 8, 8> S_ = Eigen::Matrix<double, 8, 8>::Zero();
+  Pose X_;
+};
+
+bool DaniilidisPose::SolvePose(std::string* why) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 8, 8>> es(S_);
   if (es.eigenvalues()(2) <= 1e-14 * std::max(es.eigenvalues()(7), 1e-300)) {
     *why = "dual-quaternion system has a null space of dimension > 2 (rotation about one axis)";
     return false;
@@ -430,23 +478,56 @@ bool DaniilidisSigned(const std::vector<Motion>& motions, const std::vector<doub
   // t = 2 q' q^*
   const Vector4d qconj(q(0), -q(1), -q(2), -q(3));
   const Vector4d t = 2.0 * QuatL(qd) * qconj;
-  *X = Pose(QuatToRotation(q), t.tail<3>());
+  X_ = Pose::FromProjected(QuatToRotation(q), t.tail<3>());  // no throw: Solve checks finiteness
   return true;
 }
 
-bool Daniilidis(const std::vector<Motion>& motions, const std::vector<PosePair>& pairs,
-                Pose* X, std::string* why) {
-  // The last call is the second pass on every motion: P is then the answer.
-  Pose P;
-  auto rotation = [&P](const std::vector<Motion>& m, const std::vector<double>& signs,
-                       Eigen::Matrix3d* R, std::string* w) {
-    if (!DaniilidisSigned(m, signs, &P, w)) return false;
-    *R = P.rotation();
-    return true;
-  };
-  Eigen::Matrix3d R;
-  if (!SolveWithResolvedSigns(motions, pairs, rotation, AlignSigns, &R, why)) return false;
-  *X = P;
+/// X = Pose(R_X, p_X) with p_X from the translation's normal equations.
+bool FinishAxxb(const TranslationAxxb& translation, const Eigen::Matrix3d& R_X, Pose* X,
+                std::string* why) {
+  Eigen::Vector3d p_X;
+  if (!translation.Solve(R_X, &p_X, why)) return false;
+  *X = Pose::FromProjected(R_X, p_X);  // never throws: Solve checks finiteness
+  return true;
+}
+
+/// AX=XB by a sign-sensitive `Rotation` (SolveWithResolvedSigns), then the translation, whose
+/// normal equations are accumulated in the rotation's first pass.
+template <typename Rotation, typename Sign>
+bool SolveAxxb(const Motions& motions, const std::vector<PosePair>& pairs, Sign sign, Pose* X,
+               std::string* why) {
+  TranslationAxxb translation;
+  Rotation rotation;
+  Eigen::Matrix3d R_X;
+  auto add_translation = [&translation](const Motion& m) { translation.Add(m); };
+  if (!SolveWithResolvedSigns(motions, pairs, sign, add_translation, &rotation, &R_X, why)) {
+    return false;
+  }
+  return FinishAxxb(translation, R_X, X, why);
+}
+
+/// Andreff's rotation and the translation in one pass.
+bool Andreff(const Motions& motions, Pose* X, std::string* why) {
+  TranslationAxxb translation;
+  AndreffRotation rotation;
+  motions.ForEach([&](const Motion& m) {
+    rotation.Add(m);
+    translation.Add(m);
+  });
+  Eigen::Matrix3d R_X;
+  if (!rotation.Solve(&R_X, why)) return false;
+  return FinishAxxb(translation, R_X, X, why);
+}
+
+bool Daniilidis(const Motions& motions, const std::vector<PosePair>& pairs, Pose* X,
+                std::string* why) {
+  DaniilidisPose solved;
+  Eigen::Matrix3d R_X;
+  auto nothing_more = [](const Motion&) {};
+  if (!SolveWithResolvedSigns(motions, pairs, AlignSign, nothing_more, &solved, &R_X, why)) {
+    return false;
+  }
+  *X = solved.X();
   return true;
 }
 
@@ -598,6 +679,10 @@ SolveStatus Refine(const std::vector<PosePair>& pairs, const SolveOptions& optio
   return SolveStatus::kNotConverged;
 }
 
+using NamedPose = std::pair<const char*, const Pose*>;
+
+bool AllFinite(const Pose& T) { return T.rotation().allFinite() && T.translation().allFinite(); }
+
 }  // namespace
 
 const std::vector<Method>& AllMethods() {
@@ -664,8 +749,47 @@ Residuals ComputeResiduals(const std::vector<PosePair>& pairs, const Pose& T_M1_
   return res;
 }
 
+std::string ImplausibleSolutionReason(const Pose& T_M1_M2, const Pose& T_E1_E2,
+                                      const Residuals& residuals, const SolveOptions& options) {
+  std::ostringstream why;
+  const NamedPose solution[] = {{"T_M1_M2", &T_M1_M2}, {"T_E1_E2", &T_E1_E2}};
+  for (const auto& [name, T] : solution) {
+    if (!AllFinite(*T)) {
+      why << "solution is not finite: " << name << " has a NaN or infinite entry";
+      return why.str();
+    }
+    if (T->translation().norm() > options.max_translation_m) {
+      why << "solution is implausible: " << name << " translates " << T->translation().norm()
+          << " m (more than " << options.max_translation_m << " m)";
+      return why.str();
+    }
+  }
+  for (double r : {residuals.rotation_rms_deg, residuals.rotation_max_deg,
+                   residuals.translation_rms_mm, residuals.translation_max_mm}) {
+    if (!std::isfinite(r)) {
+      why << "solution is not finite: its closure residuals overflow (rms "
+          << residuals.rotation_rms_deg << " deg, " << residuals.translation_rms_mm << " mm)";
+      return why.str();
+    }
+  }
+  return "";
+}
+
 std::string DegeneracyReason(const std::vector<PosePair>& pairs, const SolveOptions& options) {
   std::ostringstream why;
+  for (size_t n = 0; n < pairs.size(); ++n) {
+    const NamedPose sample[] = {{"T_M1_E1", &pairs[n].T_M1_E1}, {"T_M2_E2", &pairs[n].T_M2_E2}};
+    for (const auto& [name, T] : sample) {
+      if (!AllFinite(*T)) {
+        const Eigen::Vector3d& t = T->translation();
+        why << "sample " << n << " (counting from 0): " << name
+            << " has a NaN or infinite coordinate (translation " << t.x() << ", " << t.y() << ", "
+            << t.z() << "; rotation " << (T->rotation().allFinite() ? "finite" : "not finite")
+            << ")";
+        return why.str();
+      }
+    }
+  }
   if (static_cast<int>(pairs.size()) < options.min_samples) {
     why << "too few samples: " << pairs.size() << " given, at least " << options.min_samples
         << " with rotations about different axes are needed";
@@ -676,11 +800,10 @@ std::string DegeneracyReason(const std::vector<PosePair>& pairs, const SolveOpti
   // two samples, so the N-1 motions from sample 0 decide degeneracy for all methods.
   Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
   double max_angle = 0;
-  for (const auto& m : MakeMotions(pairs, /*all_pairs=*/false)) {
-    const Eigen::Vector3d alpha = LogSO3(m.A.rotation());
-    S += alpha * alpha.transpose();
-    max_angle = std::max(max_angle, alpha.norm());
-  }
+  Motions(pairs, /*all_pairs=*/false).ForEach([&](const Motion& m) {
+    S += m.alpha * m.alpha.transpose();
+    max_angle = std::max(max_angle, m.alpha.norm());
+  });
   if (max_angle < options.min_rotation_rad) {
     why << "too little rotation: the largest rotation between samples is "
         << max_angle * 180.0 / M_PI << " deg (need at least "
@@ -726,20 +849,16 @@ SolveResult Solve(const std::vector<PosePair>& pairs, Method method, const Solve
     case Method::kHoraud:
     case Method::kAndreff:
     case Method::kDaniilidis: {
-      const bool all_pairs = method != Method::kParkMartin;
-      const std::vector<Motion> motions = MakeMotions(pairs, all_pairs);
-      result.motions_used = static_cast<int>(motions.size());
-      Eigen::Matrix3d R_X;
-      Eigen::Vector3d p_X;
-      if (method == Method::kDaniilidis) {
-        ok = Daniilidis(motions, pairs, &X, &why);
+      const Motions motions(pairs, /*all_pairs=*/method != Method::kParkMartin);
+      result.motions_used = motions.size();
+      if (method == Method::kDaniilidis) ok = Daniilidis(motions, pairs, &X, &why);
+      else if (method == Method::kAndreff) ok = Andreff(motions, &X, &why);
+      else if (method == Method::kTsaiLenz) {
+        ok = SolveAxxb<TsaiLenzRotation>(motions, pairs, RotationVectorSign, &X, &why);
+      } else if (method == Method::kHoraud) {
+        ok = SolveAxxb<HoraudRotation>(motions, pairs, AlignSign, &X, &why);
       } else {
-        if (method == Method::kTsaiLenz) ok = TsaiLenz(motions, pairs, &R_X, &why);
-        else if (method == Method::kHoraud) ok = Horaud(motions, pairs, &R_X, &why);
-        else if (method == Method::kAndreff) ok = Andreff(motions, &R_X, &why);
-        else ok = ParkMartin(motions, pairs, &R_X, &why);
-        if (ok) ok = SolveTranslationAxxb(motions, R_X, &p_X, &why);
-        if (ok) X = Pose(R_X, p_X);
+        ok = SolveAxxb<ParkMartinRotation>(motions, pairs, RotationVectorSign, &X, &why);
       }
       if (ok) Y = RecoverY(pairs, X);
       break;
@@ -781,16 +900,19 @@ SolveResult Solve(const std::vector<PosePair>& pairs, Method method, const Solve
     result.message = MethodName(method) + ": " + why;
     return result;
   }
-  if (!X.rotation().allFinite() || !X.translation().allFinite() || !Y.translation().allFinite()) {
+  // The one check every method's answer passes before it is reported ok.
+  Residuals residuals = ComputeResiduals(pairs, X, Y);
+  const std::string implausible = ImplausibleSolutionReason(X, Y, residuals, options);
+  if (!implausible.empty()) {
     result.status = SolveStatus::kDegenerate;
-    result.message = MethodName(method) + ": solution is not finite";
+    result.message = MethodName(method) + ": " + implausible;
     return result;
   }
   result.status = SolveStatus::kOk;
   result.message = MethodName(method) + ": ok" + (why.empty() ? "" : " (" + why + ")");
   result.T_M1_M2 = X;
   result.T_E1_E2 = Y;
-  result.residuals = ComputeResiduals(pairs, X, Y);
+  result.residuals = std::move(residuals);
   return result;
 }
 

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <limits>
 #include <map>
 
+#include "heap_counter.h"
 #include "kinecal/pose_pairs_io.h"
 #include "kinecal_testing.h"
 #include "synthetic_cell.h"
@@ -169,6 +171,152 @@ TEST_F(SolverTest, DegenerateDataIsReportedNotGuessed) {
     EXPECT_EQ(no_rotation.status, SolveStatus::kDegenerate);
     EXPECT_NE(no_rotation.message.find("too little rotation"), std::string::npos);
   }
+}
+
+const std::vector<Method> kAllPairsMethods = {Method::kParkMartinPairs, Method::kTsaiLenz,
+                                              Method::kHoraud, Method::kAndreff,
+                                              Method::kDaniilidis};
+
+/// n noise-free samples with uniformly random flange orientations (so many i<j motions rotate by
+/// more than 150 deg and some near pi: every method's sign resolution is exercised).
+std::vector<PosePair> RandomConsistentPairs(int n, uint64_t seed) {
+  const Pose X = testing::TrueT_M1_M2(), Y = testing::TrueT_E1_E2();
+  std::mt19937_64 rng(seed);
+  std::vector<PosePair> pairs;
+  for (int i = 0; i < n; ++i) {
+    const Pose T_M1_E1 = testing::RandomPose(rng, 0.5);
+    pairs.push_back({T_M1_E1, X.inverse() * T_M1_E1 * Y});
+  }
+  return pairs;
+}
+
+TEST(SolverAllPairsTest, ManySamplesUseEveryMotionAndRecoverTheTruth) {
+  constexpr int kSamples = 400;
+  const auto pairs = RandomConsistentPairs(kSamples, 400);
+  for (Method m : kAllPairsMethods) {
+    const SolveResult r = Solve(pairs, m);
+    ASSERT_TRUE(r.ok()) << MethodName(m) << ": " << r.message;
+    EXPECT_EQ(r.motions_used, int64_t{kSamples} * (kSamples - 1) / 2) << MethodName(m);
+    EXPECT_TRUE(PoseNear(r.T_M1_M2, testing::TrueT_M1_M2(), 1e-9, 1e-9)) << MethodName(m);
+    EXPECT_TRUE(PoseNear(r.T_E1_E2, testing::TrueT_E1_E2(), 1e-9, 1e-9)) << MethodName(m);
+  }
+}
+
+TEST(SolverAllPairsTest, HeapGrowsWithTheSamplesNotWithTheMotions) {
+  // 600 samples have 179 700 motions: held as before (two poses and two rotation vectors each),
+  // they took 43 MB, 72 kB per sample; streamed, the solvers keep a few poses per sample.
+  constexpr int kSamples = 600;
+  constexpr std::size_t kMaxBytesPerSample = 4096;
+  const auto pairs = RandomConsistentPairs(kSamples, 600);
+  for (Method m : kAllPairsMethods) {
+    testing::ResetHeapPeak();
+    const std::size_t before = testing::HeapBytesInUse();
+    const SolveResult r = Solve(pairs, m);
+    const std::size_t peak = testing::HeapPeakBytes() - before;
+    ASSERT_TRUE(r.ok()) << MethodName(m) << ": " << r.message;
+    EXPECT_LT(peak, kMaxBytesPerSample * kSamples) << MethodName(m) << " held " << peak << " bytes";
+  }
+}
+
+/// Park & Martin over all i<j motions, computed directly as solver.cc did before it streamed the
+/// motions: every motion stored, M = sum beta alpha^T, R_X = (M^T M)^(-1/2) M^T (the orthogonal
+/// polar factor of M^T), p_X from the stacked (I - R_A) p_X = p_A - R_X p_B (Gaspar et al. Eqs.
+/// 9-11). Valid when no motion is near pi (no sign flips).
+Pose DirectParkMartinPairs(const std::vector<PosePair>& pairs) {
+  std::vector<std::pair<Pose, Pose>> motions;
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    for (size_t j = i + 1; j < pairs.size(); ++j) {
+      motions.emplace_back(pairs[j].T_M1_E1 * pairs[i].T_M1_E1.inverse(),
+                           pairs[j].T_M2_E2 * pairs[i].T_M2_E2.inverse());
+    }
+  }
+  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+  for (const auto& [A, B] : motions) {
+    EXPECT_LT(RotationAngle(A.rotation()), 150 * kDeg);
+    M += LogSO3(B.rotation()) * LogSO3(A.rotation()).transpose();
+  }
+  const Eigen::Matrix3d R_X = ProjectToSO3(M.transpose());
+  Eigen::MatrixXd C(3 * motions.size(), 3);
+  Eigen::VectorXd D(3 * motions.size());
+  for (size_t k = 0; k < motions.size(); ++k) {
+    const auto& [A, B] = motions[k];
+    C.block<3, 3>(3 * k, 0) = Eigen::Matrix3d::Identity() - A.rotation();
+    D.segment<3>(3 * k) = A.translation() - R_X * B.translation();
+  }
+  return Pose(R_X, C.colPivHouseholderQr().solve(D));
+}
+
+TEST_F(SolverTest, StreamedAllPairsMatchDirectAccumulationOverStoredMotions) {
+  for (uint64_t seed = 1; seed <= 3; ++seed) {
+    const auto pairs = testing::PairsFromSamples(*model_, *model_, *samples_, 1e-4, seed);
+    const SolveResult r = Solve(pairs, Method::kParkMartinPairs);
+    ASSERT_TRUE(r.ok()) << r.message;
+    // Round-off only: the noise moves the answer by ~1e-4, not 1e-11.
+    EXPECT_TRUE(PoseNear(r.T_M1_M2, DirectParkMartinPairs(pairs), 1e-11, 1e-11)) << "seed " << seed;
+  }
+}
+
+TEST_F(SolverTest, NonFiniteInputIsRejectedNamingTheSample) {
+  const auto good = testing::PairsFromSamples(*model_, *model_, *samples_, 0.0, 1);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  auto nan_translation = good;
+  nan_translation[5].T_M2_E2 =
+      Pose::FromProjected(good[5].T_M2_E2.rotation(), Eigen::Vector3d(0.1, nan, 0.2));
+  auto inf_translation = good;  // as when a product upstream overflowed
+  inf_translation[12].T_M1_E1 = Pose::Translation(Eigen::Vector3d(0, 0, 1e308)) *
+                                Pose::Translation(Eigen::Vector3d(0, 0, 1e308)) * good[12].T_M1_E1;
+  ASSERT_EQ(inf_translation[12].T_M1_E1.translation().z(), inf);
+  for (Method m : AllMethods()) {
+    const SolveResult a = Solve(nan_translation, m);
+    EXPECT_EQ(a.status, SolveStatus::kDegenerate) << MethodName(m);
+    EXPECT_NE(a.message.find("sample 5 "), std::string::npos) << a.message;
+    EXPECT_NE(a.message.find("T_M2_E2"), std::string::npos) << a.message;
+    const SolveResult b = Solve(inf_translation, m);
+    EXPECT_EQ(b.status, SolveStatus::kDegenerate) << MethodName(m);
+    EXPECT_NE(b.message.find("sample 12 "), std::string::npos) << b.message;
+    EXPECT_NE(b.message.find("T_M1_E1"), std::string::npos) << b.message;
+  }
+}
+
+TEST_F(SolverTest, OverflowingInputGivesNoOkAnswer) {
+  // Finite but absurd: 1e308 m squared overflows, so answers and residuals cannot be finite.
+  auto pairs = testing::PairsFromSamples(*model_, *model_, *samples_, 0.0, 1);
+  pairs[3].T_M2_E2 = Pose(pairs[3].T_M2_E2.rotation(), Eigen::Vector3d(1e308, 0.0, 0.0));
+  for (Method m : AllMethods()) {
+    const SolveResult r = Solve(pairs, m);
+    EXPECT_EQ(r.status, SolveStatus::kDegenerate) << MethodName(m) << ": " << r.message;
+  }
+  // Shah's method itself succeeds here (a 6e305 m translation); the answer check stops it.
+  const SolveResult shah = Solve(pairs, Method::kShah);
+  EXPECT_NE(shah.message.find("shah: solution is"), std::string::npos) << shah.message;
+}
+
+TEST(SolverPlausibilityTest, NonFiniteOrFarSolutionsAreImplausible) {
+  const SolveOptions options;
+  const Pose X = testing::TrueT_M1_M2(), Y = testing::TrueT_E1_E2();
+  Residuals fine;
+  fine.rotation_rms_deg = fine.rotation_max_deg = 0.1;
+  fine.translation_rms_mm = fine.translation_max_mm = 0.5;
+  EXPECT_EQ(ImplausibleSolutionReason(X, Y, fine, options), "");
+
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Pose nan_X = Pose::FromProjected(X.rotation(), Eigen::Vector3d(nan, 0, 0));
+  EXPECT_NE(ImplausibleSolutionReason(nan_X, Y, fine, options).find("T_M1_M2"), std::string::npos);
+  const double inf = std::numeric_limits<double>::infinity();
+  const Pose inf_Y = Pose::FromProjected(Y.rotation(), Eigen::Vector3d(0, -inf, 0));
+  EXPECT_NE(ImplausibleSolutionReason(X, inf_Y, fine, options).find("T_E1_E2 has a NaN"),
+            std::string::npos);
+  const Pose far_X(X.rotation(), Eigen::Vector3d(6e305, 0, 0));
+  EXPECT_NE(ImplausibleSolutionReason(far_X, Y, fine, options).find("implausible"),
+            std::string::npos);
+  Residuals overflowed = fine;
+  overflowed.translation_rms_mm = inf;
+  EXPECT_NE(ImplausibleSolutionReason(X, Y, overflowed, options).find("residuals"),
+            std::string::npos);
+  overflowed = fine;
+  overflowed.rotation_max_deg = nan;
+  EXPECT_NE(ImplausibleSolutionReason(X, Y, overflowed, options), "");
 }
 
 /// Reads the shared datasets' matrix CSV (A_00..A_33, B_00..B_33).

@@ -8,6 +8,7 @@
 // averaging; AX=YB methods use the absolute poses directly.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,9 @@ struct SolveOptions {
   /// kRefined: Levenberg-Marquardt iterations and convergence threshold on the step norm.
   int max_iterations = 50;
   double step_tolerance = 1e-12;
+  /// A solution whose T_M1_M2 or T_E1_E2 translates farther than this [m] is implausible (no
+  /// cell is a thousand kilometres wide; overflowing inputs end here) and is not reported ok.
+  double max_translation_m = 1e6;
 };
 
 enum class SolveStatus { kOk, kDegenerate, kNotConverged };
@@ -77,12 +81,16 @@ struct SolveResult {
   Pose T_M1_M2;  ///< X. Meaningful only when status == kOk.
   Pose T_E1_E2;  ///< Y. Meaningful only when status == kOk.
   Residuals residuals;
-  int motions_used = 0;  ///< relative motions (AX=XB) or samples (AX=YB) that entered the solve
+  /// Relative motions (AX=XB: n - 1 for park-martin, n(n-1)/2 for the all-pairs methods, which
+  /// accumulate them one by one and never hold them) or samples (AX=YB) that entered the solve.
+  std::int64_t motions_used = 0;
   bool ok() const { return status == SolveStatus::kOk; }
 };
 
 /// Solves for T_M1_M2 and T_E1_E2. Never returns a silent identity or NaN: degenerate data gives
-/// status kDegenerate with a message saying what is missing.
+/// status kDegenerate with a message saying what is missing, and so does an answer that fails
+/// ImplausibleSolutionReason (whatever the method). All-pairs methods take O(n^2) time and O(n)
+/// memory.
 SolveResult Solve(const std::vector<PosePair>& pairs, Method method,
                   const SolveOptions& options = {});
 
@@ -90,8 +98,15 @@ SolveResult Solve(const std::vector<PosePair>& pairs, Method method,
 Residuals ComputeResiduals(const std::vector<PosePair>& pairs, const Pose& T_M1_M2,
                            const Pose& T_E1_E2);
 
-/// Checks the data for degeneracy (too few samples, too little rotation, all rotation axes
-/// parallel). Returns an empty string if the data are usable, else the reason.
+/// Checks the data for degeneracy (a NaN or infinite coordinate, named by sample; too few
+/// samples, too little rotation, all rotation axes parallel). Returns an empty string if the data
+/// are usable, else the reason.
 std::string DegeneracyReason(const std::vector<PosePair>& pairs, const SolveOptions& options);
+
+/// Why a solution must not be reported ok: a NaN or infinite entry in T_M1_M2 or T_E1_E2, a
+/// translation beyond options.max_translation_m, or closure residuals that are not finite. Empty
+/// if it is plausible. Solve applies it to every method's answer.
+std::string ImplausibleSolutionReason(const Pose& T_M1_M2, const Pose& T_E1_E2,
+                                      const Residuals& residuals, const SolveOptions& options);
 
 }  // namespace kinecal
