@@ -2,6 +2,8 @@
 // UR-10s (synthetic: 2 s dwells joined by 1 s moves, robot 2 lagging 8 ms, 1% dropped packets,
 // 1e-4 rad encoder noise): parse both files + merge + stationary filter + clusters + FK + solve.
 // The floors: < 1 s at 125 Hz (75 000 samples per log), < 4 s at 500 Hz, on one core.
+// Rows at 125, 500 and 2 000 Hz (1x, 4x and 16x the samples of the same session): the counter
+// samples_per_s stays flat while the cost grows linearly with the samples.
 //
 //   taskset -c 0 build/bench/pipeline_bench --benchmark_repetitions=3
 #include <benchmark/benchmark.h>
@@ -57,6 +59,12 @@ const LogFiles& Files(int rate_hz) {
   return files.emplace(rate_hz, f).first->second;
 }
 
+// Samples of both logs handled per second of the timed loop.
+void ReportSampleRate(benchmark::State& state, double samples) {
+  state.counters["samples_per_s"] =
+      benchmark::Counter(samples, benchmark::Counter::kIsIterationInvariantRate);
+}
+
 void BM_Pipeline(benchmark::State& state, Method method) {
   const int rate_hz = static_cast<int>(state.range(0));
   const LogFiles& f = Files(rate_hz);
@@ -78,24 +86,28 @@ void BM_Pipeline(benchmark::State& state, Method method) {
   state.counters["poses"] = report.counts.used;
   state.counters["err_mm"] = e.translation_m * 1e3;
   state.counters["err_deg"] = e.rotation_rad * 180.0 / M_PI;
+  ReportSampleRate(state, report.counts.raw_robot1 + report.counts.raw_robot2);
 }
 
 // Parsing alone (both files), to see its share of the total.
 void BM_ParseBothLogs(benchmark::State& state) {
   const LogFiles& f = Files(static_cast<int>(state.range(0)));
+  std::size_t samples = 0;
   for (auto _ : state) {
     const JointLog log1 = ReadRtdeLog(f.log1);
     const JointLog log2 = ReadRtdeLog(f.log2);
     benchmark::DoNotOptimize(log1.t.data());
     benchmark::DoNotOptimize(log2.t.data());
+    samples = log1.size() + log2.size();
   }
+  ReportSampleRate(state, static_cast<double>(samples));
 }
 
 BENCHMARK_CAPTURE(BM_Pipeline, refined, Method::kRefined)
-    ->Arg(125)->Arg(500)->Unit(benchmark::kMillisecond);
+    ->Arg(125)->Arg(500)->Arg(2000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Pipeline, park_martin, Method::kParkMartin)
-    ->Arg(125)->Arg(500)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ParseBothLogs)->Arg(125)->Arg(500)->Unit(benchmark::kMillisecond);
+    ->Arg(125)->Arg(500)->Arg(2000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ParseBothLogs)->Arg(125)->Arg(500)->Arg(2000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

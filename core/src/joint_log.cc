@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -46,6 +47,13 @@ void ForEachLine(std::string_view text, OnLine&& on_line) {
 // The same for a file, read in fixed-size chunks: a log of 100 MB never sits in memory whole
 // (fewer page faults, no copy of the file).
 constexpr std::size_t kChunkBytes = std::size_t{1} << 20;
+
+// The size of a file, 0 if it cannot be read (opening it then reports the error).
+std::size_t FileBytes(const std::string& path) {
+  std::error_code error;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, error);
+  return error ? 0 : static_cast<std::size_t>(bytes);
+}
 
 template <typename OnLine>
 void ForEachLineOfFile(const std::string& path, OnLine&& on_line) {
@@ -179,6 +187,24 @@ std::vector<std::string> MergedColumns() {
   return wanted;
 }
 
+// Rows to reserve for a table of `total_bytes` whose first data row is `row_bytes` long (plus its
+// newline), with a quarter to spare for longer rows: the columns then grow without the copies and
+// fresh pages of repeated doubling, which made parsing grow faster than the log.
+std::size_t EstimatedRows(std::size_t total_bytes, std::size_t row_bytes) {
+  return total_bytes / (row_bytes + 1) / 4 * 5 + 1;
+}
+
+void Reserve(std::size_t rows, JointLog* log) {
+  log->t.reserve(rows);
+  log->q.reserve(rows);
+}
+
+void Reserve(std::size_t rows, MergedLog* log) {
+  log->t.reserve(rows);
+  log->q1.reserve(rows);
+  log->q2.reserve(rows);
+}
+
 // Appends one parsed row (time, then the joint columns in the order of RtdeColumns or
 // MergedColumns) to a log.
 void AppendRow(const double* row, JointLog* log) {
@@ -192,13 +218,18 @@ void AppendRow(const double* row, MergedLog* log) {
   log->q2.emplace_back(Eigen::Map<const Vector6d>(row + 1 + kLogJoints));
 }
 
-// Feeds every line that `for_each_line` produces through a parser into a log.
+// Feeds every line that `for_each_line` produces through a parser into a log; `total_bytes` is
+// the size of the whole text (0 if unknown).
 template <typename Log, typename ForEach>
-Log LogFrom(const std::string& source, std::vector<std::string> columns, ForEach&& for_each_line) {
+Log LogFrom(const std::string& source, std::vector<std::string> columns, std::size_t total_bytes,
+            ForEach&& for_each_line) {
   TableParser parser(source, std::move(columns));
   Log log;
   for_each_line([&](std::string_view line) {
-    parser.Line(line, [&](const double* row) { AppendRow(row, &log); });
+    parser.Line(line, [&](const double* row) {
+      if (log.size() == 0) Reserve(EstimatedRows(total_bytes, line.size()), &log);
+      AppendRow(row, &log);
+    });
   });
   parser.Finish();
   return log;
@@ -207,22 +238,22 @@ Log LogFrom(const std::string& source, std::vector<std::string> columns, ForEach
 }  // namespace
 
 JointLog ParseRtdeLog(std::string_view text, const std::string& source_name) {
-  return LogFrom<JointLog>(source_name, RtdeColumns(),
+  return LogFrom<JointLog>(source_name, RtdeColumns(), text.size(),
                            [&](auto&& on_line) { ForEachLine(text, on_line); });
 }
 
 JointLog ReadRtdeLog(const std::string& path) {
-  return LogFrom<JointLog>(path, RtdeColumns(),
+  return LogFrom<JointLog>(path, RtdeColumns(), FileBytes(path),
                            [&](auto&& on_line) { ForEachLineOfFile(path, on_line); });
 }
 
 MergedLog ParseMergedLog(std::string_view text, const std::string& source_name) {
-  return LogFrom<MergedLog>(source_name, MergedColumns(),
+  return LogFrom<MergedLog>(source_name, MergedColumns(), text.size(),
                             [&](auto&& on_line) { ForEachLine(text, on_line); });
 }
 
 MergedLog ReadMergedLog(const std::string& path) {
-  return LogFrom<MergedLog>(path, MergedColumns(),
+  return LogFrom<MergedLog>(path, MergedColumns(), FileBytes(path),
                             [&](auto&& on_line) { ForEachLineOfFile(path, on_line); });
 }
 

@@ -9,6 +9,65 @@ namespace {
 // A least-squares slope needs at least this many samples to be more than a two-point difference.
 constexpr std::size_t kMinRegressionSamples = 3;
 constexpr int kJoints12 = 2 * kLogJoints;
+using Vector12d = Eigen::Matrix<double, kJoints12, 1>;
+
+// Running sums over a sliding window of samples, relative to an anchor sample at most one window
+// length behind the window (so that no large numbers cancel): count, sum dt, sum dt^2, sum dq,
+// sum dt dq with dt = t_j - t_anchor, dq = q_j - q_anchor (q = [q1; q2]). Samples enter at the
+// front and leave at the back; when the anchor falls further behind, the sums are recomputed
+// from the window's first sample, which also drops the round-off of the subtractions. That
+// happens once per window length, so each sample is added and removed O(1) times on average:
+// O(n) for a whole log, whatever the window length (it was O(n x window)).
+class WindowSums {
+ public:
+  explicit WindowSums(const MergedLog& log) : log_(log) {}
+
+  // Makes the window [lo, hi), anchored at lo.
+  void Reset(std::size_t lo, std::size_t hi) {
+    anchor_ = lo;
+    count_ = 0;
+    s_t_ = s_tt_ = 0.0;
+    s_q_.setZero();
+    s_tq_.setZero();
+    for (std::size_t j = lo; j < hi; ++j) Add(j, 1.0);
+  }
+  // Moves the window from [lo, hi) to [new_lo, new_hi) (new_lo >= lo, new_hi >= hi).
+  void Slide(std::size_t lo, std::size_t hi, std::size_t new_lo, std::size_t new_hi) {
+    if (new_lo >= hi || new_lo - anchor_ > new_hi - new_lo) {
+      Reset(new_lo, new_hi);
+      return;
+    }
+    for (std::size_t j = hi; j < new_hi; ++j) Add(j, 1.0);
+    for (std::size_t j = lo; j < new_lo; ++j) Add(j, -1.0);
+  }
+
+  // Least-squares slope of each joint angle against time, sum(dt dq) / sum(dt^2) with dt, dq
+  // centred on the window's means, as its norm; infinity when the times do not spread.
+  double Speed() const {
+    const double n = static_cast<double>(count_);
+    const double s_tt = s_tt_ - s_t_ * s_t_ / n;
+    const Vector12d s_tq = s_tq_ - s_t_ * s_q_ / n;
+    return s_tt > 0.0 ? s_tq.norm() / s_tt : std::numeric_limits<double>::infinity();
+  }
+
+ private:
+  void Add(std::size_t j, double sign) {
+    const double dt = log_.t[j] - log_.t[anchor_];
+    Vector12d dq;
+    dq << log_.q1[j] - log_.q1[anchor_], log_.q2[j] - log_.q2[anchor_];
+    count_ += sign > 0 ? 1 : -1;
+    s_t_ += sign * dt;
+    s_tt_ += sign * dt * dt;
+    s_q_ += sign * dq;
+    s_tq_ += (sign * dt) * dq;
+  }
+
+  const MergedLog& log_;
+  std::size_t anchor_ = 0;
+  long count_ = 0;
+  double s_t_ = 0.0, s_tt_ = 0.0;
+  Vector12d s_q_ = Vector12d::Zero(), s_tq_ = Vector12d::Zero();
+};
 
 }  // namespace
 
@@ -19,7 +78,9 @@ std::vector<double> EstimateJointSpeed(const MergedLog& log, double window_s, do
   // The samples of segment [seg_begin, seg_end) have no gap longer than max_gap_s between them.
   std::size_t seg_begin = 0;
   std::size_t lo = 0, hi = 0;  // window [lo, hi) of sample i, within its segment
+  WindowSums sums(log);
   for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t old_lo = lo, old_hi = hi;
     if (i > 0 && log.t[i] - log.t[i - 1] > max_gap_s) {
       seg_begin = i;
       lo = hi = i;
@@ -31,28 +92,13 @@ std::vector<double> EstimateJointSpeed(const MergedLog& log, double window_s, do
       ++hi;
     }
     if (lo < seg_begin) lo = seg_begin;
-    const std::size_t count = hi - lo;
-    if (count < kMinRegressionSamples) continue;
-    // Slope of each joint angle against time: sum(dt dq) / sum(dt^2) with dt, dq centred on the
-    // window's means; computed relative to sample i so that no large numbers cancel.
-    double mean_dt = 0.0;
-    Eigen::Matrix<double, kJoints12, 1> mean_dq = Eigen::Matrix<double, kJoints12, 1>::Zero();
-    for (std::size_t j = lo; j < hi; ++j) {
-      mean_dt += log.t[j] - log.t[i];
-      mean_dq.head<kLogJoints>() += log.q1[j] - log.q1[i];
-      mean_dq.tail<kLogJoints>() += log.q2[j] - log.q2[i];
+    if (seg_begin == i || old_hi <= lo) {
+      sums.Reset(lo, hi);
+    } else {
+      sums.Slide(old_lo, old_hi, lo, hi);
     }
-    mean_dt /= static_cast<double>(count);
-    mean_dq /= static_cast<double>(count);
-    double s_tt = 0.0;
-    Eigen::Matrix<double, kJoints12, 1> s_tq = Eigen::Matrix<double, kJoints12, 1>::Zero();
-    for (std::size_t j = lo; j < hi; ++j) {
-      const double dt = log.t[j] - log.t[i] - mean_dt;
-      s_tt += dt * dt;
-      s_tq.head<kLogJoints>() += dt * (log.q1[j] - log.q1[i] - mean_dq.head<kLogJoints>());
-      s_tq.tail<kLogJoints>() += dt * (log.q2[j] - log.q2[i] - mean_dq.tail<kLogJoints>());
-    }
-    if (s_tt > 0.0) speed[i] = s_tq.norm() / s_tt;
+    if (hi - lo < kMinRegressionSamples) continue;
+    speed[i] = sums.Speed();
   }
   return speed;
 }

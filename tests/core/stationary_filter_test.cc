@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 namespace kinecal {
@@ -67,6 +68,83 @@ TEST(StationaryFilterTest, WindowsDoNotCrossGapsAndTooFewSamplesAreNeverStationa
   const std::vector<double> speed = EstimateJointSpeed(log, 0.2, 0.05);
   EXPECT_TRUE(std::isinf(speed.back()));
   EXPECT_NEAR(speed[speed.size() - 2], 0.0, 1e-12);
+}
+
+// The definition, sample by sample: the least-squares slope over the samples within window_s / 2
+// of sample i and in its gap-free run, each window summed afresh (O(n x window)).
+std::vector<double> DirectSpeed(const MergedLog& log, double window_s, double max_gap_s) {
+  const double half = 0.5 * window_s;
+  std::vector<double> speed(log.size(), std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    std::size_t lo = i, hi = i + 1;
+    while (lo > 0 && log.t[lo] - log.t[lo - 1] <= max_gap_s && log.t[i] - log.t[lo - 1] <= half) {
+      --lo;
+    }
+    while (hi < log.size() && log.t[hi] - log.t[hi - 1] <= max_gap_s &&
+           log.t[hi] - log.t[i] <= half) {
+      ++hi;
+    }
+    if (hi - lo < 3) continue;
+    Eigen::Matrix<double, 12, 1> mean_q = Eigen::Matrix<double, 12, 1>::Zero();
+    double mean_t = 0.0;
+    for (std::size_t j = lo; j < hi; ++j) {
+      mean_t += log.t[j] - log.t[i];
+      mean_q.head<6>() += log.q1[j] - log.q1[i];
+      mean_q.tail<6>() += log.q2[j] - log.q2[i];
+    }
+    mean_t /= static_cast<double>(hi - lo);
+    mean_q /= static_cast<double>(hi - lo);
+    double s_tt = 0.0;
+    Eigen::Matrix<double, 12, 1> s_tq = Eigen::Matrix<double, 12, 1>::Zero();
+    for (std::size_t j = lo; j < hi; ++j) {
+      const double dt = log.t[j] - log.t[i] - mean_t;
+      Eigen::Matrix<double, 12, 1> dq;
+      dq << log.q1[j] - log.q1[i], log.q2[j] - log.q2[i];
+      s_tt += dt * dt;
+      s_tq += dt * (dq - mean_q);
+    }
+    if (s_tt > 0.0) speed[i] = s_tq.norm() / s_tt;
+  }
+  return speed;
+}
+
+TEST(StationaryFilterTest, SlidingWindowSpeedEqualsTheDirectRegressionAtEverySample) {
+  // 20 s of dwells and moves with encoder noise, dropped samples and two gaps, at 125 and 2000 Hz
+  // (windows of 25 and 400 samples).
+  for (double rate : {125.0, 2000.0}) {
+    std::mt19937_64 rng(kSeed);
+    std::normal_distribution<double> noise(0.0, 1e-4);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    MergedLog log;
+    for (int k = 0; k / rate <= 20.0; ++k) {
+      if (u(rng) < 0.02) continue;  // dropped
+      const double t = k / rate + (k / rate > 7.0 ? 0.3 : 0.0) + (k / rate > 13.0 ? 0.1 : 0.0);
+      Vector6d q1 = Vector6d::Constant(0.5), q2 = Vector6d::Constant(-0.5);
+      q1[0] += 0.4 * std::sin(0.8 * t) * std::sin(0.8 * t);
+      q2[3] -= 0.2 * std::sin(0.8 * t);
+      for (int j = 0; j < kLogJoints; ++j) {
+        q1[j] += noise(rng);
+        q2[j] += noise(rng);
+      }
+      log.t.push_back(t);
+      log.q1.push_back(q1);
+      log.q2.push_back(q2);
+    }
+    const std::vector<double> speed = EstimateJointSpeed(log, 0.2, 0.05);
+    const std::vector<double> direct = DirectSpeed(log, 0.2, 0.05);
+    ASSERT_EQ(speed.size(), direct.size());
+    int infinite = 0;
+    for (std::size_t i = 0; i < speed.size(); ++i) {
+      if (std::isinf(direct[i])) {
+        EXPECT_TRUE(std::isinf(speed[i])) << "sample " << i << " at " << rate << " Hz";
+        ++infinite;
+        continue;
+      }
+      EXPECT_NEAR(speed[i], direct[i], 1e-12 + 1e-9 * direct[i])
+          << "sample " << i << " at " << rate << " Hz";
+    }
+    EXPECT_LT(infinite, 10);  // only next to the gaps
+  }
 }
 
 // Dwell 1 s, move 1 s, dwell 0.5 s, move, dwell 1.5 s.
