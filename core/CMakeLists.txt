@@ -17,6 +17,7 @@ kinecal_library(core
     src/pipeline_config.cc
     src/pipeline.cc
     src/text.cc
+    src/yaml_keys.cc
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE ${urdfdom_LIBRARIES} yaml-cpp
   PRIVATE_INCLUDES ${urdfdom_INCLUDE_DIRS}

@@ -8,7 +8,9 @@
 #include <memory>
 
 #include "commands.h"
+#include "kinecal/input_error.h"
 #include "kinecal/dataset/dataset.h"
+#include "scenario_check.h"
 
 namespace kinecal::cli {
 
@@ -31,14 +33,19 @@ RunFn AddDatasetCommand(CLI::App& app) {
                 "seed (overrides the scenario's: another dataset from the same scenario)");
   sub->add_option("--jobs", args->jobs, "worker threads (default: the number of cores)");
   sub->add_flag("--images", args->images, "pictures of every stationary pose (dataset.images)");
-  sub->add_option("--episode", args->only,
-                  "write only episode K (0-based) of the dataset: regenerates it exactly");
+  CLI::Option* episode = sub->add_option(
+      "--episode", args->only, "write only episode K (0-based) of the dataset: regenerates it exactly");
   sub->add_option("--out", args->out, "the HDF5 file (rerun to resume)")->required();
   sub->add_flag("--force", args->force, "replace another dataset's file or parts at --out");
   sub->add_flag("--quiet", args->quiet, "no progress on stderr");
   // Test hook, hidden from --help: stop after N episodes as if killed (docs/dataset.md).
   sub->add_option("--stop-after", args->stop_after)->group("");
-  return [args]() {
+  return [args, episode]() {
+    if (episode->count() > 0 && args->only < 0) {
+      // -1 is the library's "every episode": given on the command line it is bad input.
+      throw InputError("--episode", 0, "", "expected an episode index 0 .. --episodes - 1, got " +
+                                               std::to_string(args->only));
+    }
     dataset::DatasetOptions o;
     o.scenario_path = args->scenario;
     // Signed on the command line, so that a negative count is refused rather than wrapped.
@@ -58,6 +65,7 @@ RunFn AddDatasetCommand(CLI::App& app) {
     o.force = args->force;
     o.progress = args->quiet ? nullptr : stderr;
     o.stop_after = args->stop_after;
+    (void)LoadWholeScenario(o.scenario_path);  // every section, not only those of a dataset
     const dataset::DatasetOutcome r = dataset::RunDataset(o);
     if (r.up_to_date) {
       std::printf("%s already holds this dataset; nothing to do\n", o.out.c_str());

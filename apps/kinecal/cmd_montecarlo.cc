@@ -15,6 +15,7 @@
 #include "kinecal/input_error.h"
 #include "kinecal/study/compare.h"
 #include "kinecal/study/study.h"
+#include "scenario_check.h"
 
 #ifdef KINECAL_HAVE_MPI
 #include <mpi.h>
@@ -151,6 +152,7 @@ RunFn AddMontecarloCommand(CLI::App& app) {
   sub->add_option("--gnuplot", args->gnuplot, "gnuplot executable")->capture_default_str();
   sub->add_flag("--quiet", args->quiet, "no progress on stderr");
   return [args]() {
+    (void)LoadWholeScenario(args->scenario);  // every section, before any trial
     study::StudySpec spec;
     spec.scenario_path = args->scenario;
     spec.trials = args->trials;

@@ -9,6 +9,7 @@
 #include "kinecal/input_error.h"
 #include "kinecal/sim/experiment.h"
 #include "render_args.h"
+#include "scenario_check.h"
 
 namespace kinecal::cli {
 
@@ -27,7 +28,7 @@ RunFn AddRunCommand(CLI::App& app) {
   sub->add_option("--method", args->method, "solver method (overrides the scenario's method:)");
   AddPictureArgs(sub, &args->pictures);
   return [args]() {
-    sim::Scenario scenario = sim::LoadScenario(args->scenario);
+    sim::Scenario scenario = LoadWholeScenario(args->scenario);
     if (args->seed) scenario.seed = *args->seed;
     sim::ExperimentOptions options;
     options.out_dir = args->out;

@@ -7,6 +7,7 @@
 #include "kinecal/sim/scenario.h"
 #include "kinecal/sim/simulate.h"
 #include "render_args.h"
+#include "scenario_check.h"
 
 namespace kinecal::cli {
 
@@ -24,7 +25,7 @@ RunFn AddSimulateCommand(CLI::App& app) {
   AddSeedOption(sub, &args->seed, "seed (overrides the scenario's)");
   AddPictureArgs(sub, &args->pictures);
   return [args]() {
-    sim::Scenario scenario = sim::LoadScenario(args->scenario);
+    sim::Scenario scenario = LoadWholeScenario(args->scenario);
     if (args->seed) scenario.seed = *args->seed;
     sim::SimulateOptions options;
     PictureSession pictures;  // only --snapshots / --frames touch OpenGL

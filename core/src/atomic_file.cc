@@ -119,6 +119,10 @@ void CreateOutputDirectory(const std::string& dir) {
 }
 
 std::string ReadFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(path, 0, "", "is a directory, not a file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "", std::string("cannot open: ") + std::strerror(errno));
   std::ostringstream ss;

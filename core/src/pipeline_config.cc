@@ -9,6 +9,7 @@
 
 #include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
+#include "kinecal/yaml_keys.h"
 
 namespace kinecal {
 namespace {
@@ -183,6 +184,7 @@ PipelineConfig ParsePipelineConfig(const std::string& yaml_text, const std::stri
   } catch (const YAML::ParserException& e) {
     throw InputError(source_name, e.mark.line + 1, "", "invalid YAML: " + e.msg);
   }
+  CheckUniqueYamlKeys(yaml_text, source_name);
   return PipelineConfigFromYaml(root, source_name, base_dir);
 }
 

@@ -39,7 +39,14 @@ std::vector<PosePair> ParsePosePairsCsv(const std::string& text, const std::stri
     const std::vector<std::string> fields = SplitCsvLine(line);
     if (!have_header) {
       std::map<std::string, int> pos;
-      for (size_t i = 0; i < fields.size(); ++i) pos[fields[i]] = static_cast<int>(i);
+      for (size_t i = 0; i < fields.size(); ++i) {
+        const auto [at, inserted] = pos.emplace(fields[i], static_cast<int>(i));
+        if (!inserted) {
+          throw InputError(source_name, lineno, fields[i],
+                           "column named twice (columns " + std::to_string(at->second + 1) +
+                               " and " + std::to_string(i + 1) + ")");
+        }
+      }
       matrix_form = pos.count("A_00") && !pos.count("x1");
       const std::vector<std::string>& wanted = matrix_form ? kMatrixColumns : kQuatColumns;
       for (const std::string& name : wanted) {

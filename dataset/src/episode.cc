@@ -1,5 +1,7 @@
 #include "kinecal/dataset/episode.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <stdexcept>
 
 #include "kinecal/input_error.h"
@@ -176,8 +178,12 @@ void CheckImageSpec(const sim::Scenario& scenario, const ImageSpec& images) {
     try {
       (void)render::FindCamera(all, name);
     } catch (const render::RenderError& e) {
-      throw InputError(scenario.source, 0, "dataset.images.cameras",
-                       e.what());
+      const YAML::Node section = sim::ScenarioSection(scenario, "dataset");
+      const YAML::Node at = section.IsMap() && section["images"].IsMap()
+                                ? section["images"]["cameras"]
+                                : YAML::Node();
+      throw InputError(scenario.source, at.IsDefined() ? at.Mark().line + 1 : 0,
+                       "dataset.images.cameras", e.what());
     }
   }
 #else

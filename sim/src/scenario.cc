@@ -10,6 +10,7 @@
 #include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
 #include "kinecal/robot_model.h"
+#include "kinecal/yaml_keys.h"
 
 namespace kinecal::sim {
 namespace {
@@ -261,11 +262,13 @@ CouplerSpec ReadCoupler(const Reader& r, const YAML::Node& n, const std::string&
   c.T_E1_E2 = r.ReadPose(r.Child(n, "T_E1_E2", path, true), path + ".T_E1_E2");
   // The coupler description is data in its own file; errors there name that file.
   YAML::Node doc;
+  const std::string text = ReadFile(c.file);
   try {
-    doc = YAML::Load(ReadFile(c.file));
+    doc = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(c.file, e.mark.line + 1, "", e.msg);
   }
+  CheckUniqueYamlKeys(text, c.file);
   const Reader cr(c.file, "");
   cr.CheckKeys(doc, "", {"name", "description", "radius_m", "master", "tool"});
   c.name = cr.String(doc, "name", "", "coupler", true);
@@ -373,6 +376,8 @@ Scenario ParseScenario(const std::string& yaml, const std::string& source_name,
   } catch (const YAML::Exception& e) {
     throw InputError(source_name, e.mark.line + 1, "", e.msg);
   }
+  // The whole document, its pipeline:, cameras: and dataset: sections included.
+  CheckUniqueYamlKeys(yaml, source_name);
   const Reader r(source_name, base_dir);
   r.CheckKeys(root, "",
               {"name", "description", "seed", "robots", "coupler", "operator", "physics",

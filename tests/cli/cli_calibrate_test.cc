@@ -141,6 +141,14 @@ TEST(CliCalibrateTest, BadInputExitsTwoWithFileLineAndNoOutput) {
             std::string::npos)
       << r.output;
   EXPECT_FALSE(testing::Exists(out));
+  // A directory as --config was read as an empty file: the defaults, exit 0.
+  const testing::RunResult dir_config = testing::RunCli(
+      "calibrate" + Robots() + good + " --config " + ::testing::TempDir() + " --out " + out);
+  EXPECT_EQ(dir_config.exit_code, 2) << dir_config.output;
+  EXPECT_NE(dir_config.output.find(::testing::TempDir() + ": is a directory, not a file"),
+            std::string::npos)
+      << dir_config.output;
+  EXPECT_FALSE(testing::Exists(out));
   EXPECT_EQ(testing::RunCli("calibrate" + Robots()).exit_code, 2);
   EXPECT_EQ(testing::RunCli("calibrate" + Robots() + good + " --method nope").exit_code, 2);
   EXPECT_EQ(testing::RunCli("calibrate" + Robots() + " --log1 " + testing::Tmp("good1.txt")).exit_code, 2);

@@ -17,6 +17,8 @@ namespace fs = std::filesystem;
 
 std::string Scenario() { return SourcePath("scenarios/dataset_ur10_pair.yaml"); }
 
+std::string ScenarioText() { return ScenarioTextWithAbsoluteModels("dataset_ur10_pair.yaml"); }
+
 TEST(CliDataset, TheFileIsTheSameWhateverJobsIs) {
   const std::string dir = FreshTempDir("cli_dataset_jobs");
   const std::string base = "dataset " + Scenario() + " --episodes 3 --quiet";
@@ -95,14 +97,35 @@ TEST(CliDataset, OutputThatCannotBeWrittenIsExit1AndTheSameCommandResumes) {
   EXPECT_FALSE(fs::exists(dir + "/d.h5x"));
 }
 
+// The scenario is checked whole, whatever the command: images.cameras naming no camera was
+// accepted without --images, an unknown method: by dataset although run refuses it.
+TEST(CliDataset, EverySectionOfTheScenarioIsCheckedWithoutImagesToo) {
+  const std::string dir = FreshTempDir("cli_dataset_whole");
+  const std::string text = ScenarioText();
+  const int line = LineOf(text, "cameras: [front]");
+  ASSERT_GT(line, 0);
+  std::string cameras = text;
+  cameras.replace(cameras.find("cameras: [front]"), 16, "cameras: [frnt]");
+  WriteFileAtomic(dir + "/cameras.yaml", cameras);
+  RunResult r = RunCli("dataset " + dir + "/cameras.yaml --episodes 1 --out " + dir + "/c.h5");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+#ifdef KINECAL_TEST_HAVE_RENDER
+  EXPECT_NE(r.output.find(dir + "/cameras.yaml:" + std::to_string(line) +
+                          ": field 'dataset.images.cameras': unknown camera 'frnt'"),
+            std::string::npos)
+      << r.output;
+#endif
+  EXPECT_FALSE(fs::exists(dir + "/c.h5.parts"));
+  WriteFileAtomic(dir + "/method.yaml", text + "method: bogus\n");
+  r = RunCli("dataset " + dir + "/method.yaml --episodes 1 --out " + dir + "/m.h5");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(": field 'method': unknown method 'bogus'"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir + "/m.h5.parts"));
+}
+
 TEST(CliDataset, BadRangesAreExitTwoWithFileLineAndField) {
   const std::string dir = FreshTempDir("cli_dataset_bad");
-  std::string text = ReadFile(Scenario());
-  // Make the scenario's paths resolve from the copy's directory.
-  const std::string models = SourcePath("models");
-  for (std::size_t p = text.find("../models"); p != std::string::npos; p = text.find("../models", p)) {
-    text.replace(p, 9, models);
-  }
+  std::string text = ScenarioText();
   const std::string good = "robots.*.sampling.encoder_noise_rad: {uniform: [0, 1.0e-4]}";
   ASSERT_NE(text.find(good), std::string::npos);
   const std::size_t at = text.find(good);
@@ -125,6 +148,14 @@ TEST(CliDataset, BadRangesAreExitTwoWithFileLineAndField) {
   EXPECT_EQ(negative.exit_code, 2) << negative.output;
   EXPECT_NE(negative.output.find("needs at least 1"), std::string::npos) << negative.output;
   EXPECT_FALSE(fs::exists(dir + "/n.h5.parts"));
+  // --episode -1 wrote every episode (-1 is the library's "all").
+  const RunResult episode =
+      RunCli("dataset " + Scenario() + " --episodes 2 --episode -1 --out " + dir + "/e.h5");
+  EXPECT_EQ(episode.exit_code, 2) << episode.output;
+  EXPECT_NE(episode.output.find("--episode: expected an episode index"), std::string::npos)
+      << episode.output;
+  EXPECT_FALSE(fs::exists(dir + "/e.h5"));
+  EXPECT_FALSE(fs::exists(dir + "/e.h5.parts"));
   const RunResult jobs =
       RunCli("dataset " + Scenario() + " --episodes 1 --jobs -1 --out " + dir + "/j.h5");
   EXPECT_EQ(jobs.exit_code, 2) << jobs.output;

@@ -28,14 +28,8 @@ std::string OutDir(const std::string& name) {
   return dir;
 }
 
-// The paper scenario's text with its model paths made absolute, to be changed and written
-// elsewhere.
 std::string PaperScenarioText() {
-  std::string text = kinecal::ReadFile(kPaper);
-  for (std::size_t at = text.find("../models"); at != std::string::npos; at = text.find("../models", at)) {
-    text.replace(at, 9, testing::SourcePath("models"));
-  }
-  return text;
+  return testing::ScenarioTextWithAbsoluteModels("paper_ur10_pair.yaml");
 }
 
 TEST(CliRender, OnePngPerCameraAtTheStartPose) {
@@ -150,10 +144,9 @@ TEST(CliRender, ADivergingSimulationIsExit4) {
 TEST(CliRender, ACameraTrackingAnUnknownBodyIsExit2BeforeAnyPicture) {
   const std::string out = OutDir("cli_render_bad_body");
   std::string text = PaperScenarioText();
-  const std::size_t at = text.find("lookat_body: r1_coupler");
-  ASSERT_NE(at, std::string::npos);
-  const int line = static_cast<int>(std::count(text.begin(), text.begin() + at, '\n')) + 1;
-  text.replace(at, 23, "lookat_body: r1_couplr");
+  const int line = testing::LineOf(text, "lookat_body: r1_coupler");
+  ASSERT_GT(line, 0);
+  text.replace(text.find("lookat_body: r1_coupler"), 23, "lookat_body: r1_couplr");
   const std::string path = OutDir("cli_render_bad_body.yaml");
   kinecal::WriteFileAtomic(path, text);
   const auto r = RunKinecalCli("render " + path + " --out " + out + " --size 64x48 --msaa 0");

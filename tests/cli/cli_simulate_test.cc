@@ -108,9 +108,8 @@ TEST(CliSimulate, AUrdfThatIsNotASixRevoluteJointArmIsExit2NamingIt) {
                                       std::string("name=\"wrist_3_joint\" type=\"") + c.type + "\""));
     const std::string scenario = ShortScenarioFile("ideal", 3, 3);
     const std::string text = ReadFile(scenario);
-    const std::size_t first = text.find(SourcePath("models/ur10/ur10.urdf"));
-    ASSERT_NE(first, std::string::npos);
-    const int line = static_cast<int>(std::count(text.begin(), text.begin() + first, '\n')) + 1;
+    const int line = LineOf(text, SourcePath("models/ur10/ur10.urdf"));
+    ASSERT_GT(line, 0);
     const std::string path = Tmp(std::string("cli_sim_") + c.name + ".yaml");
     WriteFileAtomic(path, ReplaceOnce(text, SourcePath("models/ur10/ur10.urdf"), urdf));
     const std::string out = Tmp(std::string("cli_sim_") + c.name + "_out");
@@ -121,6 +120,35 @@ TEST(CliSimulate, AUrdfThatIsNotASixRevoluteJointArmIsExit2NamingIt) {
     EXPECT_NE(r.output.find(resolved + c.expected + path + ":" + std::to_string(line) + ")"),
               std::string::npos)
         << r.output;
+    EXPECT_FALSE(std::filesystem::exists(out));
+  }
+}
+
+// simulate checks the scenario whole, as run does: an unknown method:, a bad pipeline: key or a
+// bad camera were accepted and ignored.
+TEST(CliSimulate, SectionsOtherCommandsReadAreCheckedToo) {
+  const std::string base = ReadFile(ShortScenarioFile("ideal", 3, 3));
+  const struct {
+    const char* name;
+    std::string text, expected;
+  } cases[] = {
+      {"method", base + "method: bogus\n", ": field 'method': unknown method 'bogus'"},
+      {"pipeline", ReplaceOnce(base, "stationary: {min_dwell_s: 0.5}", "stationary: {min_dwell_s: 0.5, max_speed: 1}"),
+       ": field 'pipeline.stationary.max_speed': unknown key"},
+#ifdef KINECAL_TEST_HAVE_RENDER
+      {"camera", base + "cameras:\n  a: {lookat_m: [0, 0, 0], distance_m: 1, zoom: 2}\n",
+       ": field 'cameras.a.zoom': unknown key"},
+#endif
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string path = Tmp(std::string("cli_sim_section_") + c.name + ".yaml");
+    WriteFileAtomic(path, c.text);
+    const std::string out = Tmp(std::string("cli_sim_section_") + c.name + "_out");
+    const RunResult r = RunCli("simulate " + path + " --out " + out);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find(path + ":"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << r.output;
     EXPECT_FALSE(std::filesystem::exists(out));
   }
 }

@@ -153,6 +153,12 @@ TEST(PipelineConfigBadInputTest, WrongTypes) {
   ExpectConfigError("merge:\n  max_gap_s: [1, 2]\n", 2, "merge.max_gap_s", "finite number");
 }
 
+// yaml-cpp keeps both entries of a key given twice and a lookup takes the first one: refused.
+TEST(PipelineConfigBadInputTest, AKeyGivenTwice) {
+  ExpectConfigError("solve:\n  min_poses: 6\n  max_iterations: 9\n  min_poses: 8\n", 4,
+                    "solve.min_poses", "given twice (first at line 2)");
+}
+
 TEST(PipelineConfigBadInputTest, InvalidYaml) {
   ExpectConfigError("merge:\n  max_gap_s: [1, 2\n", 3, "", "invalid YAML");
 }

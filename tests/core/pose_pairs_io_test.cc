@@ -50,6 +50,8 @@ TEST(PosePairsIoTest, BadInputNamesFileLineAndField) {
   ExpectError(std::string(kHeader) + "0,0,0,0,0,0,1,0,0,0,0,0,0,1\n0,0,0,0,0,0,2,0,0,0,0,0,0,1\n",
               3, "qx1..qw1");
   ExpectError("", 0, "");
+  // A column named twice: which one holds the value is ambiguous (the last one was used).
+  ExpectError("x1,y1,z1,qx1,qy1,qz1,qw1,x2,y2,z2,qx2,qy2,qz2,qw2,x1\n", 1, "x1");
 }
 
 TEST(PosePairsIoTest, MatrixFormOfSharedDatasets) {

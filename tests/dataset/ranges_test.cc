@@ -116,6 +116,18 @@ TEST(ParseDatasetSpec, TheScenarioParserAcceptsTheSection) {
   EXPECT_THROW(WithSection("datasets: {ranges: {}}\n"), InputError);
 }
 
+// A range given twice was read as its first one: the scenario parser refuses the whole file.
+TEST(ParseDatasetSpec, ARangeGivenTwiceIsRefused) {
+  try {
+    WithSection("dataset:\n  ranges:\n    seed_offset: {uniform: [0, 1]}\n"
+                "    seed_offset: {uniform: [0, 2]}\n");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "dataset.ranges.seed_offset");
+    EXPECT_NE(std::string(e.what()).find("given twice"), std::string::npos) << e.what();
+  }
+}
+
 TEST(EpisodeSeed, IsTheMontecarloTrialSeedOfPointZero) {
   EXPECT_EQ(EpisodeSeed(7, 3), study::TrialSeed(7, 0, 3));
   EXPECT_NE(EpisodeSeed(7, 3), EpisodeSeed(7, 4));

@@ -66,6 +66,20 @@ std::string Replace(std::string text, const std::string& from, const std::string
 }
 
 // A bad entry is reported with file:line and the dotted field name.
+// A key given twice was read silently as its first value (yaml-cpp keeps both entries).
+TEST(Scenario, AKeyGivenTwiceIsRefusedWithBothLines) {
+  const std::string text = ReadFile(testing::ScenarioPath("ideal"));
+  try {
+    ParseScenario(text + "seed: 5\n", "twice.yaml", SourcePath("scenarios"));
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), static_cast<int>(std::count(text.begin(), text.end(), '\n')) + 1);
+    EXPECT_EQ(e.field(), "seed");
+    EXPECT_NE(std::string(e.what()).find("given twice (first at line 6)"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Scenario, BadEntriesNameFileLineAndField) {
   const std::string path = testing::ScenarioPath("ideal");
   const std::string text = ReadFile(path);

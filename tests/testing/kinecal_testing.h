@@ -6,9 +6,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <functional>
 #include <random>
 #include <string>
@@ -28,6 +31,25 @@ inline std::string SharedPath(const std::string& rel) { return std::string(KINEC
   if (!std::filesystem::is_directory(::kinecal::testing::SharedPath("datasets")))               \
   GTEST_SKIP() << "real datasets not found at " << ::kinecal::testing::SharedPath("datasets") \
                << " (configure with -DKINECAL_SHARED_DIR=/path/to/shared)"
+
+/// The text of the shipped scenario scenarios/<file> with its "../models" paths made absolute, to
+/// be changed by a test and written elsewhere.
+inline std::string ScenarioTextWithAbsoluteModels(const std::string& file) {
+  std::ifstream in(SourcePath("scenarios/" + file));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string models = SourcePath("models");
+  for (std::size_t at = text.find("../models"); at != std::string::npos; at = text.find("../models", at)) {
+    text.replace(at, 9, models);
+  }
+  return text;
+}
+
+/// The 1-based line of the first occurrence of `needle` in `text`; 0 if there is none.
+inline int LineOf(const std::string& text, const std::string& needle) {
+  const std::size_t at = text.find(needle);
+  if (at == std::string::npos) return 0;
+  return static_cast<int>(std::count(text.begin(), text.begin() + at, '\n')) + 1;
+}
 
 /// An empty directory ::testing::TempDir()/name (removed first if it exists).
 inline std::string FreshTempDir(const std::string& name) {
