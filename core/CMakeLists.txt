@@ -18,6 +18,7 @@ kinecal_library(core
     src/pipeline.cc
     src/text.cc
     src/yaml_keys.cc
+    src/output_lock.cc
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE ${urdfdom_LIBRARIES} yaml-cpp
   PRIVATE_INCLUDES ${urdfdom_INCLUDE_DIRS}

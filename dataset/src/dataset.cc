@@ -14,6 +14,7 @@
 #include "kinecal/dataset/episode_h5.h"
 #include "kinecal/dataset/ranges.h"
 #include "kinecal/input_error.h"
+#include "kinecal/output_lock.h"
 #include "kinecal/sim/experiment.h"
 #include "kinecal/study/h5.h"
 #include "kinecal/study/parallel.h"
@@ -114,6 +115,8 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
 
 }  // namespace
 
+std::string LockPath(const std::string& out) { return out + ".lock"; }
+
 std::string RegenerateCommand(const std::string& scenario_path, std::uint64_t episodes,
                               bool images, const std::string& k,
                               std::optional<std::uint64_t> seed) {
@@ -147,6 +150,8 @@ DatasetOutcome RunDataset(const DatasetOptions& o) {
   (void)sim::ScenarioPipelineConfig(scenario);  // a bad pipeline: section fails before any output
   const std::string signature = Signature(scenario, o).dump();
   const fs::path parts(o.out + ".parts");
+  // One process per --out: a second one would write the same parts and assemble over the first.
+  const OutputLock out_lock(LockPath(o.out));
   DatasetOutcome outcome;
   {
     std::lock_guard<std::mutex> lock(H5Mutex());

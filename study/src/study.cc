@@ -16,6 +16,7 @@
 
 #include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
+#include "kinecal/output_lock.h"
 #include "kinecal/pipeline_config.h"
 #include "kinecal/sim/experiment.h"
 #include "kinecal/study/results_h5.h"
@@ -297,6 +298,8 @@ StudyOutcome RunStudy(const StudySpec& spec, const StudyOptions& options) {
   const StudyPlan plan = PlanStudy(spec);
   const fs::path dir(options.out_dir);
   CreateOutputDirectory(dir.string());
+  // One process per study folder: a second one would run every trial again into trials.csv.
+  const OutputLock folder_lock((dir / kStudyLockFile).string());
   const std::string study_path = (dir / "study.json").string();
   const nlohmann::json study = StudyJson(plan);
   if (fs::exists(study_path)) {
@@ -455,6 +458,17 @@ FinishedStudy FinishStudy(const std::string& dir, const ReportOptions& report) {
 FinishedStudy MergeStudies(const std::vector<std::string>& dirs, const std::string& out_dir,
                            const ReportOptions& report) {
   if (dirs.empty()) throw InputError("merge", 0, "", "no study directories given");
+  // An input is never an output: --out A would replace shard A by the merged study.
+  std::error_code ec;
+  const fs::path out_canonical = fs::weakly_canonical(out_dir, ec);
+  for (const std::string& d : dirs) {
+    std::error_code ec_in;
+    const fs::path in_canonical = fs::weakly_canonical(d, ec_in);
+    if (!ec && !ec_in && in_canonical == out_canonical) {
+      throw InputError("--out", 0, "",
+                       out_dir + " is the input study " + d + "; merge into another directory");
+    }
+  }
   std::vector<StudyFile> files;
   for (const std::string& d : dirs) files.push_back(ReadStudyFile(d));
   auto definition = [](const StudyFile& f) {
@@ -487,6 +501,7 @@ FinishedStudy MergeStudies(const std::vector<std::string>& dirs, const std::stri
     }
   }
   CreateOutputDirectory(out_dir);
+  const OutputLock folder_lock((fs::path(out_dir) / kStudyLockFile).string());
   nlohmann::json merged = files.front().json;
   merged["shard"] = {{"index", 0}, {"count", 1}};
   merged["merged_from"] = dirs;

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "kinecal/input_error.h"
+#include "kinecal/output_lock.h"
 #include "kinecal/study/h5.h"
 #include "kinecal_testing.h"
 
@@ -98,6 +99,28 @@ TEST_F(DatasetTest, AnotherDatasetAtOutNeedsForce) {
   EXPECT_TRUE(forced.complete);
   EXPECT_EQ(forced.run, 1u) << "--episode 1: one episode";
   EXPECT_NE(Bytes(plain.out), "not hdf5");
+}
+
+// A second run on the same --out while the first holds its lock is refused, naming the holder;
+// nothing is written.
+TEST_F(DatasetTest, AnOutputAnotherRunHoldsIsRefused) {
+  const DatasetOptions o = Options("locked.h5");
+  {
+    const OutputLock other(LockPath(o.out));
+    try {
+      RunDataset(o);
+      ADD_FAILURE() << "expected InputError";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("held by pid " + std::to_string(::getpid())),
+                std::string::npos)
+          << e.what();
+    }
+    EXPECT_FALSE(fs::exists(o.out + ".parts"));
+  }
+  DatasetOptions one = o;
+  one.episodes = 1;
+  EXPECT_TRUE(RunDataset(one).complete);
+  EXPECT_FALSE(fs::exists(LockPath(o.out)));
 }
 
 TEST_F(DatasetTest, BadArgumentsAreInputErrors) {

@@ -4,6 +4,7 @@
 #include "kinecal/study/study.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -12,6 +13,7 @@
 
 #include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
+#include "kinecal/output_lock.h"
 #include "kinecal/study/seed.h"
 #include "h5_testing.h"
 #include "study_testing.h"
@@ -166,6 +168,45 @@ TEST(Study, ShardsMergeIntoTheUnshardedStudy) {
   // One shard alone is incomplete; a shard of another study is refused.
   EXPECT_FALSE(MergeStudies({dir + "/shard0"}, dir + "/half", report).complete);
   EXPECT_THROW(MergeStudies({dir + "/shard0", dir + "/shard0"}, dir + "/twice", report), InputError);
+  // An input is never the output (it replaced shard 0 by the merged study), however it is
+  // spelt.
+  const std::string shard0 = ReadFile(dir + "/shard0/trials.csv");
+  try {
+    MergeStudies({dir + "/shard0", dir + "/shard1"}, dir + "/./shard1/../shard0/", report);
+    ADD_FAILURE() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "--out");
+    EXPECT_NE(std::string(e.what()).find("is the input study " + dir + "/shard0"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(ReadFile(dir + "/shard0/trials.csv"), shard0);
+  EXPECT_FALSE(fs::exists(dir + "/shard0/results.h5.tmp"));
+}
+
+// Two processes on one --out both ran every trial and duplicated the rows of trials.csv: the
+// second is refused while the first holds the study's lock, naming the holder.
+TEST(Study, AStudyFolderAnotherWriterHoldsIsRefused) {
+  const std::string dir = testing::FreshDir("locked");
+  const std::string scenario = testing::ShortPaperScenario(dir);
+  fs::create_directories(dir + "/s");
+  {
+    const OutputLock other((fs::path(dir) / "s" / kStudyLockFile).string());
+    try {
+      RunStudy(Spec(scenario), Options(dir + "/s", 1));
+      ADD_FAILURE() << "expected InputError";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("held by pid " + std::to_string(::getpid()) + " on host"),
+                std::string::npos)
+          << e.what();
+    }
+    EXPECT_FALSE(fs::exists(dir + "/s/trials.csv"));
+  }
+  StudySpec one = Spec(scenario);
+  one.trials = 1;
+  one.sweeps.clear();
+  EXPECT_EQ(RunStudy(one, Options(dir + "/s", 1)).run, 1u);  // released: runs
+  EXPECT_FALSE(fs::exists(fs::path(dir) / "s" / kStudyLockFile));
 }
 
 TEST(Study, ShardKeysPartitionTheTrials) {

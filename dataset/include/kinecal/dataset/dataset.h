@@ -47,6 +47,10 @@ struct DatasetOutcome {
   double episodes_per_s = 0.0;
 };
 
+/// The lock file RunDataset holds beside `out` while it writes it (kinecal::OutputLock: a second
+/// run on the same --out is refused, naming the holder's pid and host); removed when done.
+std::string LockPath(const std::string& out);
+
 /// The command that regenerates episode `k` of a dataset (root attribute `regenerate` holds it
 /// with K for k); `seed`: the --seed the dataset was made with, if any.
 std::string RegenerateCommand(const std::string& scenario_path, std::uint64_t episodes,

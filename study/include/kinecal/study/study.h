@@ -110,8 +110,13 @@ struct StudyOutcome {
   FinishedStudy finished;
 };
 
+/// The lock file RunStudy and MergeStudies hold in their output folder while they write it
+/// (kinecal::OutputLock: the holder's pid and host while held).
+inline constexpr const char* kStudyLockFile = ".lock";
+
 /// Plans and runs a study into options.out_dir, skipping trials already in its trials.csv, then
-/// finishes it (FinishStudy). Throws InputError for a bad study or a DIR holding another study.
+/// finishes it (FinishStudy). Throws InputError for a bad study, a DIR holding another study, or
+/// a DIR another process is writing (its lock file names the holder).
 StudyOutcome RunStudy(const StudySpec& spec, const StudyOptions& options);
 
 /// Writes results.csv, results.h5, summary.json and report.md of DIR from its study.json and
@@ -121,7 +126,8 @@ FinishedStudy FinishStudy(const std::string& dir, const ReportOptions& report);
 /// Joins the outputs of shards of one study (`kinecal merge`): the study.json files must agree
 /// except for the shard, rows are joined without duplicates, and out_dir becomes the unsharded
 /// study (study.json without shard, trials.csv sorted, then FinishStudy). Throws InputError for
-/// differing studies; a missing trial makes the result incomplete (FinishedStudy::complete).
+/// differing studies and for an out_dir that is one of `dirs` (the same folder by canonical
+/// path); a missing trial makes the result incomplete (FinishedStudy::complete).
 FinishedStudy MergeStudies(const std::vector<std::string>& dirs, const std::string& out_dir,
                            const ReportOptions& report);
 
