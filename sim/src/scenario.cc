@@ -148,7 +148,8 @@ class Reader {
     const std::string rel = String(map, key, path, "", true);
     std::filesystem::path p(rel);
     if (p.is_relative()) p = std::filesystem::path(base_dir_) / p;
-    p = p.lexically_normal();
+    // Absolute: the resolved copy of the scenario (ScenarioToYaml) is read from elsewhere.
+    p = std::filesystem::absolute(p).lexically_normal();
     if (!std::filesystem::exists(p)) {
       Fail(map[key], Join(path, key), "file '" + p.string() + "' does not exist");
     }
@@ -586,7 +587,20 @@ std::string ScenarioToYaml(const Scenario& s, const std::array<DhDeltas, 2>& tru
   e << YAML::Key << "max_closure_error_mrad" << YAML::Value << p.max_closure_error_rad * 1e3;
   e << YAML::Key << "gravity_m_s2" << YAML::Value << p.gravity_m_s2;
   e << YAML::EndMap;
-  if (!s.pipeline_yaml.empty()) e << YAML::Key << "pipeline" << YAML::Value << YAML::Load(s.pipeline_yaml);
+  if (!s.pipeline_yaml.empty()) {
+    YAML::Node pipeline = YAML::Load(s.pipeline_yaml);
+    // Its calibration files are relative to the scenario file; the copy is read from elsewhere.
+    const std::filesystem::path dir = std::filesystem::path(s.source).parent_path();
+    const std::filesystem::path base = std::filesystem::absolute(dir.empty() ? "." : dir);
+    for (const char* robot : {"robot1", "robot2"}) {
+      if (!pipeline.IsMap() || !pipeline[robot].IsMap() || !pipeline[robot]["calibration"].IsScalar()) {
+        continue;
+      }
+      const std::filesystem::path file(pipeline[robot]["calibration"].Scalar());
+      if (file.is_relative()) pipeline[robot]["calibration"] = (base / file).lexically_normal().string();
+    }
+    e << YAML::Key << "pipeline" << YAML::Value << pipeline;
+  }
   if (!s.method.empty()) e << YAML::Key << "method" << YAML::Value << s.method;
   // The `cameras:` section belongs to the renderer (kinecal::render); carried through unchanged.
   if (src.IsMap() && src["cameras"]) e << YAML::Key << "cameras" << YAML::Value << src["cameras"];

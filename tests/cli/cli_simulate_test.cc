@@ -33,6 +33,32 @@ TEST(CliSimulate, WritesLogsAndTruthIdenticallyForTheSameSeed) {
   EXPECT_EQ(ReadFile(a + "/calib_robot2.csv"), ReadFile(c + "/calib_robot2.csv"));
 }
 
+// The resolved scenario.yaml holds absolute paths, as it says: rerun from another folder it gives
+// the same logs (its paths were relative to the first run's working directory: exit 2).
+TEST(CliSimulate, TheResolvedScenarioRerunsFromAnotherFolder) {
+  const std::filesystem::path cwd = std::filesystem::current_path();
+  const std::string a = Tmp("cli_sim_rel_a"), b = Tmp("cli_sim_rel_b");
+  std::filesystem::remove_all(a);
+  std::filesystem::remove_all(b);
+  std::filesystem::current_path(SourcePath(""));
+  const RunResult ra = RunCli("simulate scenarios/ideal.yaml --out " + a);
+  std::filesystem::current_path(::testing::TempDir());
+  const RunResult rb = RunCli("simulate " + a + "/scenario.yaml --out " + b);
+  std::filesystem::current_path(cwd);
+  ASSERT_EQ(ra.exit_code, 0) << ra.output;
+  ASSERT_EQ(rb.exit_code, 0) << rb.output;
+  const std::string resolved = ReadFile(a + "/scenario.yaml");
+  EXPECT_NE(resolved.find("urdf: " + std::filesystem::path(SourcePath("models/ur10/ur10.urdf"))
+                                         .lexically_normal()
+                                         .string()),
+            std::string::npos)
+      << resolved;
+  for (const char* f : {"calib_robot1.csv", "eval_robot2.csv", "truth.json"}) {
+    SCOPED_TRACE(f);
+    EXPECT_EQ(ReadFile(a + "/" + f), ReadFile(b + "/" + f));
+  }
+}
+
 // A seed that is not an unsigned 64-bit integer is refused, not wrapped (-3 was 2^64 - 3).
 TEST(CliSimulate, ASeedOutsideUnsigned64BitsIsExit2) {
   const std::string scenario = ShortScenarioFile("ideal", 3, 3);

@@ -80,6 +80,26 @@ TEST(Scenario, AKeyGivenTwiceIsRefusedWithBothLines) {
   }
 }
 
+// The resolved copy says its paths are absolute: they are, the pipeline's calibration files
+// included, when the scenario was read with relative paths (it held those, relative to the first
+// run's working directory).
+TEST(Scenario, TheResolvedCopyHoldsAbsolutePaths) {
+  const std::filesystem::path cwd = std::filesystem::current_path();
+  std::filesystem::current_path(SourcePath(""));
+  const std::string text = ReadFile(testing::ScenarioPath("ideal"));
+  const Scenario s = ParseScenario(
+      Replace(text, "pipeline:\n", "pipeline:\n  robot1: {calibration: cal/robot1.conf}\n"),
+      "scenarios/ideal.yaml", "scenarios");
+  const std::string yaml = ScenarioToYaml(s, {});
+  std::filesystem::current_path(cwd);
+  const std::string root = std::filesystem::path(SourcePath("")).lexically_normal().string();
+  EXPECT_EQ(s.robots[0].urdf_path, root + "models/ur10/ur10.urdf");
+  EXPECT_NE(yaml.find("urdf: " + root + "models/ur10/ur10.urdf"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("file: " + root + "models/couplers/"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("calibration: " + root + "scenarios/cal/robot1.conf"), std::string::npos)
+      << yaml;
+}
+
 TEST(Scenario, BadEntriesNameFileLineAndField) {
   const std::string path = testing::ScenarioPath("ideal");
   const std::string text = ReadFile(path);
