@@ -10,6 +10,7 @@
 #include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
 #include "kinecal/robot_model.h"
+#include "kinecal/yaml_keys.h"
 
 namespace kinecal::sim {
 namespace {
@@ -147,7 +148,8 @@ class Reader {
     const std::string rel = String(map, key, path, "", true);
     std::filesystem::path p(rel);
     if (p.is_relative()) p = std::filesystem::path(base_dir_) / p;
-    p = p.lexically_normal();
+    // Absolute: the resolved copy of the scenario (ScenarioToYaml) is read from elsewhere.
+    p = std::filesystem::absolute(p).lexically_normal();
     if (!std::filesystem::exists(p)) {
       Fail(map[key], Join(path, key), "file '" + p.string() + "' does not exist");
     }
@@ -261,11 +263,13 @@ CouplerSpec ReadCoupler(const Reader& r, const YAML::Node& n, const std::string&
   c.T_E1_E2 = r.ReadPose(r.Child(n, "T_E1_E2", path, true), path + ".T_E1_E2");
   // The coupler description is data in its own file; errors there name that file.
   YAML::Node doc;
+  const std::string text = ReadFile(c.file);
   try {
-    doc = YAML::Load(ReadFile(c.file));
+    doc = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(c.file, e.mark.line + 1, "", e.msg);
   }
+  CheckUniqueYamlKeys(text, c.file);
   const Reader cr(c.file, "");
   cr.CheckKeys(doc, "", {"name", "description", "radius_m", "master", "tool"});
   c.name = cr.String(doc, "name", "", "coupler", true);
@@ -373,6 +377,8 @@ Scenario ParseScenario(const std::string& yaml, const std::string& source_name,
   } catch (const YAML::Exception& e) {
     throw InputError(source_name, e.mark.line + 1, "", e.msg);
   }
+  // The whole document, its pipeline:, cameras: and dataset: sections included.
+  CheckUniqueYamlKeys(yaml, source_name);
   const Reader r(source_name, base_dir);
   r.CheckKeys(root, "",
               {"name", "description", "seed", "robots", "coupler", "operator", "physics",
@@ -581,7 +587,20 @@ std::string ScenarioToYaml(const Scenario& s, const std::array<DhDeltas, 2>& tru
   e << YAML::Key << "max_closure_error_mrad" << YAML::Value << p.max_closure_error_rad * 1e3;
   e << YAML::Key << "gravity_m_s2" << YAML::Value << p.gravity_m_s2;
   e << YAML::EndMap;
-  if (!s.pipeline_yaml.empty()) e << YAML::Key << "pipeline" << YAML::Value << YAML::Load(s.pipeline_yaml);
+  if (!s.pipeline_yaml.empty()) {
+    YAML::Node pipeline = YAML::Load(s.pipeline_yaml);
+    // Its calibration files are relative to the scenario file; the copy is read from elsewhere.
+    const std::filesystem::path dir = std::filesystem::path(s.source).parent_path();
+    const std::filesystem::path base = std::filesystem::absolute(dir.empty() ? "." : dir);
+    for (const char* robot : {"robot1", "robot2"}) {
+      if (!pipeline.IsMap() || !pipeline[robot].IsMap() || !pipeline[robot]["calibration"].IsScalar()) {
+        continue;
+      }
+      const std::filesystem::path file(pipeline[robot]["calibration"].Scalar());
+      if (file.is_relative()) pipeline[robot]["calibration"] = (base / file).lexically_normal().string();
+    }
+    e << YAML::Key << "pipeline" << YAML::Value << pipeline;
+  }
   if (!s.method.empty()) e << YAML::Key << "method" << YAML::Value << s.method;
   // The `cameras:` section belongs to the renderer (kinecal::render); carried through unchanged.
   if (src.IsMap() && src["cameras"]) e << YAML::Key << "cameras" << YAML::Value << src["cameras"];
