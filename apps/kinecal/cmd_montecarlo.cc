@@ -167,13 +167,7 @@ RunFn AddMontecarloCommand(CLI::App& app) {
     // Read the baseline first: a missing file should fail before hours of trials.
     study::Baseline baseline;
     if (!args->compare.empty()) {
-      nlohmann::json j;
-      try {
-        j = nlohmann::json::parse(ReadFile(args->compare));
-      } catch (const nlohmann::json::exception& e) {
-        throw InputError(args->compare, 0, "", std::string("not JSON: ") + e.what());
-      }
-      baseline = study::ParseBaseline(j, args->compare);
+      baseline = study::ReadBaseline(args->compare);
       study::CheckBaselineMatches(baseline, study::PlanStudy(spec).scenario_name, spec.trials,
                                   spec.sets, args->compare);
     }

@@ -214,7 +214,11 @@ IkResult SolveIk(const RobotModel& model, const Pose& T_root_tip, const Eigen::V
 }
 
 DhDeltas ReadUrCalibration(const std::string& path) {
-  std::istringstream in(ReadFile(path));
+  return ParseUrCalibration(ReadFile(path), path);
+}
+
+DhDeltas ParseUrCalibration(const std::string& text, const std::string& source_name) {
+  std::istringstream in(text);
   DhDeltas deltas;
   std::string line;
   int lineno = 0;
@@ -240,13 +244,13 @@ DhDeltas ReadUrCalibration(const std::string& path) {
     for (int k = 0; k < 4; ++k) {
       if (key != names[k]) continue;
       if (value.size() < 2 || value.front() != '[' || value.back() != ']') {
-        throw InputError(path, lineno, names[k], "expected a list [v0, v1, ...]");
+        throw InputError(source_name, lineno, names[k], "expected a list [v0, v1, ...]");
       }
       std::vector<double> values;
       for (const std::string& item : SplitCsvLine(value.substr(1, value.size() - 2))) {
         double v = 0.0;
         if (!ParseFiniteDouble(item, &v)) {
-          throw InputError(path, lineno, names[k], "not a number: '" + item + "'");
+          throw InputError(source_name, lineno, names[k], "not a number: '" + item + "'");
         }
         values.push_back(v);
       }
@@ -255,9 +259,9 @@ DhDeltas ReadUrCalibration(const std::string& path) {
     }
   }
   for (int k = 0; k < 4; ++k) {
-    if (!found_line[k]) throw InputError(path, 0, names[k], "missing in the [mounting] section");
+    if (!found_line[k]) throw InputError(source_name, 0, names[k], "missing in the [mounting] section");
     if (targets[k]->size() != deltas.delta_theta.size()) {
-      throw InputError(path, found_line[k], names[k],
+      throw InputError(source_name, found_line[k], names[k],
                        "has " + std::to_string(targets[k]->size()) + " entries, delta_theta has " +
                            std::to_string(deltas.delta_theta.size()));
     }

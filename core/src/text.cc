@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 
 namespace kinecal {
 std::string_view TrimBlanks(std::string_view s) {
@@ -14,6 +15,22 @@ std::vector<std::string> SplitCsvLine(std::string_view line) {
   std::vector<std::string> out;
   ForEachField(line, line.find(',') != std::string_view::npos,
                [&out](int, std::string_view field) { out.emplace_back(field); });
+  return out;
+}
+
+std::string Printable(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (const char c : s) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) {
+      char hex[5];
+      std::snprintf(hex, sizeof hex, "\\x%02x", u);
+      out += hex;
+    } else {
+      out += c;
+    }
+  }
   return out;
 }
 

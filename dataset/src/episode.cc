@@ -33,9 +33,9 @@ struct Pictures {
   std::vector<render::CameraSpec> cameras;
   std::optional<render::CellScene> scene;  // the episode's cell, for the run's renderer
 };
+#endif
 
 }  // namespace
-#endif
 
 // One renderer per run, lent to one episode at a time: only one renderer can draw at a time in
 // a process anyway (kinecal/render/cell_renderer.h), and one renderer compiles llvmpipe's
@@ -157,9 +157,9 @@ void Render(Pictures& p, const std::vector<Snapshot>& snapshots,
     }
   }
 }
-#endif
 
 }  // namespace
+#endif
 
 bool ImagesSupported() {
 #ifdef KINECAL_DATASET_HAVE_RENDER
@@ -226,6 +226,8 @@ Episode RunEpisode(const sim::Scenario& scenario, const DatasetSpec& spec, std::
     pictures = std::async(std::launch::async, SetUpPictures, std::cref(episode),
                           std::cref(spec.images), renderers);
   }
+#else
+  (void)renderers;  // no pictures without rendering (ImagesSupported() is false)
 #endif
   std::vector<Snapshot> snapshots;
   sim::SimulateOptions options;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 
+#include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
 
 namespace kinecal::study {
@@ -70,6 +71,18 @@ Baseline ParseBaseline(const nlohmann::json& j, const std::string& source) {
   }
   return b;
 }
+
+Baseline ParseBaselineText(const std::string& text, const std::string& source) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(source, 0, "", std::string("not JSON: ") + e.what());
+  }
+  return ParseBaseline(j, source);
+}
+
+Baseline ReadBaseline(const std::string& path) { return ParseBaselineText(ReadFile(path), path); }
 
 void CheckBaselineMatches(const Baseline& b, const std::string& scenario, int trials,
                           const std::vector<Override>& sets, const std::string& source) {

@@ -234,8 +234,13 @@ void TrialLog::Append(const TrialRow& row) {
 
 std::vector<TrialRow> ReadTrialsCsv(const std::string& path, const std::string& header,
                                     std::size_t n_sweep) {
+  return ParseTrialsCsv(ReadFile(path), path, header, n_sweep);
+}
+
+std::vector<TrialRow> ParseTrialsCsv(const std::string& text, const std::string& source_name,
+                                     const std::string& header, std::size_t n_sweep) {
   std::size_t complete = 0;
-  return ParseTrials(path, ReadFile(path), header, n_sweep, &complete);
+  return ParseTrials(source_name, text, header, n_sweep, &complete);
 }
 
 }  // namespace kinecal::study

@@ -19,6 +19,15 @@ TEST(InputErrorTest, NoLineAndNoFieldAreLeftOut) {
   EXPECT_STREQ(InputError("", 3, "", "bad").what(), "<input>:3: bad");
 }
 
+// Found by fuzz/pipeline_config_fuzz (fuzz/regressions/pipeline_config/nul_in_key.yaml): a key
+// holding a NUL byte, echoed as the field, cut what() short before the reason.
+TEST(InputErrorTest, ControlCharactersOfTheInputAreWrittenAsHex) {
+  const InputError e("config.yaml", 2, std::string("a\0b\n", 4), "unknown key\x01");
+  EXPECT_STREQ(e.what(), "config.yaml:2: field 'a\\x00b\\x0a': unknown key\\x01");
+  EXPECT_EQ(e.field(), std::string("a\0b\n", 4));
+  EXPECT_EQ(e.message(), "unknown key\x01");
+}
+
 TEST(InputErrorTest, IsARuntimeError) {
   try {
     throw InputError("f", 1, "", "x");

@@ -153,6 +153,18 @@ TEST(PipelineConfigBadInputTest, WrongTypes) {
   ExpectConfigError("merge:\n  max_gap_s: [1, 2]\n", 2, "merge.max_gap_s", "finite number");
 }
 
+// fuzz/regressions/pipeline_config/nul_in_key.yaml: the reason must survive a NUL in the key.
+TEST(PipelineConfigBadInputTest, KeyWithANulByteKeepsTheReason) {
+  try {
+    ParsePipelineConfig(std::string("robot1:\n  \"a\\0b\": x\n"), "config.yaml");
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), std::string("robot1.a\0b", 10));
+    EXPECT_STREQ(e.what(),
+                 "config.yaml:2: field 'robot1.a\\x00b': unknown key (known here: calibration)");
+  }
+}
+
 TEST(PipelineConfigBadInputTest, InvalidYaml) {
   ExpectConfigError("merge:\n  max_gap_s: [1, 2\n", 3, "", "invalid YAML");
 }

@@ -33,5 +33,10 @@ TEST(TextTest, ParseFiniteDoubleAcceptsWholeNumbersOnly) {
   }
 }
 
+TEST(TextTest, PrintableWritesControlCharactersAsHex) {
+  EXPECT_EQ(Printable(std::string("a\0b\tc\r\n\x7f\xc3\xa9", 10)), "a\\x00b\\x09c\\x0d\\x0a\\x7f\xc3\xa9");
+  EXPECT_EQ(Printable("plain text, 1.5 [m]"), "plain text, 1.5 [m]");
+}
+
 }  // namespace
 }  // namespace kinecal

@@ -1,5 +1,6 @@
 // Errors in user input (files, arguments). The CLI maps them to exit code 2 and prints
-// what() — which always starts with "file:line:" when a file and line are known.
+// what() — which always starts with "file:line:" when a file and line are known, and is one line
+// of visible text (control characters of an echoed input, a NUL above all, appear as \xNN).
 #pragma once
 
 #include <stdexcept>
@@ -15,11 +16,14 @@ class InputError : public std::runtime_error {
   const std::string& file() const { return file_; }
   int line() const { return line_; }
   const std::string& field() const { return field_; }
+  /// What is wrong, as given (what() without the file, line and field).
+  const std::string& message() const { return message_; }
 
  private:
   std::string file_;
   int line_;
   std::string field_;
+  std::string message_;
 };
 
 }  // namespace kinecal

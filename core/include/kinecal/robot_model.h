@@ -24,6 +24,8 @@ struct DhDeltas {
 /// Reads a UR calibration.conf. Throws InputError naming file, line and field on a missing or
 /// malformed entry.
 DhDeltas ReadUrCalibration(const std::string& path);
+/// Parses a calibration.conf held in memory; `source_name` names it in errors (as ReadUrCalibration).
+DhDeltas ParseUrCalibration(const std::string& text, const std::string& source_name);
 
 struct JointInfo {
   std::string name;

@@ -43,6 +43,10 @@ int ForEachField(std::string_view line, bool comma_separated, Visit&& visit) {
 /// The fields of a line as ForEachField finds them, comma-separated when the line has a comma.
 std::vector<std::string> SplitCsvLine(std::string_view line);
 
+/// `s` with every control character (bytes 0x00-0x1f and 0x7f: NUL, newlines, escapes) written
+/// as \xNN, so that text echoed from an input prints as one visible line.
+std::string Printable(std::string_view s);
+
 /// Parses the whole of `field` as a finite double (an optional leading '+' is accepted). Returns
 /// false for an empty field, non-numbers, blanks or trailing characters, NaN and inf; `*value` is
 /// unspecified then.

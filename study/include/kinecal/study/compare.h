@@ -38,6 +38,11 @@ nlohmann::json BaselineJson(const std::string& scenario, int trials,
                             const std::vector<PointSummary>& points);
 /// Parses a baseline file's JSON. Throws InputError naming `source` and the field.
 Baseline ParseBaseline(const nlohmann::json& j, const std::string& source);
+/// Parses the text of a baseline file (InputError naming `source` when it is not JSON, or as
+/// ParseBaseline).
+Baseline ParseBaselineText(const std::string& text, const std::string& source);
+/// Reads and parses a baseline file (InputError also when it cannot be read).
+Baseline ReadBaseline(const std::string& path);
 
 struct Comparison {
   std::string report;  ///< one line per figure: baseline, current, difference, verdict

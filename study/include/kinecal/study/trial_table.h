@@ -89,5 +89,8 @@ class TrialLog {
 /// `header`, or a malformed complete row). A torn last line is ignored.
 std::vector<TrialRow> ReadTrialsCsv(const std::string& path, const std::string& header,
                                     std::size_t n_sweep);
+/// The same for the text of a trials.csv held in memory; `source_name` names it in errors.
+std::vector<TrialRow> ParseTrialsCsv(const std::string& text, const std::string& source_name,
+                                     const std::string& header, std::size_t n_sweep);
 
 }  // namespace kinecal::study

@@ -1,0 +1,26 @@
+name: ideal
+seed: 1
+robots:
+  - urdf: ur10.urdf
+    base: {translation_m: [0, 0, 0], rpy_deg: [0, 0, 0]}
+    q_seed_deg: [164, -87, 104, -18, 74, -90]
+    sampling: {rate_hz: 125}
+  - urdf: ur10.urdf
+    base: {translation_m: [1.4, 0, 0], rpy_deg: [0, 0, 180]}
+    q_seed_deg: [164, -87, 104, -18, 74, 90]
+    sampling: {rate_hz: 125}
+coupler:
+  file: destaco_tp30.yaml
+  T_E1_E2: {translation_mm: [-0.94, -0.92, 25.82], rpy_deg: [-179.95, -0.15, -1.10]}
+operator:
+  home: {translation_m: [0.7, 0, 0.5], rpy_deg: [0, 90, 0]}
+  calibration: 37
+  evaluation: 21
+  max_rotation_deg: 35
+  min_rotation_deg: 10
+  max_translation_m: 0.12
+  move_s: 1.2
+  hold_s: 0.2
+  dwell_s: 0.8
+pipeline:
+  stationary: {min_dwell_s: 0.5}
