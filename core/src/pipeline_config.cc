@@ -30,7 +30,10 @@ class MapReader {
     if (!map || map.IsNull()) return;
     if (!map.IsMap()) Fail(map, "", "must be a map of keys to values");
     for (const auto& entry : map) {
-      const std::string key = entry.first.as<std::string>();
+      if (!entry.first.IsScalar()) {
+        Fail(entry.first, "", "a key must be a name (not empty, a list or a map)");
+      }
+      const std::string key = entry.first.Scalar();
       const auto handler = handlers.find(key);
       if (handler == handlers.end()) {
         std::string known;

@@ -37,6 +37,12 @@ class SpecReader {
     throw InputError(source_, LineOf(node), field, what);
   }
 
+  // The text of a mapping key; InputError for a key that is empty, a list or a map.
+  std::string Key(const YAML::Node& key, const std::string& field) const {
+    if (!key.IsScalar()) Fail(key, field, "a key must be a name (not empty, a list or a map)");
+    return key.Scalar();
+  }
+
   double Scalar(const YAML::Node& node, const std::string& field) const {
     if (!node.IsScalar()) Fail(node, field, "expected a number");
     double x = 0.0;
@@ -70,7 +76,7 @@ class SpecReader {
     if (!value.IsMap() || value.size() != 1) {
       Fail(value, field, "expected {uniform: [lo, hi]} or {choice: [a, b, ...]}");
     }
-    const std::string dist = value.begin()->first.as<std::string>();
+    const std::string dist = Key(value.begin()->first, field);
     const YAML::Node args = value.begin()->second;
     if (dist == "uniform") {
       r.kind = Range::Kind::kUniform;
@@ -111,7 +117,7 @@ class SpecReader {
     ImageSpec spec;
     if (!node.IsMap()) Fail(node, "dataset.images", "expected a mapping");
     for (const auto& kv : node) {
-      const std::string k = kv.first.as<std::string>();
+      const std::string k = Key(kv.first, "dataset.images");
       const std::string field = "dataset.images." + k;
       if (k == "cameras") {
         if (!kv.second.IsSequence() || kv.second.size() == 0) {
@@ -166,11 +172,11 @@ DatasetSpec ParseDatasetSpec(const sim::Scenario& scenario) {
   if (!section.IsMap()) reader.Fail(section, "dataset", "expected a mapping");
   std::map<std::string, Range> sorted;
   for (const auto& kv : section) {
-    const std::string k = kv.first.as<std::string>();
+    const std::string k = reader.Key(kv.first, "dataset");
     if (k == "ranges") {
       if (!kv.second.IsMap()) reader.Fail(kv.second, "dataset.ranges", "expected a mapping");
       for (const auto& range : kv.second) {
-        const std::string key = range.first.as<std::string>();
+        const std::string key = reader.Key(range.first, "dataset.ranges");
         sorted[key] = reader.ReadRange(key, range.first, range.second);
       }
     } else if (k == "images") {

@@ -56,7 +56,7 @@ Baseline ParseBaseline(const nlohmann::json& j, const std::string& source) {
   Baseline b;
   try {
     b.scenario = j.at("scenario").get<std::string>();
-    b.trials = j.at("trials").get<int>();
+    b.trials = IntFromJson(j.at("trials"), source, "trials");
     for (const auto& s : j.at("sets")) {
       b.sets.push_back({s.at("key").get<std::string>(), s.at("value").get<std::string>()});
     }
@@ -64,7 +64,10 @@ Baseline ParseBaseline(const nlohmann::json& j, const std::string& source) {
     b.tolerance.relative = t.at("relative").get<double>();
     b.tolerance.absolute_mm = t.at("absolute_mm").get<double>();
     b.tolerance.absolute_deg = t.at("absolute_deg").get<double>();
-    b.tolerance.extra_failures = t.value("extra_failures", 0);
+    if (t.contains("extra_failures")) {
+      b.tolerance.extra_failures =
+          IntFromJson(t.at("extra_failures"), source, "tolerance.extra_failures");
+    }
     for (const auto& p : j.at("points")) b.points.push_back(PointSummaryFromJson(p, source));
   } catch (const nlohmann::json::exception& e) {
     throw InputError(source, 0, "", std::string("malformed baseline: ") + e.what());

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 
@@ -87,12 +88,16 @@ nlohmann::json ToJson(const PointSummary& s) {
 PointSummary PointSummaryFromJson(const nlohmann::json& j, const std::string& source) {
   PointSummary s;
   try {
-    s.point = j.at("point").get<int>();
+    s.point = IntFromJson(j.at("point"), source, "points.point");
     for (const auto& [k, v] : j.at("sweep").items()) s.sweep.push_back({k, v.get<std::string>()});
-    s.trials = j.at("trials").get<int>();
-    s.ok = j.at("ok").get<int>();
-    s.failed = j.at("failed").get<int>();
-    s.failures = j.value("failures", std::map<std::string, int>{});
+    s.trials = IntFromJson(j.at("trials"), source, "points.trials");
+    s.ok = IntFromJson(j.at("ok"), source, "points.ok");
+    s.failed = IntFromJson(j.at("failed"), source, "points.failed");
+    if (j.contains("failures")) {
+      const nlohmann::json& f = j.at("failures");
+      if (!f.is_object()) throw InputError(source, 0, "points.failures", "expected an object");
+      for (const auto& [k, v] : f.items()) s.failures[k] = IntFromJson(v, source, "points.failures");
+    }
     for (const auto& [name, q] : j.at("errors").items()) {
       s.errors[name] = {NumFrom(q.at("median")), NumFrom(q.at("p90")), NumFrom(q.value("p99", nlohmann::json()))};
     }
@@ -100,6 +105,22 @@ PointSummary PointSummaryFromJson(const nlohmann::json& j, const std::string& so
     throw InputError(source, 0, "points", std::string("malformed point summary: ") + e.what());
   }
   return s;
+}
+
+int IntFromJson(const nlohmann::json& j, const std::string& source, const std::string& field) {
+  constexpr int kMin = std::numeric_limits<int>::min(), kMax = std::numeric_limits<int>::max();
+  if (j.is_number_unsigned()) {
+    if (j.get<std::uint64_t>() <= static_cast<std::uint64_t>(kMax)) return j.get<int>();
+  } else if (j.is_number_integer()) {
+    const std::int64_t v = j.get<std::int64_t>();
+    if (v >= kMin && v <= kMax) return static_cast<int>(v);
+  } else if (j.is_number_float()) {
+    const double x = j.get<double>();
+    if (x >= kMin && x <= kMax && x == std::floor(x)) return static_cast<int>(x);
+  }
+  throw InputError(source, 0, field,
+                   "expected a whole number in int's range, got " +
+                       (j.is_number() ? j.dump() : std::string(j.type_name())));
 }
 
 }  // namespace kinecal::study

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cctype>
+#include <charconv>
 #include <functional>
 
 #include "kinecal/input_error.h"
@@ -31,6 +32,12 @@ bool IsIndex(const std::string& s) {
     if (!std::isdigit(static_cast<unsigned char>(c))) return false;
   }
   return true;
+}
+
+// The list index `s` (IsIndex) is below `size`; false also when it does not fit a size_t.
+bool IndexBelow(const std::string& s, std::size_t size, std::size_t* k) {
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), *k);
+  return ec == std::errc() && end == s.data() + s.size() && *k < size;
 }
 
 // Calls `leaf(parent, segment)` for every parent node the path's last segment applies to.
@@ -71,8 +78,8 @@ void Visit(YAML::Node node, const std::vector<std::string>& segs, std::size_t i,
       if (!create) return;
       fail("'" + seg + "' is not an index into a list of " + std::to_string(node.size()));
     }
-    const std::size_t k = std::stoul(seg);
-    if (k >= node.size()) {
+    std::size_t k = 0;
+    if (!IndexBelow(seg, node.size(), &k)) {
       if (!create) return;
       fail("index " + seg + " out of range (list of " + std::to_string(node.size()) + ")");
     }
@@ -179,12 +186,13 @@ std::string ApplyOverrides(const std::string& yaml_text, const std::vector<Overr
     Visit(root, SplitKey(o.key), 0, true, option, o.key,
           [&](YAML::Node& parent, const std::string& seg) {
             if (parent.IsSequence()) {
-              if (!IsIndex(seg) || std::stoul(seg) >= parent.size()) {
+              std::size_t k = 0;
+              if (!IsIndex(seg) || !IndexBelow(seg, parent.size(), &k)) {
                 throw InputError(option, 0, o.key,
                                  "'" + seg + "' is not an index into a list of " +
                                      std::to_string(parent.size()));
               }
-              parent[std::stoul(seg)] = value;
+              parent[k] = value;
             } else {
               parent[seg] = value;
             }

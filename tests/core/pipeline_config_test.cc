@@ -165,6 +165,15 @@ TEST(PipelineConfigBadInputTest, KeyWithANulByteKeepsTheReason) {
   }
 }
 
+// Found by fuzz/pipeline_config_fuzz (fuzz/regressions/pipeline_config/list_as_key.yaml): a
+// key that is a list or a map escaped as YAML::BadConversion (exit 1, no file or line).
+TEST(PipelineConfigBadInputTest, KeyThatIsAListOrAMap) {
+  ExpectConfigError("[merge]: 1\n", 1, "", "a key must be a name");
+  ExpectConfigError("solve:\n  min_poses: 6\n  {a: 1}: 2\n", 3, "solve.", "a key must be a name");
+  ExpectConfigError("~: 1\n", 1, "", "a key must be a name");
+  ExpectConfigError("? : 1\n", 1, "", "a key must be a name");
+}
+
 TEST(PipelineConfigBadInputTest, InvalidYaml) {
   ExpectConfigError("merge:\n  max_gap_s: [1, 2\n", 3, "", "invalid YAML");
 }

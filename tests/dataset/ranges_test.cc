@@ -99,6 +99,15 @@ TEST(ParseDatasetSpec, BadRangesNameFileLineAndField) {
       {"dataset:\n  range: {}\n", "dataset.range", "unknown key"},
       {"dataset:\n  images: {size: [0, 120]}\n", "dataset.images.size", "1..4096"},
       {"dataset:\n  images: {camera: [front]}\n", "dataset.images.camera", "unknown key"},
+      // Inputs that crashed fuzz/dataset_ranges_fuzz (fuzz/regressions/dataset_ranges/): keys
+      // that are lists escaped as YAML::BadConversion, a huge index as std::out_of_range.
+      {"dataset:\n  ranges:\n    [a]: {uniform: [0, 1]}\n", "dataset.ranges", "a key must be a name"},
+      {"dataset:\n  images: {[size]: [1, 2]}\n", "dataset.images", "a key must be a name"},
+      {"dataset:\n  ranges:\n    operator.dwell_s: {[uniform]: [0, 1]}\n",
+       "dataset.ranges.operator.dwell_s", "a key must be a name"},
+      {"dataset:\n  [ranges]: {}\n", "dataset", "a key must be a name"},
+      {"dataset:\n  ranges:\n    robots.99999999999999999999.sampling.latency_s: {uniform: [0, 0.01]}\n",
+       "dataset.ranges.robots.99999999999999999999.sampling.latency_s", "cannot be applied"},
   };
   for (const Case& c : cases) {
     const sim::Scenario s = WithSection(c.section);

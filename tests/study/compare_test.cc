@@ -53,5 +53,40 @@ TEST(Compare, MissingPointIsWorseAndAnotherStudyThrows) {
   EXPECT_THROW(ParseBaseline(nlohmann::json::object(), "b"), InputError);
 }
 
+// An input that fails fuzz/baseline_fuzz with a UBSan report (fuzz/regressions/baseline/): a count
+// out of int's range was converted by nlohmann's get<int>() with undefined behaviour.
+TEST(Compare, CountsOutOfIntRangeAreBadInput) {
+  const nlohmann::json good =
+      BaselineJson("s", 4, {}, Tolerance{}, Points(0.1, 0));
+  struct Case {
+    std::string field;
+    nlohmann::json::json_pointer at;
+    nlohmann::json value;
+  };
+  const Case cases[] = {
+      {"trials", nlohmann::json::json_pointer("/trials"), 1e300},
+      {"trials", nlohmann::json::json_pointer("/trials"), 4294967300LL},
+      {"trials", nlohmann::json::json_pointer("/trials"), 2.5},
+      {"tolerance.extra_failures", nlohmann::json::json_pointer("/tolerance/extra_failures"), -1e10},
+      {"points.trials", nlohmann::json::json_pointer("/points/0/trials"), 1e19},
+      {"points.failures", nlohmann::json::json_pointer("/points/0/failures"), {{"error", 3e9}}},
+  };
+  for (const Case& c : cases) {
+    nlohmann::json j = good;
+    j[c.at] = c.value;
+    try {
+      (void)ParseBaselineText(j.dump(), "b.json");
+      ADD_FAILURE() << "no InputError for " << c.value;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "b.json");
+      EXPECT_EQ(e.field(), c.field) << e.what();
+      EXPECT_NE(std::string(e.what()).find("int's range"), std::string::npos) << e.what();
+    }
+  }
+  nlohmann::json j = good;
+  j["trials"] = 4.0;  // a whole number written as a float is still a count
+  EXPECT_EQ(ParseBaselineText(j.dump(), "b.json").trials, 4);
+}
+
 }  // namespace
 }  // namespace kinecal::study

@@ -75,6 +75,20 @@ TEST(ApplyOverrides, ErrorsNameTheKey) {
   EXPECT_THROW(ApplyOverrides(kYaml, {{"operator.dwell_s", "[1, 2"}}), InputError);
 }
 
+// An input that crashed fuzz/dataset_ranges_fuzz (fuzz/regressions/dataset_ranges/huge_index.yaml):
+// an index too large for std::stoul escaped as std::out_of_range (exit 1, no key named).
+TEST(ApplyOverrides, IndexTooLargeForANumberIsOutOfRange) {
+  for (const char* key : {"robots.99999999999999999999.sampling.latency_s", "robots.99999999999999999999"}) {
+    try {
+      ApplyOverrides(kYaml, {{key, "0"}}, "--set");
+      ADD_FAILURE() << "no InputError for " << key;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), key);
+      EXPECT_NE(std::string(e.what()).find("99999999999999999999"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(RemoveKeys, RemovesWhereverPresentAndReportsChange) {
   bool changed = false;
   const std::string out = RemoveKeys(kYaml, {"robots.*.sampling.latency_s", "nothing.here"}, &changed);

@@ -45,4 +45,8 @@ nlohmann::json ToJson(const PointSummary& s);
 /// Parses ToJson's form back (for baselines). Throws InputError naming `source`.
 PointSummary PointSummaryFromJson(const nlohmann::json& j, const std::string& source);
 
+/// A count of a baseline or summary file: InputError(source, 0, field, ...) unless `j` is a whole
+/// number in int's range (nlohmann's get<int>() turns 1e300 into undefined behaviour).
+int IntFromJson(const nlohmann::json& j, const std::string& source, const std::string& field);
+
 }  // namespace kinecal::study

@@ -1,0 +1,3 @@
+dataset:
+  ranges:
+    operator.dwell_s: {[uniform]: [0, 1]}

@@ -1,0 +1,2 @@
+dataset:
+  images: {[size]: [1, 2]}

@@ -1,0 +1,3 @@
+dataset:
+  ranges:
+    [a]: {uniform: [0, 1]}
