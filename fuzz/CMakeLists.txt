@@ -23,7 +23,7 @@ kinecal_fuzz_target(pose_pairs LIBS kinecal::core)
 kinecal_fuzz_target(rtde_log LIBS kinecal::core)
 kinecal_fuzz_target(merged_log LIBS kinecal::core)
 kinecal_fuzz_target(pipeline_config LIBS kinecal::core)
-kinecal_fuzz_target(urdf LIBS kinecal::core)
+kinecal_fuzz_target(urdf LIBS kinecal::core ${urdfdom_LIBRARIES})  # console_bridge, to silence it
 kinecal_fuzz_target(ur_calibration LIBS kinecal::core)
 kinecal_fuzz_target(scenario LIBS kinecal::sim)
 kinecal_fuzz_target(dataset_ranges LIBS kinecal::dataset)

@@ -78,8 +78,9 @@ Eigen::Matrix3d ChordalMean(const std::vector<Eigen::Matrix3d>& rotations) {
 
 Pose::Pose(const Eigen::Matrix3d& R, const Eigen::Vector3d& t) : R_(R), t_(t) {
   const double orth = (R.transpose() * R - Eigen::Matrix3d::Identity()).norm();
-  if (!R.allFinite() || !t.allFinite() || orth > kRotationTolerance ||
-      std::abs(R.determinant() - 1.0) > kRotationTolerance) {
+  // Written so that NaN fails: entries near 1e200 overflow R^T R and det(R) to inf - inf.
+  if (!R.allFinite() || !t.allFinite() || !(orth <= kRotationTolerance) ||
+      !(std::abs(R.determinant() - 1.0) <= kRotationTolerance)) {
     throw std::invalid_argument("Pose: rotation block is not a rotation (|R^T R - I| = " +
                                 std::to_string(orth) +
                                 ", det = " + std::to_string(R.determinant()) + ")");

@@ -140,7 +140,11 @@ bool ParseCsvLine(const std::string& line, std::size_t n_sweep, TrialRow* row) {
       kFixedLeading + n_sweep + kFixedMiddle + kNumberColumns + kWallColumns;
   if (f.size() != expected) return false;
   long long point = 0, trial = 0;
-  if (!ParseInt(f[0], &point) || !ParseInt(f[1], &trial) || point < 0 || trial < 0) return false;
+  constexpr long long kMaxIndex = std::numeric_limits<int>::max();
+  if (!ParseInt(f[0], &point) || !ParseInt(f[1], &trial) || point < 0 || trial < 0 ||
+      point > kMaxIndex || trial > kMaxIndex) {
+    return false;
+  }
   row->point = static_cast<int>(point);
   row->trial = static_cast<int>(trial);
   row->sweep.assign(f.begin() + kFixedLeading, f.begin() + kFixedLeading + n_sweep);

@@ -52,6 +52,19 @@ TEST(PosePairsIoTest, BadInputNamesFileLineAndField) {
   ExpectError("", 0, "");
 }
 
+// A matrix row of huge finite entries (R^T R and det(R) overflow to NaN) was accepted as a pose.
+TEST(PosePairsIoTest, MatrixThatOverflowsIsNotAPose) {
+  std::string header = "A_00";
+  for (const char* m : {"A", "B"}) {
+    for (int k = (m[0] == 'A' ? 1 : 0); k < 16; ++k) {
+      header += std::string(",") + m + "_" + std::to_string(k / 4) + std::to_string(k % 4);
+    }
+  }
+  const std::string identity = "1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1";
+  const std::string overflow = "0,0,0,0,0,1e200,1e200,0,0,1e200,-1e200,0,0,0,0,1";
+  ExpectError(header + "\n" + overflow + "," + identity + "\n", 2, "A");
+}
+
 TEST(PosePairsIoTest, MatrixFormOfSharedDatasets) {
   KINECAL_REQUIRE_SHARED_DATASETS();
   const auto pairs =

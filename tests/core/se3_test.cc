@@ -64,6 +64,9 @@ TEST(Se3Test, PoseRejectsNonRotations) {
   T(3, 0) = 1;
   EXPECT_THROW(Pose::FromMatrix(T), std::invalid_argument);
   EXPECT_THROW(Pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(NAN, 0, 0)), std::invalid_argument);
+  // Finite entries whose R^T R and determinant overflow to NaN (inf - inf) are no rotation either.
+  M << 0, 0, 0, 0, 1e200, 1e200, 0, 1e200, -1e200;
+  EXPECT_THROW(Pose(M, Eigen::Vector3d::Zero()), std::invalid_argument);
 }
 
 TEST(Se3Test, CompositionFollowsFrameConvention) {

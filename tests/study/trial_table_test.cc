@@ -55,6 +55,16 @@ TEST(CsvLine, RejectsWrongFieldCounts) {
   EXPECT_EQ(CsvHeader({"a", "b"}).rfind("point,trial,a,b,seed,status,message,err_M_mm", 0), 0u);
 }
 
+// A point or trial beyond int's range used to wrap (4294967296 read as point 0).
+TEST(CsvLine, RejectsIndicesBeyondInt) {
+  const std::string line = CsvLine(Row(0, 0));
+  TrialRow back;
+  EXPECT_FALSE(ParseCsvLine("4294967296" + line.substr(1), 2, &back));
+  EXPECT_FALSE(ParseCsvLine("0,2147483648" + line.substr(3), 2, &back));
+  EXPECT_TRUE(ParseCsvLine("2147483647" + line.substr(1), 2, &back));
+  EXPECT_EQ(back.point, 2147483647);
+}
+
 TEST(TrialLog, CutsATornLineAndNeverDuplicates) {
   const std::string dir = testing::FreshDir("trial_log");
   const std::string path = dir + "/trials.csv";
