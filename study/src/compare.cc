@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 
+#include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
 
 namespace kinecal::study {
@@ -55,7 +56,7 @@ Baseline ParseBaseline(const nlohmann::json& j, const std::string& source) {
   Baseline b;
   try {
     b.scenario = j.at("scenario").get<std::string>();
-    b.trials = j.at("trials").get<int>();
+    b.trials = IntFromJson(j.at("trials"), source, "trials");
     for (const auto& s : j.at("sets")) {
       b.sets.push_back({s.at("key").get<std::string>(), s.at("value").get<std::string>()});
     }
@@ -63,13 +64,28 @@ Baseline ParseBaseline(const nlohmann::json& j, const std::string& source) {
     b.tolerance.relative = t.at("relative").get<double>();
     b.tolerance.absolute_mm = t.at("absolute_mm").get<double>();
     b.tolerance.absolute_deg = t.at("absolute_deg").get<double>();
-    b.tolerance.extra_failures = t.value("extra_failures", 0);
+    if (t.contains("extra_failures")) {
+      b.tolerance.extra_failures =
+          IntFromJson(t.at("extra_failures"), source, "tolerance.extra_failures");
+    }
     for (const auto& p : j.at("points")) b.points.push_back(PointSummaryFromJson(p, source));
   } catch (const nlohmann::json::exception& e) {
     throw InputError(source, 0, "", std::string("malformed baseline: ") + e.what());
   }
   return b;
 }
+
+Baseline ParseBaselineText(const std::string& text, const std::string& source) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(source, 0, "", std::string("not JSON: ") + e.what());
+  }
+  return ParseBaseline(j, source);
+}
+
+Baseline ReadBaseline(const std::string& path) { return ParseBaselineText(ReadFile(path), path); }
 
 void CheckBaselineMatches(const Baseline& b, const std::string& scenario, int trials,
                           const std::vector<Override>& sets, const std::string& source) {

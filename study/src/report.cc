@@ -33,7 +33,7 @@ std::string Fmt(double x) {
 
 // A control character (0x00-0x1f, 0x7f) as a space: in a data file it would end a line or a
 // field, in a script a command.
-char Printable(char c) {
+char SpaceForControl(char c) {
   const auto u = static_cast<unsigned char>(c);
   return (u < 0x20 || u == 0x7f) ? ' ' : c;
 }
@@ -42,7 +42,7 @@ char Printable(char c) {
 std::string DataToken(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
-    c = Printable(c);
+    c = SpaceForControl(c);
     out += (c == '"' || c == ' ') ? '_' : c;
   }
   return out + "\"";
@@ -51,7 +51,7 @@ std::string DataToken(const std::string& s) {
 // A comment line of a data file: control characters as spaces.
 std::string DataComment(const std::string& s) {
   std::string out = "# ";
-  for (char c : s) out += Printable(c);
+  for (char c : s) out += SpaceForControl(c);
   return out + "\n";
 }
 
@@ -141,7 +141,7 @@ std::string GnuplotString(const std::string& text) {
     if (c == '\'') {
       out += "''";
     } else {
-      out += Printable(c);
+      out += SpaceForControl(c);
     }
   }
   return out + "'";

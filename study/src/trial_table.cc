@@ -140,7 +140,11 @@ bool ParseCsvLine(const std::string& line, std::size_t n_sweep, TrialRow* row) {
       kFixedLeading + n_sweep + kFixedMiddle + kNumberColumns + kWallColumns;
   if (f.size() != expected) return false;
   long long point = 0, trial = 0;
-  if (!ParseInt(f[0], &point) || !ParseInt(f[1], &trial) || point < 0 || trial < 0) return false;
+  constexpr long long kMaxIndex = std::numeric_limits<int>::max();
+  if (!ParseInt(f[0], &point) || !ParseInt(f[1], &trial) || point < 0 || trial < 0 ||
+      point > kMaxIndex || trial > kMaxIndex) {
+    return false;
+  }
   row->point = static_cast<int>(point);
   row->trial = static_cast<int>(trial);
   row->sweep.assign(f.begin() + kFixedLeading, f.begin() + kFixedLeading + n_sweep);
@@ -234,8 +238,13 @@ void TrialLog::Append(const TrialRow& row) {
 
 std::vector<TrialRow> ReadTrialsCsv(const std::string& path, const std::string& header,
                                     std::size_t n_sweep) {
+  return ParseTrialsCsv(ReadFile(path), path, header, n_sweep);
+}
+
+std::vector<TrialRow> ParseTrialsCsv(const std::string& text, const std::string& source_name,
+                                     const std::string& header, std::size_t n_sweep) {
   std::size_t complete = 0;
-  return ParseTrials(path, ReadFile(path), header, n_sweep, &complete);
+  return ParseTrials(source_name, text, header, n_sweep, &complete);
 }
 
 }  // namespace kinecal::study

@@ -159,6 +159,27 @@ TEST(PipelineConfigBadInputTest, AKeyGivenTwice) {
                     "solve.min_poses", "given twice (first at line 2)");
 }
 
+// fuzz/regressions/pipeline_config/nul_in_key.yaml: the reason must survive a NUL in the key.
+TEST(PipelineConfigBadInputTest, KeyWithANulByteKeepsTheReason) {
+  try {
+    ParsePipelineConfig(std::string("robot1:\n  \"a\\0b\": x\n"), "config.yaml");
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), std::string("robot1.a\0b", 10));
+    EXPECT_STREQ(e.what(),
+                 "config.yaml:2: field 'robot1.a\\x00b': unknown key (known here: calibration)");
+  }
+}
+
+// Found by fuzz/pipeline_config_fuzz (fuzz/regressions/pipeline_config/list_as_key.yaml): a
+// key that is a list or a map escaped as YAML::BadConversion (exit 1, no file or line).
+TEST(PipelineConfigBadInputTest, KeyThatIsAListOrAMap) {
+  ExpectConfigError("[merge]: 1\n", 1, "", "a key must be a name");
+  ExpectConfigError("solve:\n  min_poses: 6\n  {a: 1}: 2\n", 3, "solve.", "a key must be a name");
+  ExpectConfigError("~: 1\n", 1, "", "a key must be a name");
+  ExpectConfigError("? : 1\n", 1, "", "a key must be a name");
+}
+
 TEST(PipelineConfigBadInputTest, InvalidYaml) {
   ExpectConfigError("merge:\n  max_gap_s: [1, 2\n", 3, "", "invalid YAML");
 }
