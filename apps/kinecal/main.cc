@@ -1,5 +1,6 @@
 #include <exception>
 #include <iostream>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -24,6 +25,20 @@ int main(int argc, char** argv) {
   add(AddRenderCommand(app));
   add(AddDatasetCommand(app));
 #endif
+  // An unknown first word: CLI11 would only say "A subcommand is required".
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string names;
+    bool known = false;
+    for (const auto& command : commands) {
+      known = known || command.first->get_name() == argv[1];
+      names += (names.empty() ? "" : ", ") + command.first->get_name();
+    }
+    if (!known) {
+      std::cerr << "kinecal: unknown subcommand '" << argv[1] << "'; one of: " << names
+                << " (kinecal --help)\n";
+      return kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

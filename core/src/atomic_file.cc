@@ -118,11 +118,15 @@ void CreateOutputDirectory(const std::string& dir) {
   }
 }
 
-std::string ReadFile(const std::string& path) {
+void RefuseDirectory(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     throw InputError(path, 0, "", "is a directory, not a file");
   }
+}
+
+std::string ReadFile(const std::string& path) {
+  RefuseDirectory(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "", std::string("cannot open: ") + std::strerror(errno));
   std::ostringstream ss;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
 #include "kinecal/text.h"
 
@@ -49,6 +50,7 @@ constexpr std::size_t kChunkBytes = std::size_t{1} << 20;
 
 template <typename OnLine>
 void ForEachLineOfFile(const std::string& path, OnLine&& on_line) {
+  RefuseDirectory(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "", std::string("cannot open: ") + std::strerror(errno));
   std::vector<char> buffer(kChunkBytes);
@@ -86,6 +88,7 @@ class TableParser {
   template <typename Sink>
   void Line(std::string_view line, Sink&& sink) {
     ++lineno_;
+    if (lineno_ == 1) line = WithoutUtf8Bom(line);
     if (IsSkipped(line)) return;
     if (header_.empty()) {
       Header(line);

@@ -25,7 +25,7 @@ std::vector<PosePair> ParsePosePairsCsv(const std::string& text, const std::stri
     return c;
   }();
   bool matrix_form = false;
-  std::istringstream in(text);
+  std::istringstream in(std::string(WithoutUtf8Bom(text)));
   std::string line;
   int lineno = 0;
   std::vector<int> index;

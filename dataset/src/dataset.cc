@@ -217,7 +217,14 @@ DatasetOutcome RunDataset(const DatasetOptions& o) {
   const auto t0 = Clock::now();
   auto last_line = t0;
   const std::size_t total = indices.size();
+  std::size_t started = 0;  // episodes begun, for stop_after (guarded by `mutex`)
   auto run_episode = [&](std::size_t i) {
+    {
+      // Stop after exactly stop_after episodes: another thread may be past the check below.
+      std::lock_guard<std::mutex> lock(mutex);
+      if (o.stop_after >= 0 && static_cast<std::int64_t>(started) >= o.stop_after) return false;
+      ++started;
+    }
     const std::uint64_t k = pending[i];
     Episode ep = RunEpisode(scenario, spec, k, o.images, &renderers);
     {

@@ -251,6 +251,11 @@ TrialRow RunTrial(const StudyPlan& plan, int point, int trial) {
     sim::Scenario s = plan.points[static_cast<std::size_t>(point)];
     s.seed = row.seed;
     FillRow(sim::RunExperiment(s, sim::ExperimentOptions{}), &row);
+  } catch (const InputError& e) {
+    // What the sweep point's scenario asks cannot be done (e.g. a home no robot reaches): the
+    // scenario's fault, as a script that cannot be planned.
+    row.status = StatusName(sim::ExperimentStatus::kBadScenario);
+    row.message = e.what();
   } catch (const std::exception& e) {
     row.status = "error";
     row.message = e.what();

@@ -123,6 +123,21 @@ TEST(CliDataset, EverySectionOfTheScenarioIsCheckedWithoutImagesToo) {
   EXPECT_FALSE(fs::exists(dir + "/m.h5.parts"));
 }
 
+// --stop-after N wrote N+1 episodes with two jobs (the other thread's episode in flight).
+TEST(CliDataset, StopAfterNWritesExactlyNEpisodesWithTwoJobs) {
+  const std::string dir = FreshTempDir("cli_dataset_stop_after");
+  const std::string base = "dataset " + Scenario() + " --episodes 3 --jobs 2 --quiet --out " + dir + "/d.h5";
+  const RunResult stopped = RunCli(base + " --stop-after 1");
+  EXPECT_EQ(stopped.exit_code, 6) << stopped.output;
+  EXPECT_NE(stopped.output.find("1 episodes run (0 failed), 0 already done"), std::string::npos)
+      << stopped.output;
+  int parts = 0;
+  for (const auto& e : fs::directory_iterator(dir + "/d.h5.parts")) {
+    parts += e.path().extension() == ".h5" ? 1 : 0;
+  }
+  EXPECT_EQ(parts, 1);
+}
+
 TEST(CliDataset, BadRangesAreExitTwoWithFileLineAndField) {
   const std::string dir = FreshTempDir("cli_dataset_bad");
   std::string text = ScenarioText();

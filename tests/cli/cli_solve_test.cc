@@ -72,6 +72,15 @@ TEST(CliSolveTest, OutputThatCannotBeWrittenIsExitOneWithThePathAndTheReason) {
   EXPECT_FALSE(Exists(full));
 }
 
+// (main.cc) An unknown subcommand said only "A subcommand is required".
+TEST(CliSolveTest, AnUnknownSubcommandIsNamedWithTheKnownOnes) {
+  const RunResult r = RunCli("slove pairs.csv");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("kinecal: unknown subcommand 'slove'; one of: solve, fk, calibrate"),
+            std::string::npos)
+      << r.output;
+}
+
 TEST(CliSolveTest, DegenerateDataExitsThreeWithReason) {
   const std::string csv = Tmp("planar.csv");
   std::vector<PosePair> pairs;

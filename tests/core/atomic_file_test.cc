@@ -107,6 +107,17 @@ TEST(AtomicFileTest, AnOutputDirectoryIsCreatedOrTheReasonGiven) {
   EXPECT_THROW(CreateOutputDirectory(dir + "/file/sub"), OutputError);
 }
 
+// A directory read as a file looked empty ("empty file: no header row").
+TEST(AtomicFileTest, ReadingADirectorySaysItIsOne) {
+  const std::string dir = testing::FreshTempDir("atomic_file_read_dir");
+  try {
+    ReadFile(dir);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), dir + ": is a directory, not a file");
+  }
+}
+
 TEST(AtomicFileTest, ReadingAMissingFileNamesIt) {
   const std::string path = testing::FreshTempDir("atomic_file_missing") + "/absent.csv";
   try {

@@ -94,6 +94,26 @@ TEST(JointLogTest, RoundTripsTheSyntheticWriterBothSeparators) {
   }
 }
 
+// A UTF-8 byte order mark (some editors write one) gave "missing column timestamp".
+TEST(JointLogTest, AByteOrderMarkAtTheStartIsAccepted) {
+  const std::string text = std::string("\xEF\xBB\xBF") + kRtdeHeader + "0 9 0.1 0.2 0.3 0.4 0.5 0.6 7\n";
+  EXPECT_EQ(ParseRtdeLog(text, "bom.txt").size(), 1u);
+  const std::string path = ::testing::TempDir() + "/joint_log_bom.txt";
+  std::ofstream(path) << text;
+  EXPECT_EQ(ReadRtdeLog(path).size(), 1u);
+  std::remove(path.c_str());
+}
+
+// A directory given as a log was read as an empty file.
+TEST(JointLogTest, ADirectoryIsNamedAsOne) {
+  try {
+    ReadRtdeLog(::testing::TempDir());
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), ::testing::TempDir() + ": is a directory, not a file");
+  }
+}
+
 TEST(JointLogTest, ReadsAFileAndNamesAMissingOne) {
   const std::string path = ::testing::TempDir() + "/joint_log_test.txt";
   {

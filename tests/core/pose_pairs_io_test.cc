@@ -31,6 +31,14 @@ TEST(PosePairsIoTest, ColumnsFoundByNameOthersIgnored) {
   EXPECT_NEAR(pairs[0].T_M1_E1.translation().y(), 0.2, 1e-15);
 }
 
+// A UTF-8 byte order mark before the header gave "missing column x1".
+TEST(PosePairsIoTest, AByteOrderMarkAtTheStartIsAccepted) {
+  const std::string text =
+      "\xEF\xBB\xBFx1,y1,z1,qx1,qy1,qz1,qw1,x2,y2,z2,qx2,qy2,qz2,qw2\n"
+      "0.1,0.2,0.3,0,0,0,1,0,0,0,0,0,0,1\n";
+  ASSERT_EQ(ParsePosePairsCsv(text, "bom.csv").size(), 1u);
+}
+
 void ExpectError(const std::string& text, int line, const std::string& field) {
   try {
     ParsePosePairsCsv(text, "bad.csv");

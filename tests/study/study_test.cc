@@ -86,6 +86,19 @@ TEST(Study, AFullDiskWhileFinishingIsAnOutputErrorAndTheStudyResumes) {
   EXPECT_TRUE(fs::exists(dir + "/s/results.csv"));
 }
 
+// A home neither robot reaches is the scenario's fault: status bad_scenario (it was error).
+TEST(Study, AnUnreachableHomeIsABadScenarioRow) {
+  const std::string dir = testing::FreshDir("unreachable");
+  StudySpec spec;
+  spec.scenario_path = testing::ShortPaperScenario(dir);
+  spec.trials = 1;
+  spec.sets = {ParseSetArg("operator.home.translation_m=[3.7, 0, 0.5]")};
+  const StudyOutcome out = RunStudy(spec, Options(dir + "/s", 1));
+  ASSERT_EQ(out.finished.rows.size(), 1u);
+  EXPECT_EQ(out.finished.rows[0].status, "bad_scenario");
+  EXPECT_NE(out.finished.rows[0].message.find("operator.home"), std::string::npos);
+}
+
 TEST(Study, SameResultsWithOneAndTwoJobsAndFailedTrialsAreRows) {
   const std::string dir = testing::FreshDir("jobs");
   const std::string scenario = testing::ShortPaperScenario(dir);

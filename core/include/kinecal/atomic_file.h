@@ -44,6 +44,10 @@ void CheckRoomFor(const std::string& path, std::uintmax_t bytes);
 /// naming `dir` if it cannot be created or is not a directory.
 void CreateOutputDirectory(const std::string& dir);
 
+/// Throws InputError ("PATH: is a directory, not a file") if `path` names a directory: read as a
+/// file it would look empty.
+void RefuseDirectory(const std::string& path);
+
 /// Reads a whole file; throws InputError naming the path if it cannot be read (saying so when the
 /// path is a directory).
 std::string ReadFile(const std::string& path);

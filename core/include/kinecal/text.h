@@ -11,6 +11,12 @@ namespace kinecal {
 /// A blank: space, tab or carriage return.
 inline bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
 
+/// `s` without the UTF-8 byte order mark some editors put at the start of a file.
+inline std::string_view WithoutUtf8Bom(std::string_view s) {
+  constexpr std::string_view kBom = "\xEF\xBB\xBF";
+  return s.substr(0, kBom.size()) == kBom ? s.substr(kBom.size()) : s;
+}
+
 /// `s` without leading and trailing blanks.
 std::string_view TrimBlanks(std::string_view s);
 
