@@ -76,7 +76,8 @@ TEST(H5, NegativeIdsAndStatusesThrowNamingTheStep) {
     Handle h(H5Fopen("/nonexistent/x.h5", H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "opening x");
     FAIL() << "no exception";
   } catch (const std::runtime_error& e) {
-    EXPECT_STREQ(e.what(), "HDF5: opening x failed");
+    // With the operating system's reason from HDF5's error stack.
+    EXPECT_STREQ(e.what(), "HDF5: opening x failed: No such file or directory");
   }
   EXPECT_THROW(Check(-1, "writing"), std::runtime_error);
   EXPECT_NO_THROW(Check(0, "writing"));
