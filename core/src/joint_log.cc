@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
 #include "kinecal/text.h"
 
@@ -57,6 +58,7 @@ std::size_t FileBytes(const std::string& path) {
 
 template <typename OnLine>
 void ForEachLineOfFile(const std::string& path, OnLine&& on_line) {
+  RefuseDirectory(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "", std::string("cannot open: ") + std::strerror(errno));
   std::vector<char> buffer(kChunkBytes);
@@ -94,6 +96,7 @@ class TableParser {
   template <typename Sink>
   void Line(std::string_view line, Sink&& sink) {
     ++lineno_;
+    if (lineno_ == 1) line = WithoutUtf8Bom(line);
     if (IsSkipped(line)) return;
     if (header_.empty()) {
       Header(line);
