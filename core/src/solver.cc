@@ -758,8 +758,8 @@ std::string ImplausibleSolutionReason(const Pose& T_M1_M2, const Pose& T_E1_E2,
       why << "solution is not finite: " << name << " has a NaN or infinite entry";
       return why.str();
     }
-    if (T->translation().norm() > options.max_translation_m) {
-      why << "solution is implausible: " << name << " translates " << T->translation().norm()
+    if (T->translation().stableNorm() > options.max_translation_m) {
+      why << "solution is implausible: " << name << " translates " << T->translation().stableNorm()
           << " m (more than " << options.max_translation_m << " m)";
       return why.str();
     }
