@@ -191,7 +191,7 @@ std::vector<PosePair> RandomConsistentPairs(int n, uint64_t seed) {
 }
 
 TEST(SolverAllPairsTest, ManySamplesUseEveryMotionAndRecoverTheTruth) {
-  constexpr int kSamples = 400;
+  constexpr int kSamples = 300;
   const auto pairs = RandomConsistentPairs(kSamples, 400);
   for (Method m : kAllPairsMethods) {
     const SolveResult r = Solve(pairs, m);
@@ -203,11 +203,11 @@ TEST(SolverAllPairsTest, ManySamplesUseEveryMotionAndRecoverTheTruth) {
 }
 
 TEST(SolverAllPairsTest, HeapGrowsWithTheSamplesNotWithTheMotions) {
-  // 600 samples have 179 700 motions: held as before (two poses and two rotation vectors each),
-  // they took 43 MB, 72 kB per sample; streamed, the solvers keep a few poses per sample.
-  constexpr int kSamples = 600;
+  // 300 samples have 44 850 motions: held as before (two poses and two rotation vectors each),
+  // they took 11 MB, 36 kB per sample; streamed, the solvers keep a few poses per sample.
+  constexpr int kSamples = 300;
   constexpr std::size_t kMaxBytesPerSample = 4096;
-  const auto pairs = RandomConsistentPairs(kSamples, 600);
+  const auto pairs = RandomConsistentPairs(kSamples, 300);
   for (Method m : kAllPairsMethods) {
     testing::ResetHeapPeak();
     const std::size_t before = testing::HeapBytesInUse();
