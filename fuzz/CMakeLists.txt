@@ -11,7 +11,7 @@ function(kinecal_fuzz_target name)
 endfunction()
 
 # The scenario targets read their models from here: the input cannot name other files (see
-# scenario_fuzz.cc), so the shipped models are copied under plain names.
+# scenario_fuzz.h), so the shipped models are copied under plain names.
 set(KINECAL_FUZZ_MODELS ${CMAKE_CURRENT_BINARY_DIR}/models)
 file(MAKE_DIRECTORY ${KINECAL_FUZZ_MODELS})
 configure_file(${PROJECT_SOURCE_DIR}/models/ur10/ur10.urdf ${KINECAL_FUZZ_MODELS}/ur10.urdf COPYONLY)
@@ -25,10 +25,12 @@ kinecal_fuzz_target(merged_log LIBS kinecal::core)
 kinecal_fuzz_target(pipeline_config LIBS kinecal::core)
 kinecal_fuzz_target(urdf LIBS kinecal::core ${urdfdom_LIBRARIES})  # console_bridge, to silence it
 kinecal_fuzz_target(ur_calibration LIBS kinecal::core)
-kinecal_fuzz_target(scenario LIBS kinecal::sim)
-kinecal_fuzz_target(dataset_ranges LIBS kinecal::dataset)
-kinecal_fuzz_target(baseline LIBS kinecal::study)
-kinecal_fuzz_target(trial_table LIBS kinecal::study)
-foreach(t scenario dataset_ranges)
-  target_compile_definitions(${t}_fuzz PRIVATE KINECAL_FUZZ_MODELS="${KINECAL_FUZZ_MODELS}")
-endforeach()
+if(TARGET kinecal_sim)  # MuJoCo found (the scenario loader needs it only to link)
+  kinecal_fuzz_target(scenario LIBS kinecal::sim)
+  kinecal_fuzz_target(dataset_ranges LIBS kinecal::dataset)
+  kinecal_fuzz_target(baseline LIBS kinecal::study)
+  kinecal_fuzz_target(trial_table LIBS kinecal::study)
+  foreach(t scenario dataset_ranges)
+    target_compile_definitions(${t}_fuzz PRIVATE KINECAL_FUZZ_MODELS="${KINECAL_FUZZ_MODELS}")
+  endforeach()
+endif()

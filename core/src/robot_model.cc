@@ -29,6 +29,31 @@ Pose JointMotion(const JointInfo& j, double q) {
   return Pose::AngleAxis(q, j.axis);
 }
 
+// urdfdom keeps a link's children as shared pointers and accepts joints that make a link its own
+// ancestor (e.g. parent == child), so such a model is a reference cycle it never frees; this
+// breaks the cycles when the model goes.
+struct ReleaseLinks {
+  urdf::ModelInterfaceSharedPtr model;
+  ~ReleaseLinks() {
+    for (auto& entry : model->links_) entry.second->child_links.clear();
+  }
+};
+
+// Throws InputError, naming a link of the cycle, unless following parents from every link ends
+// at a link without one.
+void CheckNoCycles(const urdf::ModelInterface& model, const std::string& source_name) {
+  for (const auto& entry : model.links_) {
+    urdf::LinkConstSharedPtr l = entry.second;
+    for (std::size_t steps = 0; l->getParent(); ++steps) {
+      if (steps >= model.links_.size()) {  // more steps than links: inside a cycle by now
+        throw InputError(source_name, 0, "link " + l->name,
+                         "is its own ancestor (its joints form a cycle)");
+      }
+      l = l->getParent();
+    }
+  }
+}
+
 }  // namespace
 
 RobotModel RobotModel::FromUrdfFile(const std::string& path, const std::string& root_link,
@@ -43,6 +68,8 @@ RobotModel RobotModel::FromUrdfString(const std::string& xml, const std::string&
     throw InputError(source_name, 0, "",
                      "not a valid URDF (urdfdom could not parse it; its message is printed above)");
   }
+  const ReleaseLinks release{urdf_model};
+  CheckNoCycles(*urdf_model, source_name);
   RobotModel model;
   model.name_ = urdf_model->getName();
   model.source_ = source_name;

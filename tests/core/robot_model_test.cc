@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -173,6 +174,40 @@ TEST(RobotModelTest, BadInputsNameTheFile) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), 3);
     EXPECT_EQ(e.field(), "delta_a");
+  }
+}
+
+// An input that leaked in fuzz/urdf_fuzz (fuzz/regressions/urdf/joint_parent_is_child.urdf):
+// urdfdom accepts joints that make a link its own ancestor and never frees such a model; and a
+// tip inside such a cycle made the walk to the root loop forever.
+TEST(RobotModelTest, JointsFormingACycleAreBadInput) {
+  std::ifstream in(SourcePath("models/ur10/ur10.urdf"));
+  std::stringstream text;
+  text << in.rdbuf();
+  struct Case {
+    std::string from, to;
+    std::vector<std::string> links;  // the cycle's links, either of which may be named
+  };
+  const Case cases[] = {
+      {"<parent link=\"wrist_2_link\"/><child link=\"wrist_3_link\"/>",
+       "<parent link=\"wrist_3_link\"/><child link=\"wrist_3_link\"/>", {"link wrist_3_link"}},
+      {"<parent link=\"wrist_2_link\"/><child link=\"wrist_3_link\"/>",
+       "<parent link=\"tool0\"/><child link=\"wrist_3_link\"/>",
+       {"link tool0", "link wrist_3_link"}},
+  };
+  for (const Case& c : cases) {
+    std::string urdf = text.str();
+    const std::size_t at = urdf.find(c.from);
+    ASSERT_NE(at, std::string::npos);
+    urdf.replace(at, c.from.size(), c.to);
+    try {
+      (void)RobotModel::FromUrdfString(urdf, "cycle.urdf");
+      ADD_FAILURE() << "no InputError for " << c.to;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "cycle.urdf");
+      EXPECT_NE(std::find(c.links.begin(), c.links.end(), e.field()), c.links.end()) << e.what();
+      EXPECT_NE(std::string(e.what()).find("own ancestor"), std::string::npos) << e.what();
+    }
   }
 }
 
