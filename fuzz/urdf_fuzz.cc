@@ -11,6 +11,12 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   return 0;
 }
 
+// urdfdom 3.0 builds a URDF's links with shared pointers to their children; when it then rejects
+// the file (say, two roots) after a joint made a link its own ancestor, its half-built model is
+// a reference cycle it never frees. That leak is urdfdom's, out of kinecal's reach (a model it
+// returns is released by RobotModel::FromUrdfString, see robot_model.cc), so it is suppressed.
+extern "C" const char* __lsan_default_suppressions() { return "leak:urdf::parseURDF\n"; }
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   return kinecal::fuzz::Run([&] {
     (void)kinecal::RobotModel::FromUrdfString(kinecal::fuzz::Text(data, size), "robot.urdf");
