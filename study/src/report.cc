@@ -55,8 +55,6 @@ std::string DataComment(const std::string& s) {
   return out + "\n";
 }
 
-std::string GpQuote(const std::string& s) { return GnuplotString(s); }
-
 const char* kTerminal =
     "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) { set terminal pngcairo size 900,520 noenhanced } "
     "else { set terminal png size 900,520 noenhanced }\n";
@@ -80,11 +78,11 @@ std::vector<std::pair<std::string, std::string>> WritePlotScript(
     WriteFileAtomic((plots / data).string(), text);
     for (int m = 0; m < 2; ++m) {
       const std::string png = "box_" + std::to_string(a) + "_" + kPlotMetrics[m].column + ".png";
-      gp += "set output " + GpQuote(png) + "\n";
+      gp += "set output " + GnuplotString(png) + "\n";
       gp += "set style data boxplot\nset style boxplot sorted\nset boxwidth 0.5\n";
-      gp += "set xlabel " + GpQuote(in.axes[a].key) + "\nset ylabel " + GpQuote(kPlotMetrics[m].label) + "\n";
-      gp += "set title " + GpQuote(in.scenario_name + ": " + kPlotMetrics[m].label + " against " + in.axes[a].key) + "\n";
-      gp += "plot " + GpQuote(data) + " using (1.0):" + std::to_string(m + 2) + ":(0.5):1 notitle\n";
+      gp += "set xlabel " + GnuplotString(in.axes[a].key) + "\nset ylabel " + GnuplotString(kPlotMetrics[m].label) + "\n";
+      gp += "set title " + GnuplotString(in.scenario_name + ": " + kPlotMetrics[m].label + " against " + in.axes[a].key) + "\n";
+      gp += "plot " + GnuplotString(data) + " using (1.0):" + std::to_string(m + 2) + ":(0.5):1 notitle\n";
       gp += "unset style\n";
       pngs.push_back({"plots/" + png, std::string(kPlotMetrics[m].label) + " against " + in.axes[a].key});
     }
@@ -111,9 +109,9 @@ std::vector<std::pair<std::string, std::string>> WritePlotScript(
     WriteFileAtomic((plots / data).string(), text);
     const double width = hi > lo ? (hi - lo) / kHistogramBins : std::max(std::fabs(hi) * 0.1, 1e-12);
     const std::string png = std::string("hist_") + kPlotMetrics[m].column + ".png";
-    gp += "set output " + GpQuote(png) + "\n";
-    gp += "set xlabel " + GpQuote(kPlotMetrics[m].label) + "\nset ylabel 'trials'\n";
-    gp += "set title " + GpQuote(in.scenario_name + ": histogram of the " + kPlotMetrics[m].label) + "\n";
+    gp += "set output " + GnuplotString(png) + "\n";
+    gp += "set xlabel " + GnuplotString(kPlotMetrics[m].label) + "\nset ylabel 'trials'\n";
+    gp += "set title " + GnuplotString(in.scenario_name + ": histogram of the " + kPlotMetrics[m].label) + "\n";
     char buf[128];
     std::snprintf(buf, sizeof buf, "w = %.17g\nbin(x) = w * floor(x / w) + w / 2\nset boxwidth w\n", width);
     gp += buf;
@@ -123,8 +121,8 @@ std::vector<std::pair<std::string, std::string>> WritePlotScript(
       const std::string title = per_point ? (points[p].sweep.empty() ? std::string("all trials")
                                                                      : DescribeOverrides(points[p].sweep))
                                           : std::string("all points");
-      gp += GpQuote(data) + " index " + std::to_string(p) +
-            " using (bin($1)):(1.0) smooth frequency with boxes title " + GpQuote(title);
+      gp += GnuplotString(data) + " index " + std::to_string(p) +
+            " using (bin($1)):(1.0) smooth frequency with boxes title " + GnuplotString(title);
     }
     gp += "\nset style fill solid 0.35 border -1\n";
     pngs.push_back({"plots/" + png, std::string("Histogram of the ") + kPlotMetrics[m].label});
