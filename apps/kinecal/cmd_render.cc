@@ -100,22 +100,11 @@ int Run(const Args& args) {
   const render::RenderOptions options = ToRenderOptions(args.render);
   const std::vector<render::CameraSpec> cameras = SelectCameras(scenario, args.render, "");
   sim::Cell cell = sim::BuildCell(scenario);
+  render::CheckTrackedBodies(scenario, cell, cameras);
   PoseState state{cell.home.q1, cell.home.q2, 0.0};
   if (args.pose >= 0) state = SimulateToPose(cell, scenario, args);
   render::CellRenderer renderer(scenario, cell, options);
   renderer.SetJointPositions(state.q1, state.q2);
-  // Every camera is checked before any picture is drawn: one that tracks a body the scene does
-  // not have is bad input of the scenario, not an error after the other pictures were written.
-  for (const render::CameraSpec& camera : cameras) {
-    try {
-      (void)renderer.Camera(camera);
-    } catch (const render::RenderError& e) {
-      if (camera.lookat_body.empty()) throw;
-      throw InputError(scenario.source, camera.line, "cameras." + camera.name + ".lookat_body",
-                       "the generated scene has no body '" + camera.lookat_body +
-                           "' (e.g. r1_coupler, r2_coupler)");
-    }
-  }
   CreateOutputDirectory(args.out);
   for (const render::CameraSpec& camera : cameras) {
     render::Overlay overlay;

@@ -36,10 +36,11 @@ std::string Failed(const std::string& what) {
   return "HDF5: " + what + " failed" + reason;
 }
 
-// A file whose H5Fclose failed (after a failed write, e.g. a full disk: the close flushes again
-// and fails again) is freed by HDF5 but keeps its id, and H5close, run by HDF5 at exit, closes
-// that id again: a segfault, or "infinite loop closing library". So HDF5 does not close itself
-// at exit; this process does, unless a file failed so.
+// HDF5 cannot close a file whose write failed (e.g. a full disk): H5Fclose flushes again, fails
+// again half way, frees the file's structure but not the names it holds, and leaves its id, which
+// H5close, run at exit, closes a second time (a segfault, or "infinite loop closing library").
+// So such a file is abandoned, not closed (below), and HDF5 is closed at exit by this process,
+// not by itself, unless a file is abandoned or a close failed.
 std::atomic<bool> g_failed_close{false};
 
 void CloseLibraryAtExit() {
@@ -51,9 +52,15 @@ const bool kCloseRegistered = [] {
   return std::atexit(CloseLibraryAtExit) == 0;
 }();
 
-// Closes a file that could not be written; the caller removes it by name.
+// Abandons a file that could not be written (the caller removes it by name): it stays open and
+// unused to the end of the process, its memory still HDF5's, and gives its disk blocks back at
+// once, truncated to nothing through its descriptor.
 void Abandon(hid_t file) {
-  if (H5Fclose(file) < 0) g_failed_close = true;
+  g_failed_close = true;
+  void* handle = nullptr;
+  if (H5Fget_vfd_handle(file, H5P_DEFAULT, &handle) >= 0 && handle != nullptr) {
+    [[maybe_unused]] const int ignored = ::ftruncate(*static_cast<int*>(handle), 0);
+  }
 }
 
 }  // namespace

@@ -199,14 +199,23 @@ TEST(CliRender, ACameraTrackingAnUnknownBodyIsExit2BeforeAnyPicture) {
   text.replace(text.find("lookat_body: r1_coupler"), 23, "lookat_body: r1_couplr");
   const std::string path = OutDir("cli_render_bad_body.yaml");
   kinecal::WriteFileAtomic(path, text);
+  const std::string expected = path + ":" + std::to_string(line) +
+                               ": field 'cameras.coupler.lookat_body': the generated scene has no "
+                               "body 'r1_couplr'";
   const auto r = RunKinecalCli("render " + path + " --out " + out + " --size 64x48 --msaa 0");
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find(path + ":" + std::to_string(line) +
-                          ": field 'cameras.coupler.lookat_body': the generated scene has no "
-                          "body 'r1_couplr'"),
-            std::string::npos)
-      << r.output;
+  EXPECT_NE(r.output.find(expected), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
+  // simulate / run --snapshots: the same, before the simulation (it was exit 1 from the render
+  // thread after the whole simulation had run).
+  for (const char* command : {"simulate", "run"}) {
+    const auto s = RunKinecalCli(std::string(command) + " " + path + " --out " + out +
+                                 " --snapshots --camera coupler --size 64x48 --msaa 0");
+    EXPECT_EQ(s.exit_code, 2) << command << ": " << s.output;
+    EXPECT_NE(s.output.find(expected), std::string::npos) << command << ": " << s.output;
+    EXPECT_EQ(s.output.find("simulated"), std::string::npos) << command << ": " << s.output;
+    EXPECT_FALSE(fs::exists(out)) << command;
+  }
 }
 
 // Output that cannot be written is exit 1 (it was 2) naming the path and the reason, and no

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "kinecal/atomic_file.h"
+#include "kinecal/input_error.h"
 #include "kinecal/render/png_io.h"
 #include "kinecal/render/render_error.h"
 #include "render_testing.h"
@@ -91,22 +92,41 @@ TEST(Snapshots, ImageSizeIsCheckedAtOnce) {
   EXPECT_THROW(SnapshotRecorder(s, o), std::invalid_argument);
 }
 
-// The renderer is set up on the render thread while the simulation runs; what goes wrong there
-// (here: a camera that tracks a body the scene does not have) comes back from Finish.
-TEST(Snapshots, SetUpErrorsOfTheRenderThreadAreRethrownByFinish) {
+// A camera that tracks a body the scene does not have is bad input of the scenario, found before
+// the simulation runs (it was a RenderError from Finish, after the whole simulation).
+TEST(Snapshots, ACameraTrackingAnUnknownBodyIsInputErrorBeforeAnythingRuns) {
   const sim::Scenario s = ShortPaper();
-  SnapshotOptions o = SmallPictures(s, "snapshots_setup_error_test");
+  SnapshotOptions o = SmallPictures(s, "snapshots_bad_body_test");
+  o.cameras[0].name = "tracker";
+  o.cameras[0].line = 42;
   o.cameras[0].lookat_body = "no_such_body";
+  try {
+    SnapshotRecorder recorder(s, o);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 42);
+    EXPECT_EQ(e.field(), "cameras.tracker.lookat_body");
+    EXPECT_NE(std::string(e.what()).find("no body 'no_such_body'"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(o.dir));
+}
+
+// What goes wrong on the render thread (here: a snapshot's name is taken by a directory, so its
+// PNG cannot be written) comes back from Finish, and the simulation is not disturbed.
+TEST(Snapshots, ErrorsOfTheRenderThreadAreRethrownByFinish) {
+  const sim::Scenario s = ShortPaper();
+  SnapshotOptions o = SmallPictures(s, "snapshots_render_error_test");
+  for (int pose = 0; pose < s.op.calibration.poses; ++pose) {
+    fs::create_directories(o.dir + "/snapshots/" + SnapshotFileName("calibration", pose, "default"));
+  }
   SnapshotRecorder recorder(s, o);
   ASSERT_EQ(SimulateWith(s, &recorder).status, sim::SimStatus::kOk);
   try {
     recorder.Finish();
-    FAIL() << "expected a RenderError";
-  } catch (const RenderError& e) {
-    EXPECT_EQ(e.kind(), RenderErrorKind::kModel);
-    EXPECT_NE(std::string(e.what()).find("no_such_body"), std::string::npos) << e.what();
+    FAIL() << "expected an error from the render thread";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("calibration_pose0"), std::string::npos) << e.what();
   }
-  EXPECT_TRUE(fs::is_empty(o.dir + "/snapshots"));
 }
 
 // With an ffmpeg on PATH the frame sequences become MP4s: a stand-in ffmpeg that records its

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "gl_resources.h"
+#include "kinecal/input_error.h"
 #include "kinecal/render/render_error.h"
 #include "mj_convert.h"
 #include "osmesa_context.h"
@@ -473,5 +474,19 @@ CameraModel CellRenderer::Camera(const CameraSpec& camera) const {
 }
 
 const RenderOptions& CellRenderer::options() const { return impl_->cell->options; }
+
+void CheckTrackedBodies(const sim::Scenario& scenario, const sim::CellModels& cell,
+                        const std::vector<CameraSpec>& cameras) {
+  sim::MjModelPtr model;
+  for (const CameraSpec& camera : cameras) {
+    if (camera.lookat_body.empty()) continue;
+    if (!model) model = sim::LoadMjcfFromString(cell.mjcf, "kinecal_cameras.xml");
+    if (mj_name2id(model.get(), mjOBJ_BODY, camera.lookat_body.c_str()) < 0) {
+      throw InputError(scenario.source, camera.line, "cameras." + camera.name + ".lookat_body",
+                       "the generated scene has no body '" + camera.lookat_body +
+                           "' (e.g. r1_coupler, r2_coupler)");
+    }
+  }
+}
 
 }  // namespace kinecal::render

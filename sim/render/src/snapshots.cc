@@ -68,10 +68,9 @@ struct SnapshotRecorder::Impl {
   SnapshotSummary summary;
   std::thread worker;
 
-  void Run(const sim::Scenario& scenario) {
+  void Run(const sim::Scenario& scenario, const sim::CellModels& cell) {
     std::unique_ptr<CellRenderer> renderer;
     try {
-      const sim::CellModels cell = sim::DescribeCell(scenario);
       renderer = std::make_unique<CellRenderer>(scenario, cell, options.render);
       // llvmpipe compiles its shaders on the first draw (~0.2-0.5 s): do that now, while the
       // stepping thread plans and runs the first moves, not when the first snapshot is due.
@@ -189,10 +188,13 @@ SnapshotRecorder::SnapshotRecorder(const sim::Scenario& scenario, const Snapshot
   }
   // The errors a user can meet (no OSMesa, no context of this size) surface here, at once.
   { const OsMesaContext probe(options.render.width, options.render.height); }
+  sim::CellModels cell = sim::DescribeCell(scenario);
+  CheckTrackedBodies(scenario, cell, options.cameras);
   impl_->options = options;
   if (options.stationary) CreateDirectories(fs::path(options.dir) / "snapshots");
   Impl* impl = impl_.get();
-  impl_->worker = std::thread([impl, scenario] { impl->Run(scenario); });
+  impl_->worker = std::thread(
+      [impl, scenario, cell = std::move(cell)] { impl->Run(scenario, cell); });
 }
 
 SnapshotRecorder::~SnapshotRecorder() {

@@ -10,6 +10,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -46,6 +47,13 @@ struct Overlay {
 
 /// The text line of an overlay ("calibration  pose 3  t 7.250 s  [front]").
 std::string OverlayText(const Overlay& overlay);
+
+/// Checks, before anything is simulated or drawn, that every camera of `cameras` that tracks a
+/// body names a body of the scene `cell` describes; throws InputError at the camera's line of
+/// `scenario`, field `cameras.NAME.lookat_body`, otherwise. (Render and Camera would throw
+/// RenderError only when the camera is first used.)
+void CheckTrackedBodies(const sim::Scenario& scenario, const sim::CellModels& cell,
+                        const std::vector<CameraSpec>& cameras);
 
 /// A cell's scene as CellRenderer draws it: the decorated MuJoCo model of the true cell (floor,
 /// sky, lights), its kinematics and the URDF visual shapes. Built without OpenGL, so on any

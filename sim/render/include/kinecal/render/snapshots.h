@@ -50,11 +50,11 @@ std::string FindFfmpeg();
 class SnapshotRecorder {
  public:
   /// Checks that an OSMesa context of the asked size can be made (RenderError kNoOsMesa /
-  /// kContext otherwise, before any simulation runs), then starts the render thread, which
-  /// builds its own cell from `scenario` (sim::DescribeCell), the renderer and llvmpipe's shaders
-  /// while the caller's simulation plans and starts: none of that set-up is on the simulation's
-  /// path. An error of that set-up (e.g. a scene MuJoCo's renderer rejects) is rethrown by
-  /// Finish. `scenario` is copied. Throws std::invalid_argument for an image size outside
+  /// kContext otherwise, before any simulation runs) and that every camera tracking a body names
+  /// one of the scene (CheckTrackedBodies: InputError), then starts the render thread, which
+  /// builds the renderer and llvmpipe's shaders while the caller's simulation plans and starts:
+  /// that set-up is not on the simulation's path. An error of that set-up (e.g. a scene MuJoCo's
+  /// renderer rejects) or of a picture is rethrown by Finish. `scenario` is copied. Throws std::invalid_argument for an image size outside
   /// 1..CellRenderer::kMaxImageSide or a frame rate outside 0..kMaxFrameRateHz.
   SnapshotRecorder(const sim::Scenario& scenario, const SnapshotOptions& options);
   ~SnapshotRecorder();
