@@ -19,8 +19,17 @@ kinecal_library(core
     src/text.cc
     src/process.cc
     src/yaml_keys.cc
+    src/yaml_reader.cc
     src/output_lock.cc
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE ${urdfdom_LIBRARIES} yaml-cpp
-  PRIVATE_INCLUDES ${urdfdom_INCLUDE_DIRS}
+  PRIVATE_INCLUDES ${urdfdom_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR}/yaml
 )
+
+# kinecal::yaml — the one checked YAML reader (yaml/kinecal/yaml/reader.h; compiled into core),
+# for the libraries that read YAML files. Internal: linked PRIVATE, because its header shows
+# yaml-cpp types, which no public header does.
+add_library(kinecal_yaml INTERFACE)
+add_library(kinecal::yaml ALIAS kinecal_yaml)
+target_include_directories(kinecal_yaml INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/yaml>)
+target_link_libraries(kinecal_yaml INTERFACE kinecal::core yaml-cpp)

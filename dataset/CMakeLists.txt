@@ -10,7 +10,7 @@ kinecal_library(dataset
     src/episode_h5.cc
     src/dataset.cc
   PUBLIC kinecal::study kinecal::sim kinecal::core ${HDF5_C_LIBRARIES}
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE kinecal::yaml nlohmann_json::nlohmann_json Threads::Threads
 )
 # episode_h5.h takes hid_t: users of it need HDF5's headers too.
 target_include_directories(kinecal_dataset SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})

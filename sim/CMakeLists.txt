@@ -17,6 +17,6 @@ kinecal_library(sim
     src/outputs.cc
     src/experiment.cc
   PUBLIC kinecal::core
-  PRIVATE mujoco::mujoco yaml-cpp ${urdfdom_LIBRARIES}
+  PRIVATE mujoco::mujoco kinecal::yaml ${urdfdom_LIBRARIES}
   PRIVATE_INCLUDES ${urdfdom_INCLUDE_DIRS}
 )

@@ -1,7 +1,5 @@
 #include "scenario_check.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include "kinecal/dataset/episode.h"
 #include "kinecal/dataset/ranges.h"
 #include "kinecal/input_error.h"
@@ -15,21 +13,12 @@
 namespace kinecal::cli {
 
 sim::Scenario LoadWholeScenario(const std::string& path) {
-  sim::Scenario scenario = sim::LoadScenario(path);
-  (void)sim::ScenarioPipelineConfig(scenario);
-  Method method;
-  if (!scenario.method.empty() && !ParseMethod(scenario.method, &method)) {
-    const YAML::Node node = sim::ScenarioSection(scenario, "method");
-    throw InputError(scenario.source, node.IsDefined() ? node.Mark().line + 1 : 0, "method",
-                     "unknown method '" + scenario.method + "'");
-  }
+  sim::Scenario scenario = sim::LoadScenario(path);  // its pipeline: and method: included
 #ifdef KINECAL_HAVE_RENDER
   (void)render::ScenarioCameras(scenario);
 #endif
   const dataset::DatasetSpec spec = dataset::ParseDatasetSpec(scenario);
-  if (sim::ScenarioSection(scenario, "dataset").IsDefined()) {
-    dataset::CheckImageSpec(scenario, spec.images);
-  }
+  if (spec.has_section) dataset::CheckImageSpec(scenario, spec.images);
   return scenario;
 }
 

@@ -148,7 +148,6 @@ DatasetOutcome RunDataset(const DatasetOptions& o) {
     }
     CheckImageSpec(scenario, spec.images);
   }
-  (void)sim::ScenarioPipelineConfig(scenario);  // a bad pipeline: section fails before any output
   const std::string signature = Signature(scenario, o).dump();
   const fs::path parts(o.out + ".parts");
   // One process per --out: a second one would write the same parts and assemble over the first.

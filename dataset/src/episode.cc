@@ -1,6 +1,6 @@
 #include "kinecal/dataset/episode.h"
 
-#include <yaml-cpp/yaml.h>
+#include "kinecal/yaml/reader.h"
 
 #include <stdexcept>
 
@@ -178,7 +178,7 @@ void CheckImageSpec(const sim::Scenario& scenario, const ImageSpec& images) {
     try {
       (void)render::FindCamera(all, name);
     } catch (const render::RenderError& e) {
-      const YAML::Node section = sim::ScenarioSection(scenario, "dataset");
+      const YAML::Node section = yaml::Section(scenario.text, scenario.source, "dataset");
       const YAML::Node at = section.IsMap() && section["images"].IsMap()
                                 ? section["images"]["cameras"]
                                 : YAML::Node();
@@ -222,7 +222,7 @@ Episode RunEpisode(const sim::Scenario& scenario, const DatasetSpec& spec, std::
   ep.with_images = with_images;
   ep.image_spec = spec.images;
   const sim::Scenario episode = EpisodeScenario(scenario, ep.parameters, ep.seed);
-  const PipelineConfig config = sim::ScenarioPipelineConfig(episode);
+  const PipelineConfig& config = episode.pipeline;
 
 #ifdef KINECAL_DATASET_HAVE_RENDER
   // The renderer is set up while the episode simulates (a renderer is used by one thread at a

@@ -1,6 +1,6 @@
 #include "kinecal/dataset/ranges.h"
 
-#include <yaml-cpp/yaml.h>
+#include "kinecal/yaml/reader.h"
 
 #include <algorithm>
 #include <cmath>
@@ -15,52 +15,27 @@
 namespace kinecal::dataset {
 namespace {
 
-int LineOf(const YAML::Node& node) { return node.Mark().line + 1; }
-
 std::string BaseDir(const sim::Scenario& scenario) {
   const std::string base = std::filesystem::path(scenario.source).parent_path().string();
   return base.empty() ? "." : base;
 }
 
-std::string Number(double x) {
+std::string Exact(double x) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", x);
   return buf;
 }
 
-class SpecReader {
+// The section's reader: yaml::Reader with the distributions and the images of dataset:.
+class SpecReader : public yaml::Reader {
  public:
-  explicit SpecReader(const std::string& source) : source_(source) {}
+  using yaml::Reader::Reader;
 
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& field,
-                         const std::string& what) const {
-    throw InputError(source_, LineOf(node), field, what);
-  }
-
-  // The text of a mapping key; InputError for a key that is empty, a list or a map.
-  std::string Key(const YAML::Node& key, const std::string& field) const {
-    if (!key.IsScalar()) Fail(key, field, "a key must be a name (not empty, a list or a map)");
-    return key.Scalar();
-  }
-
-  double Scalar(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsScalar()) Fail(node, field, "expected a number");
-    double x = 0.0;
-    if (!YAML::convert<double>::decode(node, x) || !std::isfinite(x)) {
-      Fail(node, field, "expected a number, got '" + node.Scalar() + "'");
-    }
-    return x;
-  }
-
+  // One number or a non-empty list of numbers.
   std::vector<double> Numbers(const YAML::Node& node, const std::string& field) const {
-    std::vector<double> v;
-    if (node.IsSequence()) {
-      if (node.size() == 0) Fail(node, field, "expected a list of numbers");
-      for (std::size_t i = 0; i < node.size(); ++i) v.push_back(Scalar(node[i], field));
-    } else {
-      v.push_back(Scalar(node, field));
-    }
-    return v;
+    if (!node.IsSequence()) return {Number(node, field)};
+    if (node.size() == 0) Fail(node, field, "expected a list of numbers");
+    return yaml::Reader::Numbers(node, field, 0);
   }
 
   Range ReadRange(const std::string& key, const YAML::Node& key_node,
@@ -68,7 +43,7 @@ class SpecReader {
     const std::string field = "dataset.ranges." + key;
     Range r;
     r.key = key;
-    r.line = LineOf(key_node);
+    r.line = yaml::Line(key_node);
     if (key.empty()) Fail(key_node, field, "empty key");
     if (key == "seed" || key.rfind("dataset", 0) == 0) {
       Fail(key_node, field, "cannot be drawn (the seed is set per episode)");
@@ -94,7 +69,7 @@ class SpecReader {
       for (std::size_t i = 0; i < r.lo.size(); ++i) {
         if (r.lo[i] > r.hi[i]) {
           Fail(args, field + ".uniform",
-               "lo > hi (" + Number(r.lo[i]) + " > " + Number(r.hi[i]) + ")");
+               "lo > hi (" + Exact(r.lo[i]) + " > " + Exact(r.hi[i]) + ")");
         }
       }
     } else if (dist == "choice") {
@@ -115,7 +90,7 @@ class SpecReader {
 
   ImageSpec ReadImages(const YAML::Node& node) const {
     ImageSpec spec;
-    if (!node.IsMap()) Fail(node, "dataset.images", "expected a mapping");
+    ExpectMap(node, "dataset.images");
     for (const auto& kv : node) {
       const std::string k = Key(kv.first, "dataset.images");
       const std::string field = "dataset.images." + k;
@@ -144,21 +119,18 @@ class SpecReader {
     }
     return spec;
   }
-
- private:
-  std::string source_;
 };
 
 std::string List(const std::vector<double>& v) {
   std::string out = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + Number(v[i]);
+  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + Exact(v[i]);
   return out + "]";
 }
 
 // Values that check the range against the scenario: both bounds, or every choice.
 std::vector<std::string> Probes(const Range& r) {
   if (r.kind == Range::Kind::kChoice) return r.choices;
-  if (!r.vector) return {Number(r.lo[0]), Number(r.hi[0])};
+  if (!r.vector) return {Exact(r.lo[0]), Exact(r.hi[0])};
   return {List(r.lo), List(r.hi)};
 }
 
@@ -166,15 +138,16 @@ std::vector<std::string> Probes(const Range& r) {
 
 DatasetSpec ParseDatasetSpec(const sim::Scenario& scenario) {
   DatasetSpec spec;
-  const YAML::Node section = sim::ScenarioSection(scenario, "dataset");
+  const YAML::Node section = yaml::Section(scenario.text, scenario.source, "dataset");
   if (!section.IsDefined()) return spec;
+  spec.has_section = true;
   const SpecReader reader(scenario.source);
-  if (!section.IsMap()) reader.Fail(section, "dataset", "expected a mapping");
+  reader.ExpectMap(section, "dataset");
   std::map<std::string, Range> sorted;
   for (const auto& kv : section) {
     const std::string k = reader.Key(kv.first, "dataset");
     if (k == "ranges") {
-      if (!kv.second.IsMap()) reader.Fail(kv.second, "dataset.ranges", "expected a mapping");
+      reader.ExpectMap(kv.second, "dataset.ranges");
       for (const auto& range : kv.second) {
         const std::string key = reader.Key(range.first, "dataset.ranges");
         sorted[key] = reader.ReadRange(key, range.first, range.second);
@@ -220,7 +193,7 @@ std::vector<study::Override> DrawParameters(const DatasetSpec& spec, std::uint64
     } else {
       std::vector<double> v;
       for (std::size_t i = 0; i < r.lo.size(); ++i) v.push_back(rng.Uniform(r.lo[i], r.hi[i]));
-      o.value = r.vector ? List(v) : Number(v[0]);
+      o.value = r.vector ? List(v) : Exact(v[0]);
     }
     out.push_back(std::move(o));
   }

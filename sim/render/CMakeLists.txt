@@ -13,6 +13,6 @@ kinecal_library(render
     src/cell_renderer.cc
     src/snapshots.cc
   PUBLIC kinecal::sim
-  PRIVATE mujoco::mujoco kinecal::osmesa PNG::PNG yaml-cpp Threads::Threads
+  PRIVATE mujoco::mujoco kinecal::osmesa PNG::PNG kinecal::yaml Threads::Threads
   PRIVATE_INCLUDES ${PROJECT_SOURCE_DIR}/sim/src
 )

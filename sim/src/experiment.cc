@@ -1,7 +1,5 @@
 #include "kinecal/sim/experiment.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -26,12 +24,7 @@ TruthError Distance(const Pose& truth, const Pose& estimate) {
 
 Method ScenarioMethod(const Scenario& s, const ExperimentOptions& options) {
   if (options.has_method) return options.method;
-  if (s.method.empty()) return DefaultMethod();
-  Method m;
-  if (!ParseMethod(s.method, &m)) {
-    throw InputError(s.source, 0, "method", "method: unknown method '" + s.method + "'");
-  }
-  return m;
+  return s.method.value_or(DefaultMethod());
 }
 
 JointLog LogOf(const SimulationResult& r, const std::string& session, int robot,
@@ -45,21 +38,6 @@ double MaxOf(double a, double b, double c) { return std::max(a, std::max(b, c));
 
 }  // namespace
 
-PipelineConfig ScenarioPipelineConfig(const Scenario& s) {
-  if (s.pipeline_yaml.empty()) return PipelineConfig();
-  const std::string base = std::filesystem::path(s.source).parent_path().string();
-  // Parse from the scenario's own text, so that errors carry the scenario file's line numbers.
-  YAML::Node root;
-  try {
-    root = YAML::Load(s.text);
-  } catch (const YAML::Exception&) {
-  }
-  if (root.IsMap() && root["pipeline"]) {
-    return PipelineConfigFromYaml(root["pipeline"], s.source, base, "pipeline.");
-  }
-  return ParsePipelineConfig(s.pipeline_yaml, s.source + " (pipeline)", base);
-}
-
 JointLog SessionLog(const SessionResult& session, int robot) {
   return ParseRtdeLog(RtdeCsv(session.packets[robot]),
                       session.name + "_robot" + std::to_string(robot + 1));
@@ -70,7 +48,7 @@ CouplerComponents PaperTable1Std() { return {0.82, 0.52, 0.64, 0.04, 0.06, 0.11}
 
 ExperimentReport RunExperiment(const Scenario& scenario, const ExperimentOptions& options) {
   ExperimentReport rep;
-  const PipelineConfig config = ScenarioPipelineConfig(scenario);
+  const PipelineConfig config = scenario.pipeline;
   rep.method = ScenarioMethod(scenario, options);
   rep.sim = Simulate(scenario, options.simulate);
   if (rep.sim.status != SimStatus::kOk) {

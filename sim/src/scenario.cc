@@ -10,7 +10,10 @@
 #include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
 #include "kinecal/robot_model.h"
-#include "kinecal/yaml_keys.h"
+#include "kinecal/solver.h"
+#include "kinecal/text.h"
+#include "kinecal/yaml/pipeline_config.h"
+#include "kinecal/yaml/reader.h"
 
 namespace kinecal::sim {
 namespace {
@@ -19,163 +22,17 @@ constexpr double kDegToRad = M_PI / 180.0;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kDof = 6;
 
-// Reads typed fields from a YAML tree; every failure names file:line and the dotted field path.
-class Reader {
- public:
-  Reader(std::string file, std::string base_dir)
-      : file_(std::move(file)), base_dir_(std::move(base_dir)) {}
+using yaml::Bounds;
+using Reader = yaml::Reader;
 
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& field,
-                         const std::string& what) const {
-    const int line = node.IsDefined() ? node.Mark().line + 1 : 0;
-    throw InputError(file_, line, field, field + ": " + what);
-  }
-
-  YAML::Node Child(const YAML::Node& map, const std::string& key, const std::string& path,
-                   bool required) const {
-    if (!map.IsMap()) Fail(map, path, "expected a mapping");
-    const YAML::Node child = map[key];
-    if (required && !child.IsDefined()) Fail(map, Join(path, key), "missing");
-    return child;
-  }
-
-  double Double(const YAML::Node& map, const std::string& key, const std::string& path,
-                double fallback, double lo = -kInf, double hi = kInf) const {
-    const YAML::Node n = Child(map, key, path, false);
-    if (!n.IsDefined()) return fallback;
-    return Scalar(n, Join(path, key), lo, hi);
-  }
-
-  double Scalar(const YAML::Node& n, const std::string& field, double lo, double hi) const {
-    if (!n.IsScalar()) Fail(n, field, "expected a number");
-    double v = 0.0;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      Fail(n, field, "expected a number, got '" + n.Scalar() + "'");
-    }
-    if (!std::isfinite(v) || v < lo || v > hi) {
-      std::ostringstream s;
-      s << "value " << v << " outside [" << lo << ", " << hi << "]";
-      Fail(n, field, s.str());
-    }
-    return v;
-  }
-
-  int Int(const YAML::Node& map, const std::string& key, const std::string& path, int fallback,
-          int lo, int hi) const {
-    const YAML::Node n = Child(map, key, path, false);
-    if (!n.IsDefined()) return fallback;
-    int v = 0;
-    try {
-      v = n.as<int>();
-    } catch (const YAML::Exception&) {
-      Fail(n, Join(path, key), "expected an integer");
-    }
-    if (v < lo || v > hi) {
-      Fail(n, Join(path, key),
-           "value " + std::to_string(v) + " outside [" + std::to_string(lo) + ", " +
-               std::to_string(hi) + "]");
-    }
-    return v;
-  }
-
-  std::string String(const YAML::Node& map, const std::string& key, const std::string& path,
-                     const std::string& fallback, bool required = false) const {
-    const YAML::Node n = Child(map, key, path, required);
-    if (!n.IsDefined()) return fallback;
-    if (!n.IsScalar()) Fail(n, Join(path, key), "expected a string");
-    return n.Scalar();
-  }
-
-  bool Bool(const YAML::Node& map, const std::string& key, const std::string& path,
-            bool fallback) const {
-    const YAML::Node n = Child(map, key, path, false);
-    if (!n.IsDefined()) return fallback;
-    try {
-      return n.as<bool>();
-    } catch (const YAML::Exception&) {
-      Fail(n, Join(path, key), "expected true or false");
-    }
-  }
-
-  std::vector<double> Vector(const YAML::Node& n, const std::string& field, int size,
-                             double scale = 1.0, double lo = -kInf, double hi = kInf) const {
-    if (!n.IsSequence()) Fail(n, field, "expected a list of " + std::to_string(size) + " numbers");
-    if (size > 0 && static_cast<int>(n.size()) != size) {
-      Fail(n, field,
-           "expected " + std::to_string(size) + " numbers, got " + std::to_string(n.size()));
-    }
-    std::vector<double> out;
-    for (std::size_t i = 0; i < n.size(); ++i) {
-      out.push_back(scale * Scalar(n[i], field + "[" + std::to_string(i) + "]", lo, hi));
-    }
-    return out;
-  }
-
-  std::vector<double> OptionalVector(const YAML::Node& map, const std::string& key,
-                                     const std::string& path, std::vector<double> fallback,
-                                     double lo, double hi) const {
-    const YAML::Node n = Child(map, key, path, false);
-    if (!n.IsDefined()) return fallback;
-    return Vector(n, Join(path, key), kDof, 1.0, lo, hi);
-  }
-
-  Eigen::Vector3d Vec3(const YAML::Node& n, const std::string& field, double scale) const {
-    const std::vector<double> v = Vector(n, field, 3, scale);
-    return Eigen::Vector3d(v[0], v[1], v[2]);
-  }
-
-  // {translation_m | translation_mm: [x,y,z], rpy_deg | rpy_rad: [rx,ry,rz]} (fixed-axis xyz).
-  Pose ReadPose(const YAML::Node& n, const std::string& field) const {
-    if (!n.IsMap()) Fail(n, field, "expected a pose {translation_m: [..], rpy_deg: [..]}");
-    Eigen::Vector3d t = Eigen::Vector3d::Zero();
-    Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
-    if (n["translation_m"]) t = Vec3(n["translation_m"], field + ".translation_m", 1.0);
-    if (n["translation_mm"]) t = Vec3(n["translation_mm"], field + ".translation_mm", 1e-3);
-    if (n["rpy_deg"]) rpy = Vec3(n["rpy_deg"], field + ".rpy_deg", kDegToRad);
-    if (n["rpy_rad"]) rpy = Vec3(n["rpy_rad"], field + ".rpy_rad", 1.0);
-    for (const auto& kv : n) {
-      const std::string k = kv.first.Scalar();
-      if (k != "translation_m" && k != "translation_mm" && k != "rpy_deg" && k != "rpy_rad") {
-        Fail(kv.first, field + "." + k, "unknown key (use translation_m/_mm, rpy_deg/_rad)");
-      }
-    }
-    return Pose(RotationFromRpy(rpy), t);
-  }
-
-  std::string Path(const YAML::Node& map, const std::string& key, const std::string& path) const {
-    const std::string rel = String(map, key, path, "", true);
-    std::filesystem::path p(rel);
-    if (p.is_relative()) p = std::filesystem::path(base_dir_) / p;
-    // Absolute: the resolved copy of the scenario (ScenarioToYaml) is read from elsewhere.
-    p = std::filesystem::absolute(p).lexically_normal();
-    if (!std::filesystem::exists(p)) {
-      Fail(map[key], Join(path, key), "file '" + p.string() + "' does not exist");
-    }
-    return p.string();
-  }
-
-  void CheckKeys(const YAML::Node& map, const std::string& path,
-                 const std::vector<std::string>& allowed) const {
-    if (!map.IsMap()) Fail(map, path, "expected a mapping");
-    for (const auto& kv : map) {
-      const std::string k = kv.first.Scalar();
-      bool ok = false;
-      for (const auto& a : allowed) ok = ok || a == k;
-      if (!ok) Fail(kv.first, Join(path, k), "unknown key");
-    }
-  }
-
-  static std::string Join(const std::string& path, const std::string& key) {
-    return path.empty() ? key : path + "." + key;
-  }
-
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_, base_dir_;
-};
+// An optional list of kDof numbers within [lo, hi], `fallback` when absent.
+std::vector<double> OptionalVector(const Reader& r, const YAML::Node& map, const std::string& key,
+                                   const std::string& path, std::vector<double> fallback,
+                                   double lo, double hi) {
+  const YAML::Node n = r.Child(map, key, path, false);
+  if (!n.IsDefined()) return fallback;
+  return r.Numbers(n, yaml::Join(path, key), kDof, 1.0, Bounds::Within(lo, hi));
+}
 
 const std::vector<double> kDefaultDamping{10, 10, 5, 2, 2, 2};
 const std::vector<double> kDefaultFrictionloss{8, 8, 5, 2, 2, 2};
@@ -184,10 +41,10 @@ const std::vector<double> kDefaultArmature{0.5, 0.5, 0.3, 0.05, 0.05, 0.05};
 DhDeltas ReadDeltas(const Reader& r, const YAML::Node& n, const std::string& path) {
   r.CheckKeys(n, path, {"delta_theta_rad", "delta_a_m", "delta_d_m", "delta_alpha_rad"});
   DhDeltas d;
-  d.delta_theta = r.Vector(r.Child(n, "delta_theta_rad", path, true), path + ".delta_theta_rad", kDof);
-  d.delta_a = r.Vector(r.Child(n, "delta_a_m", path, true), path + ".delta_a_m", kDof);
-  d.delta_d = r.Vector(r.Child(n, "delta_d_m", path, true), path + ".delta_d_m", kDof);
-  d.delta_alpha = r.Vector(r.Child(n, "delta_alpha_rad", path, true), path + ".delta_alpha_rad", kDof);
+  d.delta_theta = r.Numbers(r.Child(n, "delta_theta_rad", path, true), path + ".delta_theta_rad", kDof);
+  d.delta_a = r.Numbers(r.Child(n, "delta_a_m", path, true), path + ".delta_a_m", kDof);
+  d.delta_d = r.Numbers(r.Child(n, "delta_d_m", path, true), path + ".delta_d_m", kDof);
+  d.delta_alpha = r.Numbers(r.Child(n, "delta_alpha_rad", path, true), path + ".delta_alpha_rad", kDof);
   return d;
 }
 
@@ -197,14 +54,14 @@ SamplingSpec ReadSampling(const Reader& r, const YAML::Node& n, const std::strin
   r.CheckKeys(n, path,
               {"rate_hz", "encoder_noise_rad", "encoder_resolution_rad", "clock_offset_s",
                "clock_drift_ppm", "latency_s", "latency_jitter_s", "drop_probability"});
-  s.rate_hz = r.Double(n, "rate_hz", path, s.rate_hz, 1.0, 2000.0);
-  s.encoder_noise_rad = r.Double(n, "encoder_noise_rad", path, 0.0, 0.0, 0.1);
-  s.encoder_resolution_rad = r.Double(n, "encoder_resolution_rad", path, 0.0, 0.0, 0.1);
-  s.clock_offset_s = r.Double(n, "clock_offset_s", path, 0.0, -1e6, 1e6);
-  s.clock_drift_ppm = r.Double(n, "clock_drift_ppm", path, 0.0, -1e4, 1e4);
-  s.latency_s = r.Double(n, "latency_s", path, 0.0, 0.0, 1.0);
-  s.latency_jitter_s = r.Double(n, "latency_jitter_s", path, 0.0, 0.0, 1.0);
-  s.drop_probability = r.Double(n, "drop_probability", path, 0.0, 0.0, 0.5);
+  s.rate_hz = r.Number(n, "rate_hz", path, s.rate_hz, Bounds::Within(1.0, 2000.0));
+  s.encoder_noise_rad = r.Number(n, "encoder_noise_rad", path, 0.0, Bounds::Within(0.0, 0.1));
+  s.encoder_resolution_rad = r.Number(n, "encoder_resolution_rad", path, 0.0, Bounds::Within(0.0, 0.1));
+  s.clock_offset_s = r.Number(n, "clock_offset_s", path, 0.0, Bounds::Within(-1e6, 1e6));
+  s.clock_drift_ppm = r.Number(n, "clock_drift_ppm", path, 0.0, Bounds::Within(-1e4, 1e4));
+  s.latency_s = r.Number(n, "latency_s", path, 0.0, Bounds::Within(0.0, 1.0));
+  s.latency_jitter_s = r.Number(n, "latency_jitter_s", path, 0.0, Bounds::Within(0.0, 1.0));
+  s.drop_probability = r.Number(n, "drop_probability", path, 0.0, Bounds::Within(0.0, 0.5));
   return s;
 }
 
@@ -214,7 +71,7 @@ SamplingSpec ReadSampling(const Reader& r, const YAML::Node& n, const std::strin
 void CheckSimulatedArm(const Reader& r, const YAML::Node& node, const std::string& field,
                        const std::string& urdf_path) {
   const RobotModel model = RobotModel::FromUrdfFile(urdf_path);
-  const std::string where = " (" + field + " of " + r.file() + ":" +
+  const std::string where = " (" + field + " of " + r.source() + ":" +
                             std::to_string(node.Mark().line + 1) + ")";
   for (const JointInfo& j : model.joints()) {
     if (j.type != JointInfo::Type::kRevolute) {
@@ -234,52 +91,45 @@ RobotSpec ReadRobot(const Reader& r, const YAML::Node& n, const std::string& pat
               {"urdf", "base", "q_seed_deg", "deviations", "payload_error_kg", "sampling",
                "damping", "frictionloss", "armature"});
   RobotSpec s;
-  s.urdf_path = r.Path(n, "urdf", path);
+  s.urdf_path = r.ExistingPath(n, "urdf", path);
   CheckSimulatedArm(r, n["urdf"], path + ".urdf", s.urdf_path);
   s.T_W_M = r.ReadPose(r.Child(n, "base", path, true), path + ".base");
   const std::vector<double> seed =
-      r.Vector(r.Child(n, "q_seed_deg", path, true), path + ".q_seed_deg", kDof, kDegToRad);
+      r.Numbers(r.Child(n, "q_seed_deg", path, true), path + ".q_seed_deg", kDof, kDegToRad);
   s.q_seed = Eigen::Map<const Eigen::VectorXd>(seed.data(), kDof);
   const YAML::Node dev = r.Child(n, "deviations", path, false);
   if (dev.IsDefined()) {
     const std::string dpath = path + ".deviations";
     r.CheckKeys(dev, dpath, {"sigma_length_mm", "sigma_angle_mrad", "explicit"});
-    s.deviations.sigma_length_m = 1e-3 * r.Double(dev, "sigma_length_mm", dpath, 0.0, 0.0, 10.0);
-    s.deviations.sigma_angle_rad = 1e-3 * r.Double(dev, "sigma_angle_mrad", dpath, 0.0, 0.0, 10.0);
+    s.deviations.sigma_length_m = 1e-3 * r.Number(dev, "sigma_length_mm", dpath, 0.0, Bounds::Within(0.0, 10.0));
+    s.deviations.sigma_angle_rad = 1e-3 * r.Number(dev, "sigma_angle_mrad", dpath, 0.0, Bounds::Within(0.0, 10.0));
     if (dev["explicit"]) s.deviations.explicit_deltas = ReadDeltas(r, dev["explicit"], dpath + ".explicit");
   }
-  s.payload_error_kg = r.Double(n, "payload_error_kg", path, 0.0, -5.0, 5.0);
+  s.payload_error_kg = r.Number(n, "payload_error_kg", path, 0.0, Bounds::Within(-5.0, 5.0));
   s.sampling = ReadSampling(r, n["sampling"], path + ".sampling");
-  s.damping = r.OptionalVector(n, "damping", path, kDefaultDamping, 0.0, 1e3);
-  s.frictionloss = r.OptionalVector(n, "frictionloss", path, kDefaultFrictionloss, 0.0, 1e3);
-  s.armature = r.OptionalVector(n, "armature", path, kDefaultArmature, 0.0, 1e2);
+  s.damping = OptionalVector(r, n, "damping", path, kDefaultDamping, 0.0, 1e3);
+  s.frictionloss = OptionalVector(r, n, "frictionloss", path, kDefaultFrictionloss, 0.0, 1e3);
+  s.armature = OptionalVector(r, n, "armature", path, kDefaultArmature, 0.0, 1e2);
   return s;
 }
 
 CouplerSpec ReadCoupler(const Reader& r, const YAML::Node& n, const std::string& path) {
   r.CheckKeys(n, path, {"file", "T_E1_E2"});
   CouplerSpec c;
-  c.file = r.Path(n, "file", path);
+  c.file = r.ExistingPath(n, "file", path);
   c.T_E1_E2 = r.ReadPose(r.Child(n, "T_E1_E2", path, true), path + ".T_E1_E2");
   // The coupler description is data in its own file; errors there name that file.
-  YAML::Node doc;
-  const std::string text = ReadFile(c.file);
-  try {
-    doc = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(c.file, e.mark.line + 1, "", e.msg);
-  }
-  CheckUniqueYamlKeys(text, c.file);
+  const YAML::Node doc = yaml::Load(ReadFile(c.file), c.file);
   const Reader cr(c.file, "");
   cr.CheckKeys(doc, "", {"name", "description", "radius_m", "master", "tool"});
   c.name = cr.String(doc, "name", "", "coupler", true);
-  c.radius_m = cr.Double(doc, "radius_m", "", 0.032, 0.005, 0.2);
+  c.radius_m = cr.Number(doc, "radius_m", "", 0.032, Bounds::Within(0.005, 0.2));
   const char* halves[2] = {"master", "tool"};
   for (int i = 0; i < 2; ++i) {
     const YAML::Node h = cr.Child(doc, halves[i], "", true);
     cr.CheckKeys(h, halves[i], {"mass_kg", "length_m", "part"});
-    c.mass_kg[i] = cr.Double(h, "mass_kg", halves[i], 0.0, 0.001, 10.0);
-    c.part_length_m[i] = cr.Double(h, "length_m", halves[i], 0.0, 0.001, 0.5);
+    c.mass_kg[i] = cr.Number(h, "mass_kg", halves[i], 0.0, Bounds::Within(0.001, 10.0));
+    c.part_length_m[i] = cr.Number(h, "length_m", halves[i], 0.0, Bounds::Within(0.001, 0.5));
   }
   return c;
 }
@@ -291,7 +141,7 @@ SessionSpec ReadSession(const Reader& r, const YAML::Node& op, const std::string
   if (!n.IsDefined()) return s;
   const std::string spath = path + "." + key;
   if (n.IsScalar()) {
-    s.poses = r.Int(op, key, path, default_poses, 3, 10000);
+    s.poses = r.Integer(op, key, path, default_poses, 3, 10000);
     return s;
   }
   if (!n.IsSequence()) r.Fail(n, spath, "expected a pose count or a list of poses");
@@ -312,35 +162,35 @@ OperatorSpec ReadOperator(const Reader& r, const YAML::Node& n, const std::strin
   o.T_W_E1_home = r.ReadPose(r.Child(n, "home", path, true), path + ".home");
   o.calibration = ReadSession(r, n, "calibration", path, 37);
   o.evaluation = ReadSession(r, n, "evaluation", path, 21);
-  o.max_rotation_rad = kDegToRad * r.Double(n, "max_rotation_deg", path, 35.0, 0.0, 90.0);
-  o.min_rotation_rad = kDegToRad * r.Double(n, "min_rotation_deg", path, 8.0, 0.0, 90.0);
+  o.max_rotation_rad = kDegToRad * r.Number(n, "max_rotation_deg", path, 35.0, Bounds::Within(0.0, 90.0));
+  o.min_rotation_rad = kDegToRad * r.Number(n, "min_rotation_deg", path, 8.0, Bounds::Within(0.0, 90.0));
   if (o.min_rotation_rad > o.max_rotation_rad) {
     r.Fail(n["min_rotation_deg"], path + ".min_rotation_deg", "larger than max_rotation_deg");
   }
-  o.max_translation_m = r.Double(n, "max_translation_m", path, 0.12, 0.0, 0.5);
+  o.max_translation_m = r.Number(n, "max_translation_m", path, 0.12, Bounds::Within(0.0, 0.5));
   if (n["rotation_axis"]) {
     o.single_axis = true;
     o.rotation_axis_E1 = r.Vec3(n["rotation_axis"], path + ".rotation_axis", 1.0);
     if (o.rotation_axis_E1.norm() < 1e-9) r.Fail(n["rotation_axis"], path + ".rotation_axis", "zero axis");
     o.rotation_axis_E1.normalize();
   }
-  o.move_s = r.Double(n, "move_s", path, o.move_s, 0.05, 60.0);
-  o.hold_s = r.Double(n, "hold_s", path, o.hold_s, 0.0, 60.0);
-  o.dwell_s = r.Double(n, "dwell_s", path, o.dwell_s, 0.05, 60.0);
+  o.move_s = r.Number(n, "move_s", path, o.move_s, Bounds::Within(0.05, 60.0));
+  o.hold_s = r.Number(n, "hold_s", path, o.hold_s, Bounds::Within(0.0, 60.0));
+  o.dwell_s = r.Number(n, "dwell_s", path, o.dwell_s, Bounds::Within(0.05, 60.0));
   o.joint_limit_margin_rad =
-      kDegToRad * r.Double(n, "joint_limit_margin_deg", path, 8.6, 0.0, 90.0);
+      kDegToRad * r.Number(n, "joint_limit_margin_deg", path, 8.6, Bounds::Within(0.0, 90.0));
   const YAML::Node hand = n["hand"];
   if (hand.IsDefined()) {
     const std::string hpath = path + ".hand";
     r.CheckKeys(hand, hpath,
                 {"stiffness_n_per_m", "damping_n_s_per_m", "stiffness_nm_per_rad",
                  "damping_nm_s_per_rad", "max_force_n", "max_torque_nm"});
-    o.stiffness_n_per_m = r.Double(hand, "stiffness_n_per_m", hpath, o.stiffness_n_per_m, 0, 1e6);
-    o.damping_n_s_per_m = r.Double(hand, "damping_n_s_per_m", hpath, o.damping_n_s_per_m, 0, 1e5);
-    o.stiffness_nm_per_rad = r.Double(hand, "stiffness_nm_per_rad", hpath, o.stiffness_nm_per_rad, 0, 1e5);
-    o.damping_nm_s_per_rad = r.Double(hand, "damping_nm_s_per_rad", hpath, o.damping_nm_s_per_rad, 0, 1e4);
-    o.max_force_n = r.Double(hand, "max_force_n", hpath, o.max_force_n, 0, 1e4);
-    o.max_torque_nm = r.Double(hand, "max_torque_nm", hpath, o.max_torque_nm, 0, 1e3);
+    o.stiffness_n_per_m = r.Number(hand, "stiffness_n_per_m", hpath, o.stiffness_n_per_m, Bounds::Within(0, 1e6));
+    o.damping_n_s_per_m = r.Number(hand, "damping_n_s_per_m", hpath, o.damping_n_s_per_m, Bounds::Within(0, 1e5));
+    o.stiffness_nm_per_rad = r.Number(hand, "stiffness_nm_per_rad", hpath, o.stiffness_nm_per_rad, Bounds::Within(0, 1e5));
+    o.damping_nm_s_per_rad = r.Number(hand, "damping_nm_s_per_rad", hpath, o.damping_nm_s_per_rad, Bounds::Within(0, 1e4));
+    o.max_force_n = r.Number(hand, "max_force_n", hpath, o.max_force_n, Bounds::Within(0, 1e4));
+    o.max_torque_nm = r.Number(hand, "max_torque_nm", hpath, o.max_torque_nm, Bounds::Within(0, 1e3));
   }
   return o;
 }
@@ -351,34 +201,76 @@ PhysicsSpec ReadPhysics(const Reader& r, const YAML::Node& n, const std::string&
   r.CheckKeys(n, path,
               {"timestep_s", "weld_solref", "weld_solimp", "max_closure_error_mm",
                "max_closure_error_mrad", "gravity_m_s2"});
-  p.timestep_s = r.Double(n, "timestep_s", path, p.timestep_s, 1e-5, 0.01);
+  p.timestep_s = r.Number(n, "timestep_s", path, p.timestep_s, Bounds::Within(1e-5, 0.01));
   if (n["weld_solref"]) {
-    const std::vector<double> v = r.Vector(n["weld_solref"], path + ".weld_solref", 2, 1.0, 0.0, 10.0);
+    const std::vector<double> v = r.Numbers(n["weld_solref"], path + ".weld_solref", 2, 1.0, Bounds::Within(0.0, 10.0));
     p.weld_timeconst_s = v[0];
     p.weld_dampratio = v[1];
   }
   if (n["weld_solimp"]) {
-    const std::vector<double> v = r.Vector(n["weld_solimp"], path + ".weld_solimp", 5, 1.0, 0.0, 10.0);
+    const std::vector<double> v = r.Numbers(n["weld_solimp"], path + ".weld_solimp", 5, 1.0, Bounds::Within(0.0, 10.0));
     for (int i = 0; i < 5; ++i) p.weld_solimp[i] = v[i];
   }
-  p.max_closure_error_m = 1e-3 * r.Double(n, "max_closure_error_mm", path, 0.1, 1e-6, 100.0);
-  p.max_closure_error_rad = 1e-3 * r.Double(n, "max_closure_error_mrad", path, 1.0, 1e-6, 1000.0);
-  p.gravity_m_s2 = r.Double(n, "gravity_m_s2", path, p.gravity_m_s2, 0.0, 100.0);
+  p.max_closure_error_m = 1e-3 * r.Number(n, "max_closure_error_mm", path, 0.1, Bounds::Within(1e-6, 100.0));
+  p.max_closure_error_rad = 1e-3 * r.Number(n, "max_closure_error_mrad", path, 1.0, Bounds::Within(1e-6, 1000.0));
+  p.gravity_m_s2 = r.Number(n, "gravity_m_s2", path, p.gravity_m_s2, Bounds::Within(0.0, 100.0));
   return p;
+}
+
+const char* const kCameraKeys[] = {"lookat_m", "lookat_body", "distance_m", "azimuth_deg",
+                                   "elevation_deg", "fovy_deg"};
+constexpr double kMinCameraDistance_m = 1e-3;
+constexpr double kDefaultFovyDeg = 45.0;
+
+CameraSpec ReadCamera(const Reader& r, const std::string& name, const YAML::Node& n,
+                      const std::string& path) {
+  if (!n.IsMap()) r.Fail(n, path, "expected a map of camera settings");
+  r.CheckKeys(n, path, {std::begin(kCameraKeys), std::end(kCameraKeys)});
+  CameraSpec c;
+  c.name = name;
+  c.line = yaml::Line(n);
+  const YAML::Node lookat = n["lookat_m"], body = n["lookat_body"];
+  if (lookat.IsDefined() == body.IsDefined()) {
+    r.Fail(n, path, "give exactly one of lookat_m and lookat_body");
+  }
+  if (lookat.IsDefined()) {
+    c.lookat_W = r.Vec3(lookat, path + ".lookat_m", 1.0);
+  } else {
+    c.lookat_body = r.String(body, path + ".lookat_body");
+  }
+  c.distance_m = r.Number(r.Child(n, "distance_m", path, true), path + ".distance_m",
+                          Bounds::AtLeast(kMinCameraDistance_m));
+  c.azimuth_rad = kDegToRad * r.Number(n, "azimuth_deg", path, 0.0);
+  const double elevation = r.Number(n, "elevation_deg", path, 0.0);
+  if (!(std::abs(elevation) < 90.0)) {  // not straight up or down: the view's up is undefined
+    r.Fail(n["elevation_deg"], path + ".elevation_deg", "must be in (-90, 90)");
+  }
+  c.elevation_rad = kDegToRad * elevation;
+  const double fovy = r.Number(n, "fovy_deg", path, kDefaultFovyDeg);
+  if (!(fovy > 0.0 && fovy < 180.0)) r.Fail(n["fovy_deg"], path + ".fovy_deg", "must be in (0, 180)");
+  c.fovy_rad = fovy * kDegToRad;
+  return c;
+}
+
+std::vector<CameraSpec> ReadCameras(const Reader& r, const YAML::Node& section) {
+  std::vector<CameraSpec> cameras;
+  if (!section.IsDefined() || section.IsNull()) return cameras;
+  if (!section.IsMap()) r.Fail(section, "cameras", "expected a map from camera name to settings");
+  for (const auto& kv : section) {
+    const std::string name = r.Key(kv.first, "cameras");
+    if (!IsPlainName(name)) r.Fail(kv.first, "cameras." + name, PlainNameRule());
+    cameras.push_back(ReadCamera(r, name, kv.second, "cameras." + name));
+  }
+  return cameras;
 }
 
 }  // namespace
 
 Scenario ParseScenario(const std::string& yaml, const std::string& source_name,
                        const std::string& base_dir) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::Exception& e) {
-    throw InputError(source_name, e.mark.line + 1, "", e.msg);
-  }
-  // The whole document, its pipeline:, cameras: and dataset: sections included.
-  CheckUniqueYamlKeys(yaml, source_name);
+  // The whole document, its pipeline:, cameras: and dataset: sections included, is checked for
+  // keys given twice.
+  const YAML::Node root = yaml::Load(yaml, source_name);
   const Reader r(source_name, base_dir);
   r.CheckKeys(root, "",
               {"name", "description", "seed", "robots", "coupler", "operator", "physics",
@@ -403,23 +295,22 @@ Scenario ParseScenario(const std::string& yaml, const std::string& source_name,
   s.coupler = ReadCoupler(r, r.Child(root, "coupler", "", true), "coupler");
   s.op = ReadOperator(r, r.Child(root, "operator", "", true), "operator");
   s.physics = ReadPhysics(r, root["physics"], "physics");
-  if (root["pipeline"]) {
-    YAML::Emitter e;
-    e << root["pipeline"];
-    s.pipeline_yaml = e.c_str();
+  // Calibration files named in pipeline: are relative to the scenario file.
+  const std::string source_dir = std::filesystem::path(source_name).parent_path().string();
+  s.has_pipeline = root["pipeline"].IsDefined();
+  s.pipeline = PipelineConfigFromYaml(root["pipeline"], Reader(source_name, source_dir), "pipeline");
+  if (const YAML::Node method = root["method"]; method.IsDefined()) {
+    const std::string name = r.String(method, "method");
+    Method m;
+    if (!ParseMethod(name, &m)) {
+      std::string known;
+      for (const Method k : AllMethods()) known += (known.empty() ? "" : ", ") + MethodName(k);
+      r.Fail(method, "method", "unknown method '" + name + "' (known: " + known + ")");
+    }
+    s.method = m;
   }
-  s.method = r.String(root, "method", "", "");
+  s.cameras = ReadCameras(r, root["cameras"]);
   return s;
-}
-
-YAML::Node ScenarioSection(const Scenario& scenario, const std::string& key) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(scenario.text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(scenario.source, e.mark.line + 1, "", e.msg);
-  }
-  return root.IsMap() ? root[key] : YAML::Node(YAML::NodeType::Undefined);
 }
 
 Scenario LoadScenario(const std::string& path) {
@@ -587,8 +478,8 @@ std::string ScenarioToYaml(const Scenario& s, const std::array<DhDeltas, 2>& tru
   e << YAML::Key << "max_closure_error_mrad" << YAML::Value << p.max_closure_error_rad * 1e3;
   e << YAML::Key << "gravity_m_s2" << YAML::Value << p.gravity_m_s2;
   e << YAML::EndMap;
-  if (!s.pipeline_yaml.empty()) {
-    YAML::Node pipeline = YAML::Load(s.pipeline_yaml);
+  if (s.has_pipeline && src.IsMap()) {
+    YAML::Node pipeline = YAML::Clone(src["pipeline"]);
     // Its calibration files are relative to the scenario file; the copy is read from elsewhere.
     const std::filesystem::path dir = std::filesystem::path(s.source).parent_path();
     const std::filesystem::path base = std::filesystem::absolute(dir.empty() ? "." : dir);
@@ -601,7 +492,7 @@ std::string ScenarioToYaml(const Scenario& s, const std::array<DhDeltas, 2>& tru
     }
     e << YAML::Key << "pipeline" << YAML::Value << pipeline;
   }
-  if (!s.method.empty()) e << YAML::Key << "method" << YAML::Value << s.method;
+  if (s.method) e << YAML::Key << "method" << YAML::Value << MethodName(*s.method);
   // The `cameras:` section belongs to the renderer (kinecal::render); carried through unchanged.
   if (src.IsMap() && src["cameras"]) e << YAML::Key << "cameras" << YAML::Value << src["cameras"];
   e << YAML::EndMap;

@@ -71,14 +71,7 @@ std::string BaseDir(const std::string& path) {
 sim::Scenario ParsePoint(const std::string& text, const std::string& path,
                          const std::vector<Override>& coords, const std::string& option) {
   try {
-    sim::Scenario s = sim::ParseScenario(text, path, BaseDir(path));
-    YAML::Node root = YAML::Load(text);
-    if (root["pipeline"]) PipelineConfigFromYaml(root["pipeline"], path, BaseDir(path), "pipeline.");
-    Method m;
-    if (!s.method.empty() && !ParseMethod(s.method, &m)) {
-      throw InputError(path, 0, "method", "unknown method '" + s.method + "'");
-    }
-    return s;
+    return sim::ParseScenario(text, path, BaseDir(path));
   } catch (const InputError& e) {
     if (coords.empty()) throw;
     const std::string field = coords.size() == 1 ? coords.front().key : "";

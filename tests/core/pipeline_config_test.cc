@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "kinecal/input_error.h"
+#include "kinecal/yaml/pipeline_config.h"
 #include "kinecal_testing.h"
 
 namespace kinecal {
@@ -109,11 +110,12 @@ TEST(PipelineConfigTest, LoadsAFileResolvingPathsAgainstItsDirectory) {
 
 TEST(PipelineConfigTest, EmbeddedSectionNamesKeysWithItsPrefix) {
   const YAML::Node scenario = YAML::Load("name: x\npipeline:\n  stationary:\n    min_dwell_s: 2\n");
-  const PipelineConfig c = PipelineConfigFromYaml(scenario["pipeline"], "scenario.yaml", "", "pipeline.");
+  const PipelineConfig c =
+      PipelineConfigFromYaml(scenario["pipeline"], yaml::Reader("scenario.yaml"), "pipeline");
   EXPECT_EQ(c.stationary.min_dwell_s, 2.0);
   try {
     PipelineConfigFromYaml(YAML::Load("a: 1\npipeline:\n  stationary:\n    min_dwel_s: 2\n")["pipeline"],
-                           "scenario.yaml", "", "pipeline.");
+                           yaml::Reader("scenario.yaml"), "pipeline");
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), 4);
@@ -132,7 +134,7 @@ TEST(PipelineConfigBadInputTest, UnknownKeyInASection) {
 
 TEST(PipelineConfigBadInputTest, NotANumber) {
   ExpectConfigError("stationary:\n  max_speed_rad_s: fast\n", 2, "stationary.max_speed_rad_s",
-                    "must be a finite number");
+                    "expected a number, got 'fast'");
 }
 
 TEST(PipelineConfigBadInputTest, NaNIsNotANumber) {
@@ -146,11 +148,11 @@ TEST(PipelineConfigBadInputTest, OutOfRange) {
 
 TEST(PipelineConfigBadInputTest, WrongTypes) {
   ExpectConfigError("clustering:\n  min_samples: 2.5\n", 2, "clustering.min_samples",
-                    "must be an integer");
+                    "expected an integer, got '2.5'");
   ExpectConfigError("stationary:\n  enabled: maybe\n", 2, "stationary.enabled", "true or false");
   ExpectConfigError("merge:\n  timeline: both\n", 2, "merge.timeline", "robot1 or robot2");
-  ExpectConfigError("merge: 3\n", 1, "merge.", "must be a map");
-  ExpectConfigError("merge:\n  max_gap_s: [1, 2]\n", 2, "merge.max_gap_s", "finite number");
+  ExpectConfigError("merge: 3\n", 1, "merge", "expected a mapping");
+  ExpectConfigError("merge:\n  max_gap_s: [1, 2]\n", 2, "merge.max_gap_s", "expected a number");
 }
 
 // yaml-cpp keeps both entries of a key given twice and a lookup takes the first one: refused.
@@ -175,7 +177,7 @@ TEST(PipelineConfigBadInputTest, KeyWithANulByteKeepsTheReason) {
 // key that is a list or a map escaped as YAML::BadConversion (exit 1, no file or line).
 TEST(PipelineConfigBadInputTest, KeyThatIsAListOrAMap) {
   ExpectConfigError("[merge]: 1\n", 1, "", "a key must be a name");
-  ExpectConfigError("solve:\n  min_poses: 6\n  {a: 1}: 2\n", 3, "solve.", "a key must be a name");
+  ExpectConfigError("solve:\n  min_poses: 6\n  {a: 1}: 2\n", 3, "solve", "a key must be a name");
   ExpectConfigError("~: 1\n", 1, "", "a key must be a name");
   ExpectConfigError("? : 1\n", 1, "", "a key must be a name");
 }

@@ -5,8 +5,6 @@
 #include <algorithm>
 #include <filesystem>
 
-#include <yaml-cpp/yaml.h>
-
 #include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
 #include "sim_testing.h"
@@ -16,6 +14,13 @@ namespace {
 
 using kinecal::testing::PoseNear;
 using kinecal::testing::SourcePath;
+
+std::string Replace(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
 
 // Every shipped scenario must load (style rule 16: data and code cannot drift).
 TEST(Scenario, EveryShippedFileLoads) {
@@ -32,16 +37,55 @@ TEST(Scenario, EveryShippedFileLoads) {
   EXPECT_GE(count, 7);
 }
 
-TEST(Scenario, SectionsForOtherLibrariesKeepTheirLineNumbers) {
-  const Scenario s = LoadScenario(SourcePath("scenarios/dataset_ur10_pair.yaml"));
-  const YAML::Node dataset = ScenarioSection(s, "dataset");
-  ASSERT_TRUE(dataset.IsMap());
-  const std::string before = s.text.substr(0, s.text.find("\ndataset:") + 1);
-  const int line = static_cast<int>(std::count(before.begin(), before.end(), '\n')) + 1;
-  EXPECT_EQ(dataset.begin()->first.as<std::string>(), "ranges");
-  EXPECT_EQ(dataset.begin()->first.Mark().line + 1, line + 1) << "the line of `ranges:`";
-  EXPECT_TRUE(ScenarioSection(s, "cameras")["front"].IsMap());
-  EXPECT_FALSE(ScenarioSection(s, "nothing").IsDefined());
+// The pipeline:, method: and cameras: sections are read with the file, into types: a bad entry
+// in any of them fails the load, whatever the command, with the file's line.
+TEST(Scenario, PipelineMethodAndCamerasAreReadWithTheFile) {
+  const std::string path = testing::ScenarioPath("paper_ur10_pair");
+  const std::string text = ReadFile(path);
+  const Scenario s = LoadScenario(path);
+  EXPECT_TRUE(s.has_pipeline);
+  EXPECT_DOUBLE_EQ(s.pipeline.stationary.min_dwell_s, 0.5);
+  EXPECT_FALSE(s.method.has_value());
+  ASSERT_EQ(s.cameras.size(), 3u);
+  EXPECT_EQ(s.cameras[0].name, "front");
+  EXPECT_EQ(s.cameras[2].lookat_body, "r1_coupler");
+  EXPECT_EQ(s.cameras[2].line, kinecal::testing::LineOf(text, "  coupler: {lookat_body"));
+  EXPECT_NEAR(s.cameras[1].elevation_rad, -89.0 * M_PI / 180.0, 1e-15);
+
+  const Scenario m = ParseScenario(text + "method: tsai-lenz\n", path, SourcePath("scenarios"));
+  ASSERT_TRUE(m.method.has_value());
+  EXPECT_EQ(*m.method, Method::kTsaiLenz);
+
+  struct Case {
+    std::string from, to, field, what, at;  // `at`: text on the line the error names
+  };
+  const Case cases[] = {
+      {"min_dwell_s: 0.5", "min_dwell_s: -1", "pipeline.stationary.min_dwell_s", "must be >= 0",
+       "min_dwell_s"},
+      {"min_dwell_s: 0.5", "min_dwel_s: 0.5", "pipeline.stationary.min_dwel_s", "unknown key",
+       "min_dwel_s"},
+      {"distance_m: 3.2", "distance_m: far", "cameras.top.distance_m", "expected a number",
+       "distance_m: far"},
+      {"elevation_deg: -89", "elevation_deg: -90", "cameras.top.elevation_deg", "(-90, 90)",
+       "elevation_deg: -90"},
+      {"lookat_body: r1_coupler, ", "", "cameras.coupler", "exactly one of lookat_m and lookat_body",
+       "  coupler: {"},
+      {"name: paper_ur10_pair", "name: paper_ur10_pair\nmethod: bogus", "method",
+       "unknown method 'bogus' (known: park-martin", "method: bogus"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.field);
+    const std::string bad = Replace(text, c.from, c.to);
+    ASSERT_NE(bad, text);
+    try {
+      ParseScenario(bad, "bad.yaml", SourcePath("scenarios"));
+      ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), c.field);
+      EXPECT_EQ(e.line(), kinecal::testing::LineOf(bad, c.at)) << e.what();
+      EXPECT_NE(std::string(e.what()).find(c.what), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(Scenario, PaperScenarioHasTable1Coupler) {
@@ -58,12 +102,6 @@ TEST(Scenario, PaperScenarioHasTable1Coupler) {
               1e-12);
 }
 
-std::string Replace(std::string text, const std::string& from, const std::string& to) {
-  const std::size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
 
 // A bad entry is reported with file:line and the dotted field name.
 // A key given twice was read silently as its first value (yaml-cpp keeps both entries).
@@ -130,6 +168,59 @@ TEST(Scenario, BadEntriesNameFileLineAndField) {
   EXPECT_THROW(LoadScenario("/nonexistent/scenario.yaml"), InputError);
 }
 
+// Every shipped scenario, read, written resolved and read again from another working directory,
+// gives the same specs, and writing that again gives the same text (the simulation bytes are
+// compared by scripts/same-bytes and tests/cli).
+TEST(Scenario, EveryShippedFileRoundTripsThroughItsResolvedCopy) {
+  const std::filesystem::path cwd = std::filesystem::current_path();
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(SourcePath("scenarios"))) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const Scenario s = LoadScenario(entry.path().string());
+    const std::string yaml = ScenarioToYaml(s, {});
+    std::filesystem::current_path(std::filesystem::temp_directory_path());
+    const Scenario r = ParseScenario(yaml, "resolved.yaml", ".");
+    std::filesystem::current_path(cwd);
+    EXPECT_EQ(r.name, s.name);
+    EXPECT_EQ(r.seed, s.seed);
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_EQ(r.robots[i].urdf_path, s.robots[i].urdf_path);
+      EXPECT_EQ(r.robots[i].T_W_M.rotation(), s.robots[i].T_W_M.rotation());
+      EXPECT_EQ(r.robots[i].T_W_M.translation(), s.robots[i].T_W_M.translation());
+      EXPECT_TRUE(r.robots[i].q_seed.isApprox(s.robots[i].q_seed, 1e-15));
+      EXPECT_EQ(r.robots[i].sampling.latency_s, s.robots[i].sampling.latency_s);
+      EXPECT_EQ(r.robots[i].sampling.encoder_noise_rad, s.robots[i].sampling.encoder_noise_rad);
+      EXPECT_EQ(r.robots[i].damping, s.robots[i].damping);
+      EXPECT_EQ(r.robots[i].payload_error_kg, s.robots[i].payload_error_kg);
+    }
+    EXPECT_EQ(r.coupler.file, s.coupler.file);
+    EXPECT_EQ(r.coupler.T_E1_E2.rotation(), s.coupler.T_E1_E2.rotation());
+    EXPECT_EQ(r.op.calibration.poses, s.op.calibration.poses);
+    EXPECT_EQ(r.op.evaluation.targets.size(), s.op.evaluation.targets.size());
+    EXPECT_EQ(r.op.single_axis, s.op.single_axis);
+    EXPECT_NEAR(r.op.max_rotation_rad, s.op.max_rotation_rad, 1e-15);
+    EXPECT_EQ(r.op.dwell_s, s.op.dwell_s);
+    EXPECT_EQ(r.physics.timestep_s, s.physics.timestep_s);
+    EXPECT_EQ(r.physics.weld_solimp, s.physics.weld_solimp);
+    EXPECT_EQ(r.has_pipeline, s.has_pipeline);
+    EXPECT_EQ(r.pipeline.stationary.min_dwell_s, s.pipeline.stationary.min_dwell_s);
+    EXPECT_EQ(r.pipeline.solve.min_samples, s.pipeline.solve.min_samples);
+    EXPECT_EQ(r.method, s.method);
+    ASSERT_EQ(r.cameras.size(), s.cameras.size());
+    for (std::size_t c = 0; c < s.cameras.size(); ++c) {
+      EXPECT_EQ(r.cameras[c].name, s.cameras[c].name);
+      EXPECT_EQ(r.cameras[c].lookat_W, s.cameras[c].lookat_W);
+      EXPECT_EQ(r.cameras[c].lookat_body, s.cameras[c].lookat_body);
+      EXPECT_EQ(r.cameras[c].distance_m, s.cameras[c].distance_m);
+    }
+    const std::string again = ScenarioToYaml(r, {});
+    EXPECT_EQ(again.substr(again.find("\nseed")), yaml.substr(yaml.find("\nseed")));
+    ++count;
+  }
+  EXPECT_GE(count, 8);
+}
+
 // The resolved scenario reads back to the same run.
 TEST(Scenario, ResolvedYamlRoundTrips) {
   const Scenario s = LoadScenario(testing::ScenarioPath("paper_ur10_pair"));
@@ -156,11 +247,9 @@ TEST(Scenario, ResolvedYamlRoundTrips) {
   EXPECT_EQ(r.robots[1].T_W_M.rotation(), s.robots[1].T_W_M.rotation());
   const std::string again = ScenarioToYaml(r, {d, d});
   EXPECT_EQ(again.substr(again.find("\nseed")), yaml.substr(yaml.find("\nseed")));
-  // The renderer's cameras: section is carried through unchanged.
-  const YAML::Node cameras = YAML::Load(r.text)["cameras"];
-  ASSERT_TRUE(cameras.IsMap());
-  EXPECT_TRUE(cameras["front"].IsMap());
-  EXPECT_EQ(cameras["coupler"]["lookat_body"].as<std::string>(), "r1_coupler");
+  // The cameras: section is carried through.
+  ASSERT_EQ(r.cameras.size(), 3u);
+  EXPECT_EQ(r.cameras[2].lookat_body, "r1_coupler");
 }
 
 }  // namespace

@@ -10,10 +10,6 @@
 #include "kinecal/solver.h"
 #include "kinecal/stationary_filter.h"
 
-namespace YAML {
-class Node;
-}
-
 namespace kinecal {
 
 struct PipelineConfig {
@@ -44,10 +40,7 @@ PipelineConfig LoadPipelineConfig(const std::string& yaml_path);
 PipelineConfig ParsePipelineConfig(const std::string& yaml_text, const std::string& source_name,
                                    const std::string& base_dir = "");
 
-/// Reads a config from a YAML map node (e.g. the `pipeline:` section of a scenario file). Errors
-/// as in LoadPipelineConfig; keys are named relative to `key_prefix` (e.g. "pipeline.").
-PipelineConfig PipelineConfigFromYaml(const YAML::Node& node, const std::string& source_name,
-                                      const std::string& base_dir = "",
-                                      const std::string& key_prefix = "");
+/// (The `pipeline:` section of a scenario is read by the scenario's reader, through the
+/// internal kinecal/yaml/pipeline_config.h.)
 
 }  // namespace kinecal

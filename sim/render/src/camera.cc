@@ -1,7 +1,5 @@
 #include "kinecal/render/camera.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <cmath>
 
@@ -20,62 +18,6 @@ constexpr double kDefaultElevationDeg = -15.0;
 constexpr double kDefaultArmReach_m = 0.45;  // how far an arm sticks out beyond its base
 constexpr double kDefaultFitMargin = 1.1;
 constexpr double kMinDistance_m = 1e-3;
-
-const char* const kCameraKeys[] = {"lookat_m", "lookat_body", "distance_m", "azimuth_deg",
-                                   "elevation_deg", "fovy_deg"};
-
-[[noreturn]] void Fail(const sim::Scenario& s, const YAML::Node& at, const std::string& field,
-                       const std::string& what) {
-  throw InputError(s.source, at.IsDefined() ? at.Mark().line + 1 : 0, field, what);
-}
-
-double Number(const sim::Scenario& s, const YAML::Node& n, const std::string& field) {
-  try {
-    return n.as<double>();
-  } catch (const YAML::Exception&) {
-    Fail(s, n, field, "expected a number");
-  }
-}
-
-CameraSpec ReadCamera(const sim::Scenario& s, const std::string& name, const YAML::Node& n,
-                      const std::string& path) {
-  if (!n.IsMap()) Fail(s, n, path, "expected a map of camera settings");
-  for (const auto& kv : n) {
-    const std::string key = kv.first.as<std::string>();
-    if (std::find(std::begin(kCameraKeys), std::end(kCameraKeys), key) == std::end(kCameraKeys)) {
-      Fail(s, kv.first, path + "." + key,
-           "unknown key (use lookat_m or lookat_body, distance_m, azimuth_deg, elevation_deg, "
-           "fovy_deg)");
-    }
-  }
-  CameraSpec c;
-  c.name = name;
-  c.line = n.Mark().line + 1;
-  const YAML::Node lookat = n["lookat_m"], body = n["lookat_body"];
-  if (lookat.IsDefined() == body.IsDefined()) {
-    Fail(s, n, path, "give exactly one of lookat_m and lookat_body");
-  }
-  if (lookat.IsDefined()) {
-    if (!lookat.IsSequence() || lookat.size() != 3) Fail(s, lookat, path + ".lookat_m", "expected [x, y, z]");
-    for (int i = 0; i < 3; ++i) c.lookat_W[i] = Number(s, lookat[i], path + ".lookat_m");
-  } else {
-    c.lookat_body = body.as<std::string>();
-  }
-  const YAML::Node distance = n["distance_m"];
-  if (!distance.IsDefined()) Fail(s, n, path + ".distance_m", "missing");
-  c.distance_m = Number(s, distance, path + ".distance_m");
-  if (!(c.distance_m >= kMinDistance_m)) Fail(s, distance, path + ".distance_m", "must be positive");
-  if (n["azimuth_deg"]) c.azimuth_rad = Number(s, n["azimuth_deg"], path + ".azimuth_deg") * kDegToRad;
-  if (n["elevation_deg"]) {
-    const double e = Number(s, n["elevation_deg"], path + ".elevation_deg");
-    if (!(std::abs(e) < 90.0)) Fail(s, n["elevation_deg"], path + ".elevation_deg", "must be in (-90, 90)");
-    c.elevation_rad = e * kDegToRad;
-  }
-  const double fovy = n["fovy_deg"] ? Number(s, n["fovy_deg"], path + ".fovy_deg") : kDefaultFovyDeg;
-  if (!(fovy > 0.0 && fovy < 180.0)) Fail(s, n["fovy_deg"], path + ".fovy_deg", "must be in (0, 180)");
-  c.fovy_rad = fovy * kDegToRad;
-  return c;
-}
 
 }  // namespace
 
@@ -119,14 +61,8 @@ CameraSpec DefaultCamera(const sim::Scenario& s) {
 
 std::vector<CameraSpec> ScenarioCameras(const sim::Scenario& s) {
   std::vector<CameraSpec> cameras{DefaultCamera(s)};
-  const YAML::Node section = sim::ScenarioSection(s, "cameras");
-  if (!section.IsDefined() || section.IsNull()) return cameras;
-  if (!section.IsMap()) Fail(s, section, "cameras", "expected a map from camera name to settings");
-  for (const auto& kv : section) {
-    const std::string name = kv.first.as<std::string>();
-    if (!IsPlainName(name)) Fail(s, kv.first, "cameras." + name, PlainNameRule());
-    CameraSpec c = ReadCamera(s, name, kv.second, "cameras." + name);
-    if (name == "default") {
+  for (const CameraSpec& c : s.cameras) {
+    if (c.name == "default") {
       cameras[0] = c;
     } else {
       cameras.push_back(c);

@@ -38,6 +38,7 @@ struct ImageSpec {
 struct DatasetSpec {
   std::vector<Range> ranges;  ///< sorted by key: the order in which they are drawn
   ImageSpec images;
+  bool has_section = false;   ///< whether the scenario has a dataset: section
 };
 
 /// Reads the `dataset:` section of scenario.text (an empty spec without one). Every range is

@@ -59,10 +59,6 @@ struct ExperimentOptions {
   SimulateOptions simulate;
 };
 
-/// The scenario's `pipeline:` section as a config (defaults without one). Throws InputError with
-/// the scenario file's line for a bad section.
-PipelineConfig ScenarioPipelineConfig(const Scenario& scenario);
-
 /// Robot `robot`'s (0 or 1) log of a simulated session as `kinecal calibrate` reads it: the RTDE
 /// CSV text (time stamps rounded to 1 us, angles to 1e-10 rad) parsed back, one row per packet.
 JointLog SessionLog(const SessionResult& session, int robot);

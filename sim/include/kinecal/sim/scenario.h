@@ -7,15 +7,14 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "kinecal/pipeline_config.h"
 #include "kinecal/robot_model.h"
 #include "kinecal/se3.h"
-
-namespace YAML {
-class Node;
-}
+#include "kinecal/solver.h"
 
 namespace kinecal::sim {
 
@@ -97,6 +96,19 @@ struct PhysicsSpec {
   double gravity_m_s2 = 9.81;
 };
 
+/// One orbit camera of the `cameras:` section, for kinecal::render (render/camera.h explains
+/// the geometry). Angles in rad, lengths in m.
+struct CameraSpec {
+  std::string name;
+  Eigen::Vector3d lookat_W = Eigen::Vector3d::Zero();  ///< used when lookat_body is empty
+  std::string lookat_body;                              ///< body name in the generated scene
+  double distance_m = 3.0;
+  double azimuth_rad = 0.0;
+  double elevation_rad = 0.0;
+  double fovy_rad = 0.785398163397448;  ///< 45 degrees
+  int line = 0;  ///< line of its entry in the scenario's cameras: section (0: not from a file)
+};
+
 struct Scenario {
   std::string source;               ///< the file it was read from
   std::string name;
@@ -105,11 +117,13 @@ struct Scenario {
   CouplerSpec coupler;
   OperatorSpec op;
   PhysicsSpec physics;
-  std::string pipeline_yaml;        ///< the `pipeline:` section as YAML text ("" if absent)
-  std::string method;               ///< the `method:` field ("" if absent)
-                                    ///< (`cameras:` and `dataset:` sections are accepted but
-                                    ///< read from `text` by kinecal::render and
-                                    ///< kinecal::dataset, see ScenarioSection)
+  PipelineConfig pipeline;          ///< the `pipeline:` section (the defaults if absent)
+  bool has_pipeline = false;        ///< whether the file has a `pipeline:` section
+  std::optional<Method> method;     ///< the `method:` field (absent: the caller's default)
+  std::vector<CameraSpec> cameras;  ///< the `cameras:` section, in file order (names plain)
+                                    ///< (the `dataset:` section is read from `text` by
+                                    ///< kinecal::dataset, which checks its ranges against
+                                    ///< the scenario)
   std::string text;                 ///< the YAML text it was parsed from (poses in the resolved
                                     ///< copy keep their written form, so they parse bit-exactly)
 };
@@ -120,11 +134,6 @@ Scenario LoadScenario(const std::string& path);
 /// The same from text; `source_name` is used in messages, `base_dir` to resolve paths.
 Scenario ParseScenario(const std::string& yaml, const std::string& source_name,
                        const std::string& base_dir);
-
-/// The top-level section `key` of scenario.text (e.g. "cameras", "dataset") as a YAML node with
-/// the file's line numbers in its marks; undefined when the section is absent. For the sections
-/// other libraries read (kinecal::render, kinecal::dataset). Throws InputError for invalid YAML.
-YAML::Node ScenarioSection(const Scenario& scenario, const std::string& key);
 
 /// The scenario as YAML that LoadScenario reads back to the same values (paths absolute, seed and
 /// the given true deviations included, so a run can be repeated exactly).

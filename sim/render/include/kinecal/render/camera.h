@@ -23,17 +23,8 @@
 
 namespace kinecal::render {
 
-/// One orbit camera. Angles in rad, lengths in m.
-struct CameraSpec {
-  std::string name;
-  Eigen::Vector3d lookat_W = Eigen::Vector3d::Zero();  ///< used when lookat_body is empty
-  std::string lookat_body;                              ///< body name in the generated scene
-  double distance_m = 3.0;
-  double azimuth_rad = 0.0;
-  double elevation_rad = 0.0;
-  double fovy_rad = 0.785398163397448;  ///< 45 degrees
-  int line = 0;  ///< line of its entry in the scenario's cameras: section (0: not from a file)
-};
+/// One orbit camera (read with the scenario: sim::Scenario::cameras).
+using CameraSpec = sim::CameraSpec;
 
 /// What a picture needs for vision: the pinhole model of an orbit camera in OpenCV's convention.
 /// Camera frame C: x right, y down, z forward (the viewing direction); pixel (u, v) = (column,
@@ -56,8 +47,7 @@ CameraModel OrbitCameraModel(const CameraSpec& camera, const Eigen::Vector3d& lo
 CameraSpec DefaultCamera(const sim::Scenario& scenario);
 
 /// The default camera followed by the scenario's cameras in file order (a scenario camera named
-/// "default" replaces the built-in one). Reads the `cameras:` section of scenario.text; throws
-/// InputError with file:line and the field for a malformed entry or an unknown key.
+/// "default" replaces the built-in one).
 std::vector<CameraSpec> ScenarioCameras(const sim::Scenario& scenario);
 
 /// The camera called `name`. Throws RenderError(kUnknownCamera) listing the available names.
