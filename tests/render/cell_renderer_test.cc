@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cstdint>
+#include <set>
+
 #include <stdexcept>
 
 #include "kinecal/render/png_io.h"
@@ -63,6 +67,17 @@ TEST(CellRenderer, SameStateGivesIdenticalPixels) {
   c.renderer->SetJointPositions(c.cell.home.q1, c.cell.home.q2);
   const Image b = c.renderer->Render(front);
   EXPECT_EQ(a.rgb, b.rgb);
+  // Not two blank frames: the picture has the floor, the arms and the frames in many colours,
+  // and moving a joint changes it.
+  std::set<std::array<std::uint8_t, 3>> colours;
+  for (std::size_t i = 0; i + 2 < a.rgb.size(); i += 3) {
+    colours.insert({a.rgb[i], a.rgb[i + 1], a.rgb[i + 2]});
+  }
+  EXPECT_GT(colours.size(), 50u);
+  Eigen::VectorXd q1 = c.cell.home.q1;
+  q1[0] += 0.3;
+  c.renderer->SetJointPositions(q1, c.cell.home.q2);
+  EXPECT_NE(c.renderer->Render(front).rgb, a.rgb);
 }
 
 // A renderer loaded with another cell (CellRenderer::Load, as kinecal dataset reuses one from

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "kinecal/sim/gravity_controller.h"
 #include "kinecal/sim/pair_simulator.h"
 #include "kinecal/sim/random.h"
 #include "kinecal/sim/sim_error.h"
@@ -70,6 +71,17 @@ TEST(Scene, ControllerModelLoads) {
   const std::string mjcf = BuildControllerMjcf(r, Eigen::Vector3d(0, 0, -9.81));
   EXPECT_NE(mjcf.find("gravity=\"0 0 -9.8100000000000005\""), std::string::npos);
   EXPECT_EQ(mjcf.find("weld"), std::string::npos);
+  // MuJoCo loads it, and its gravity torques are those of an arm: none about the vertical first
+  // axis, the shoulder holding the outstretched arm (the UR-10's links: well over 50 N m), and
+  // none at all in zero gravity.
+  GravityController controller(mjcf);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(6);  // UR zero: the arm stretched out horizontally
+  const Eigen::VectorXd tau = controller.Torque(q);
+  ASSERT_EQ(tau.size(), 6);
+  EXPECT_NEAR(tau[0], 0.0, 1e-9);
+  EXPECT_GT(std::abs(tau[1]), 50.0);
+  GravityController zero_g(BuildControllerMjcf(r, Eigen::Vector3d::Zero()));
+  EXPECT_NEAR(zero_g.Torque(q).norm(), 0.0, 1e-12);
 }
 
 TEST(Scene, MujocoRejectionIsATypedError) {

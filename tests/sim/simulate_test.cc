@@ -76,15 +76,28 @@ TEST_F(ShortRun, OperatorReachesTargets) {
   }
 }
 
-TEST_F(ShortRun, JointLimitsHeld) {
+// The operator plans targets whose joint values keep operator.joint_limit_margin from the limits
+// (MuJoCo only enforces the limits themselves): at rest on every target both arms keep at least
+// half of that margin (the rest is the reach tolerance).
+TEST_F(ShortRun, ArmsAtRestKeepThePlannedMarginFromTheJointLimits) {
   ASSERT_EQ(result_->status, SimStatus::kOk) << result_->message;
   const Cell cell = BuildCell(*scenario_);
+  const double margin = 0.5 * scenario_->op.joint_limit_margin_rad;
+  ASSERT_GT(margin, 0.0);
+  int checked = 0;
   for (const SessionResult* s : {&result_->calibration, &result_->evaluation}) {
-    for (const TrajectorySample& x : s->trajectory) {
-      ASSERT_TRUE(WithinLimits(cell.truth[0], x.q1, 0.0)) << "t = " << x.t;
-      ASSERT_TRUE(WithinLimits(cell.truth[1], x.q2, 0.0)) << "t = " << x.t;
+    for (const StationaryInterval& i : s->stationary) {
+      const TrajectorySample* last = nullptr;
+      for (const TrajectorySample& x : s->trajectory) {
+        if (x.t <= i.end_s + 1e-9) last = &x;
+      }
+      ASSERT_NE(last, nullptr);
+      EXPECT_TRUE(WithinLimits(cell.truth[0], last->q1, margin)) << s->name << " target " << i.target;
+      EXPECT_TRUE(WithinLimits(cell.truth[1], last->q2, margin)) << s->name << " target " << i.target;
+      ++checked;
     }
   }
+  EXPECT_GT(checked, 2);
 }
 
 TEST_F(ShortRun, LogsHaveTheConfiguredRateAndLatency) {
