@@ -18,6 +18,60 @@ std::vector<std::string> SplitCsvLine(std::string_view line) {
   return out;
 }
 
+std::string CsvQuote(std::string_view field) {
+  std::string clean(field);
+  for (char& c : clean) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  if (clean.find_first_of(",\"") == std::string::npos) return clean;
+  std::string out = "\"";
+  for (const char c : clean) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::vector<std::string> SplitQuotedCsvLine(std::string_view line) {
+  std::vector<std::string> out;
+  std::string cur;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cur += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cur += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      out.push_back(cur);
+      cur.clear();
+    } else if (c != '\n' && c != '\r') {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+bool ParseInteger(std::string_view field, long long* value) {
+  const char* end = field.data() + field.size();
+  const auto res = std::from_chars(field.data(), end, *value);
+  return !field.empty() && res.ec == std::errc() && res.ptr == end;
+}
+
+bool ParseUnsigned(std::string_view field, std::uint64_t* value) {
+  const char* end = field.data() + field.size();
+  const auto res = std::from_chars(field.data(), end, *value);
+  return !field.empty() && res.ec == std::errc() && res.ptr == end;
+}
+
 std::string Printable(std::string_view s) {
   std::string out;
   out.reserve(s.size());

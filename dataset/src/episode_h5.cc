@@ -175,18 +175,6 @@ void WriteParameters(hid_t episode, const std::vector<study::Override>& paramete
   study::h5::WriteAttribute(episode, "parameters", json.dump());
 }
 
-const char* StatusName(sim::SimStatus s) {
-  switch (s) {
-    case sim::SimStatus::kOk:
-      return "ok";
-    case sim::SimStatus::kPlanningFailed:
-      return "planning_failed";
-    case sim::SimStatus::kDiverged:
-      return "diverged";
-  }
-  return "unknown";
-}
-
 }  // namespace
 
 void WriteIntAttribute(hid_t obj, const std::string& name, std::int64_t value) {

@@ -96,8 +96,6 @@ ExperimentReport RunExperiment(const Scenario& scenario, const ExperimentOptions
   return rep;
 }
 
-namespace {
-
 const char* StatusName(ExperimentStatus s) {
   switch (s) {
     case ExperimentStatus::kOk: return "ok";
@@ -106,8 +104,10 @@ const char* StatusName(ExperimentStatus s) {
     case ExperimentStatus::kDegenerate: return "degenerate";
     case ExperimentStatus::kNotConverged: return "not_converged";
   }
-  return "?";
+  return "invalid";  // not an enumerator (every one is named above; -Wswitch checks)
 }
+
+namespace {
 
 nlohmann::json ErrorJson(const TruthError& e) {
   return {{"translation_mm", e.translation_mm}, {"rotation_deg", e.rotation_deg}};

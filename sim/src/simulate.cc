@@ -36,6 +36,15 @@ void CheckJointParams(const RobotSpec& r, int dof, int i) {
 
 }  // namespace
 
+const char* StatusName(SimStatus status) {
+  switch (status) {
+    case SimStatus::kOk: return "ok";
+    case SimStatus::kPlanningFailed: return "planning_failed";
+    case SimStatus::kDiverged: return "diverged";
+  }
+  return "invalid";  // not an enumerator (every one is named above; -Wswitch checks)
+}
+
 PlanningCell MakePlanningCell(const Cell& cell, const Scenario& s) {
   return PlanningCell{{&cell.truth[0], &cell.truth[1]},
                       {s.robots[0].T_W_M, s.robots[1].T_W_M},

@@ -1,6 +1,7 @@
 #include "kinecal/study/results_h5.h"
 
 #include "kinecal/study/h5.h"
+#include "kinecal/text.h"
 
 #include <cstdlib>
 #include <stdexcept>
@@ -50,9 +51,8 @@ class Writer {
 bool AllNumbers(const std::vector<std::string>& v, std::vector<double>* out) {
   out->clear();
   for (const std::string& s : v) {
-    char* end = nullptr;
-    const double x = std::strtod(s.c_str(), &end);
-    if (s.empty() || end != s.c_str() + s.size()) return false;
+    double x = 0.0;
+    if (!ParseFiniteDouble(s, &x)) return false;
     out->push_back(x);
   }
   return true;

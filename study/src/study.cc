@@ -42,18 +42,6 @@ double ThreadCpuSeconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-const char* StatusName(sim::ExperimentStatus s) {
-  using S = sim::ExperimentStatus;
-  switch (s) {
-    case S::kOk: return "ok";
-    case S::kBadScenario: return "bad_scenario";
-    case S::kDiverged: return "diverged";
-    case S::kDegenerate: return "degenerate";
-    case S::kNotConverged: return "not_converged";
-  }
-  return "error";
-}
-
 // Columns of the trial table a swept key must not shadow.
 bool IsReservedColumn(const std::string& key) {
   static const std::set<std::string> kFixed{"point", "trial", "seed", "status", "message",

@@ -14,26 +14,13 @@
 
 #include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
+#include "kinecal/text.h"
 
 namespace kinecal::study {
 namespace {
 
 constexpr int kFixedLeading = 2;   // point, trial
 constexpr int kFixedMiddle = 3;    // seed, status, message
-
-std::string Quote(const std::string& s) {
-  std::string clean = s;
-  for (char& c : clean) {
-    if (c == '\n' || c == '\r') c = ' ';
-  }
-  if (clean.find_first_of(",\"") == std::string::npos) return clean;
-  std::string out = "\"";
-  for (char c : clean) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
 
 std::string Number(double x) {
   if (std::isnan(x)) return "";
@@ -42,27 +29,25 @@ std::string Number(double x) {
   return buf;
 }
 
+// A number as Number writes it: "" for NaN (a failed trial's figures), inf and -inf as %g writes
+// them, any other finite number in full.
 bool ParseDouble(const std::string& s, double* x) {
   if (s.empty()) {
     *x = std::numeric_limits<double>::quiet_NaN();
     return true;
   }
-  char* end = nullptr;
-  *x = std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size();
-}
-
-bool ParseInt(const std::string& s, long long* x) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  *x = std::strtoll(s.c_str(), &end, 10);
-  return end == s.c_str() + s.size();
+  if (s == "inf" || s == "-inf") {
+    *x = s[0] == '-' ? -std::numeric_limits<double>::infinity()
+                     : std::numeric_limits<double>::infinity();
+    return true;
+  }
+  return ParseFiniteDouble(s, x);
 }
 
 std::string LineOf(const TrialRow& r, bool with_wall) {
   std::string out = std::to_string(r.point) + "," + std::to_string(r.trial);
-  for (const std::string& v : r.sweep) out += "," + Quote(v);
-  out += "," + std::to_string(r.seed) + "," + Quote(r.status) + "," + Quote(r.message);
+  for (const std::string& v : r.sweep) out += "," + CsvQuote(v);
+  out += "," + std::to_string(r.seed) + "," + CsvQuote(r.status) + "," + CsvQuote(r.message);
   for (double x : r.numbers) out += "," + Number(x);
   if (with_wall) out += "," + Number(r.sim_wall_s) + "," + Number(r.trial_wall_s);
   return out + "\n";
@@ -97,7 +82,7 @@ int NumberColumn(const std::string& name) {
 
 std::string CsvHeader(const std::vector<std::string>& sweep_keys) {
   std::string out = "point,trial";
-  for (const std::string& k : sweep_keys) out += "," + Quote(k);
+  for (const std::string& k : sweep_keys) out += "," + CsvQuote(k);
   out += ",seed,status,message";
   for (const std::string& n : NumberColumnNames()) out += "," + n;
   return out + ",sim_wall_s,trial_wall_s\n";
@@ -106,42 +91,15 @@ std::string CsvHeader(const std::vector<std::string>& sweep_keys) {
 std::string CsvLine(const TrialRow& row) { return LineOf(row, true); }
 std::string CsvLineWithoutWallTime(const TrialRow& row) { return LineOf(row, false); }
 
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        cur += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        cur += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      out.push_back(cur);
-      cur.clear();
-    } else if (c != '\n' && c != '\r') {
-      cur += c;
-    }
-  }
-  out.push_back(cur);
-  return out;
-}
 
 bool ParseCsvLine(const std::string& line, std::size_t n_sweep, TrialRow* row) {
-  const std::vector<std::string> f = SplitCsv(line);
+  const std::vector<std::string> f = SplitQuotedCsvLine(line);
   const std::size_t expected =
       kFixedLeading + n_sweep + kFixedMiddle + kNumberColumns + kWallColumns;
   if (f.size() != expected) return false;
   long long point = 0, trial = 0;
   constexpr long long kMaxIndex = std::numeric_limits<int>::max();
-  if (!ParseInt(f[0], &point) || !ParseInt(f[1], &trial) || point < 0 || trial < 0 ||
+  if (!ParseInteger(f[0], &point) || !ParseInteger(f[1], &trial) || point < 0 || trial < 0 ||
       point > kMaxIndex || trial > kMaxIndex) {
     return false;
   }
@@ -149,9 +107,7 @@ bool ParseCsvLine(const std::string& line, std::size_t n_sweep, TrialRow* row) {
   row->trial = static_cast<int>(trial);
   row->sweep.assign(f.begin() + kFixedLeading, f.begin() + kFixedLeading + n_sweep);
   std::size_t k = kFixedLeading + n_sweep;
-  char* end = nullptr;
-  row->seed = std::strtoull(f[k].c_str(), &end, 10);
-  if (f[k].empty() || end != f[k].c_str() + f[k].size()) return false;
+  if (!ParseUnsigned(f[k], &row->seed)) return false;
   row->status = f[k + 1];
   row->message = f[k + 2];
   if (row->status.empty()) return false;

@@ -33,6 +33,32 @@ TEST(TextTest, ParseFiniteDoubleAcceptsWholeNumbersOnly) {
   }
 }
 
+TEST(TextTest, QuotedCsvFieldsRoundTrip) {
+  const std::vector<std::string> fields{"plain", "a,b", "say \"hi\"", "", "two\nlines", "1e-3"};
+  std::string line;
+  for (std::size_t i = 0; i < fields.size(); ++i) line += (i ? "," : "") + CsvQuote(fields[i]);
+  EXPECT_EQ(line, "plain,\"a,b\",\"say \"\"hi\"\"\",,two lines,1e-3");
+  std::vector<std::string> back = fields;
+  back[4] = "two lines";
+  EXPECT_EQ(SplitQuotedCsvLine(line + "\n"), back);
+  EXPECT_EQ(SplitQuotedCsvLine(""), (std::vector<std::string>{""}));
+}
+
+TEST(TextTest, IntegersAreWholeDecimalFieldsInRange) {
+  long long i = 0;
+  EXPECT_TRUE(ParseInteger("-42", &i));
+  EXPECT_EQ(i, -42);
+  for (const char* bad : {"", " 1", "1 ", "+1", "1.0", "0x10", "99999999999999999999"}) {
+    EXPECT_FALSE(ParseInteger(bad, &i)) << bad;
+  }
+  std::uint64_t u = 0;
+  EXPECT_TRUE(ParseUnsigned("18446744073709551615", &u));
+  EXPECT_EQ(u, 18446744073709551615ull);
+  for (const char* bad : {"", "-1", "18446744073709551616", "7 "}) {
+    EXPECT_FALSE(ParseUnsigned(bad, &u)) << bad;
+  }
+}
+
 TEST(TextTest, IsPlainNameAcceptsOnlyNamesThatStayOneFileInTheFolder) {
   for (const char* good : {"front", "coupler_cam", "cam-2", "a.b", "A9", "x"}) {
     EXPECT_TRUE(IsPlainName(good)) << good;

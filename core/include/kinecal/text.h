@@ -2,6 +2,7 @@
 // calibration.conf, the CLI): one definition of a blank, of a field and of a number.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -48,6 +49,20 @@ int ForEachField(std::string_view line, bool comma_separated, Visit&& visit) {
 
 /// The fields of a line as ForEachField finds them, comma-separated when the line has a comma.
 std::vector<std::string> SplitCsvLine(std::string_view line);
+
+/// A CSV field as RFC 4180 writes it: as is, or in double quotes (quotes doubled) when it holds
+/// a comma or a quote; newlines become spaces, so that a record stays one line.
+std::string CsvQuote(std::string_view field);
+
+/// The fields of one record written with CsvQuote (quoted fields unquoted, "" as "; a trailing
+/// newline ignored). The inverse of joining CsvQuote'd fields with commas.
+std::vector<std::string> SplitQuotedCsvLine(std::string_view line);
+
+/// Parses the whole of `field` as a decimal integer (an optional leading '-' for the signed one),
+/// locale-independent; false for an empty field, blanks, signs where not allowed, trailing
+/// characters or a value out of range.
+bool ParseInteger(std::string_view field, long long* value);
+bool ParseUnsigned(std::string_view field, std::uint64_t* value);
 
 /// `s` with every control character (bytes 0x00-0x1f and 0x7f: NUL, newlines, escapes) written
 /// as \xNN, so that text echoed from an input prints as one visible line.

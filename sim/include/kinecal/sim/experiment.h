@@ -32,6 +32,10 @@ enum class ExperimentStatus {
   kNotConverged,  ///< the solver did not converge
 };
 
+/// The status as the outputs write it ("ok", "bad_scenario", "diverged", "degenerate",
+/// "not_converged"): the one list, used by result.json, the trial table and the datasets.
+const char* StatusName(ExperimentStatus status);
+
 struct ExperimentReport {
   ExperimentStatus status = ExperimentStatus::kOk;
   std::string message;

@@ -76,6 +76,9 @@ struct SessionResult {
 
 enum class SimStatus { kOk, kPlanningFailed, kDiverged };
 
+/// The status as the outputs write it ("ok", "planning_failed", "diverged").
+const char* StatusName(SimStatus status);
+
 struct SimulationResult {
   SimStatus status = SimStatus::kOk;
   std::string message;                ///< what went wrong, and when
