@@ -80,6 +80,9 @@ if(KINECAL_BUILD_SIM)
     endforeach()
     set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mj_existing}")
     add_subdirectory(sim)
+    # The utilities study and dataset share (base/): built with them, so that a core-only build
+    # needs neither HDF5 nor MuJoCo.
+    add_subdirectory(base)
     add_subdirectory(study)
     # MPI for `mpirun -np K kinecal montecarlo` (Debian: libopenmpi-dev openmpi-bin).
     set(KINECAL_USE_MPI OFF)

@@ -83,7 +83,7 @@ void PrintSummary(const study::FinishedStudy& fin) {
     const study::Quantiles& deg = p.errors.at("err_M_deg");
     std::printf("point %d%s%s: %d/%d ok, T_M1_M2 error median %.4g mm / %.4g deg, p90 %.4g mm / "
                 "%.4g deg\n",
-                p.point, p.sweep.empty() ? "" : " ", study::DescribeOverrides(p.sweep).c_str(),
+                p.point, p.sweep.empty() ? "" : " ", base::DescribeOverrides(p.sweep).c_str(),
                 p.ok, p.trials, mm.median, deg.median, mm.p90, deg.p90);
   }
   if (!fin.complete) {
@@ -157,8 +157,8 @@ RunFn AddMontecarloCommand(CLI::App& app) {
     spec.scenario_path = args->scenario;
     spec.trials = args->trials;
     spec.budget = args->budget;
-    for (const std::string& s : args->sweeps) spec.sweeps.push_back(study::ParseSweepArg(s));
-    for (const std::string& s : args->sets) spec.sets.push_back(study::ParseSetArg(s));
+    for (const std::string& s : args->sweeps) spec.sweeps.push_back(base::ParseSweepArg(s));
+    for (const std::string& s : args->sets) spec.sets.push_back(base::ParseSetArg(s));
     if (!args->shard.empty()) ParseShard(args->shard, &spec.shard_index, &spec.shard_count);
     study::StudyOptions options;
     options.jobs = JobsFromArg(args->jobs);

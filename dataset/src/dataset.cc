@@ -9,24 +9,24 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 
+#include "episode_h5.h"
+#include "h5.h"
 #include "kinecal/atomic_file.h"
+#include "kinecal/base/parallel.h"
+#include "kinecal/base/version.h"
 #include "kinecal/dataset/episode.h"
-#include "kinecal/dataset/episode_h5.h"
 #include "kinecal/dataset/ranges.h"
 #include "kinecal/input_error.h"
 #include "kinecal/output_lock.h"
 #include "kinecal/process.h"
 #include "kinecal/sim/experiment.h"
-#include "kinecal/study/h5.h"
-#include "kinecal/study/parallel.h"
-#include "kinecal/study/version.h"
 
 namespace kinecal::dataset {
 namespace {
 
 namespace fs = std::filesystem;
-using study::h5::Check;
-using study::h5::Handle;
+using base::h5::Check;
+using base::h5::Handle;
 using Clock = std::chrono::steady_clock;
 
 // Every HDF5 call of this file runs under this lock, so that correctness does not depend on the
@@ -48,7 +48,7 @@ std::string PartName(std::uint64_t k) { return "episode_" + GroupName(k) + ".h5"
 // What makes two runs the same dataset (everything but --jobs and --out).
 nlohmann::json Signature(const sim::Scenario& scenario, const DatasetOptions& o) {
   return {{"layout_version", kLayoutVersion},
-          {"kinecal_version", study::kVersion},
+          {"kinecal_version", base::kVersion},
           {"scenario", scenario.text},
           {"seed", scenario.seed},
           {"episodes", o.episodes},
@@ -62,7 +62,7 @@ bool FileSignature(const std::string& path, std::string* signature) {
   if (f < 0) return false;
   bool ok = false;
   try {
-    ok = study::h5::ReadAttribute(f, "signature", signature);
+    ok = base::h5::ReadAttribute(f, "signature", signature);
   } catch (const std::runtime_error&) {
     ok = false;
   }
@@ -71,8 +71,8 @@ bool FileSignature(const std::string& path, std::string* signature) {
 }
 
 void WritePart(const std::string& path, const Episode& ep, const std::string& signature) {
-  study::h5::WriteFileAtomic(path, [&](hid_t file) {
-    study::h5::WriteAttribute(file, "signature", signature);
+  base::h5::WriteFileAtomic(path, [&](hid_t file) {
+    base::h5::WriteAttribute(file, "signature", signature);
     WriteEpisode(file, "episode", ep);
   });
 }
@@ -87,19 +87,19 @@ void Assemble(const DatasetOptions& o, const sim::Scenario& scenario, const std:
   std::uintmax_t bytes = kAssemblyMarginBytes;
   for (const std::uint64_t k : indices) bytes += fs::file_size(parts / PartName(k));
   CheckRoomFor(o.out, bytes);
-  study::h5::WriteFileAtomic(o.out, [&](hid_t f) {
-    study::h5::WriteAttribute(f, "kinecal_version", study::kVersion);
+  base::h5::WriteFileAtomic(o.out, [&](hid_t f) {
+    base::h5::WriteAttribute(f, "kinecal_version", base::kVersion);
     WriteIntAttribute(f, "layout_version", kLayoutVersion);
-    study::h5::WriteAttribute(f, "scenario", scenario.text);
-    study::h5::WriteAttribute(f, "scenario_path", o.scenario_path);
+    base::h5::WriteAttribute(f, "scenario", scenario.text);
+    base::h5::WriteAttribute(f, "scenario_path", o.scenario_path);
     WriteUintAttribute(f, "seed", scenario.seed);
     WriteIntAttribute(f, "episodes", static_cast<std::int64_t>(o.episodes));
     WriteIntAttribute(f, "images", o.images ? 1 : 0);
-    study::h5::WriteAttribute(f, "episode_seed_rule", "TrialSeed(seed, 0, episode)");
-    study::h5::WriteAttribute(f, "regenerate",
-                              RegenerateCommand(o.scenario_path, o.episodes, o.images, "K", o.seed));
-    study::h5::WriteAttribute(f, "signature", signature);
-    Handle episodes(study::h5::CreateGroup(f, "episodes"), H5Gclose, "creating /episodes");
+    base::h5::WriteAttribute(f, "episode_seed_rule", "TrialSeed(seed, 0, episode)");
+    base::h5::WriteAttribute(f, "regenerate",
+                             RegenerateCommand(o.scenario_path, o.episodes, o.images, "K", o.seed));
+    base::h5::WriteAttribute(f, "signature", signature);
+    Handle episodes(base::h5::CreateGroup(f, "episodes"), H5Gclose, "creating /episodes");
     for (const std::uint64_t k : indices) {
       const std::string part = (parts / PartName(k)).string();
       Handle src(H5Fopen(part.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "opening " + part);
@@ -250,7 +250,7 @@ DatasetOutcome RunDataset(const DatasetOptions& o) {
     return o.stop_after < 0 || static_cast<std::int64_t>(outcome.run) < o.stop_after;
   };
   try {
-    study::ParallelFor(pending.size(), o.jobs, run_episode);
+    base::ParallelFor(pending.size(), o.jobs, run_episode);
   } catch (const InputError&) {
     // Bad input found by the first episodes: leave nothing behind if nothing was written.
     if (outcome.run + outcome.skipped == 0) fs::remove_all(parts);

@@ -1,4 +1,4 @@
-#include "kinecal/dataset/episode_h5.h"
+#include "episode_h5.h"
 
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
@@ -6,13 +6,13 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "kinecal/study/h5.h"
+#include "h5.h"
 
 namespace kinecal::dataset {
 namespace {
 
-using study::h5::Check;
-using study::h5::Handle;
+using base::h5::Check;
+using base::h5::Handle;
 
 constexpr int kDeflateLevel = 4;
 constexpr hsize_t kChunkElements = 65536;
@@ -57,7 +57,7 @@ void JointRows(hid_t g, const std::string& name, const std::vector<const Eigen::
 
 void WriteRobot(hid_t session, const std::string& name, const std::vector<sim::Packet>& packets,
                 const SampleTruth& truth, int dof) {
-  Handle g(study::h5::CreateGroup(session, name), H5Gclose, "creating " + name);
+  Handle g(base::h5::CreateGroup(session, name), H5Gclose, "creating " + name);
   std::vector<double> arrival, controller, sample;
   std::vector<const Eigen::VectorXd*> q, q_true;
   for (const sim::Packet& p : packets) {
@@ -77,7 +77,7 @@ void WriteRobot(hid_t session, const std::string& name, const std::vector<sim::P
 }
 
 void WriteImages(hid_t session, const SessionImages& images, const ImageSpec& spec) {
-  Handle g(study::h5::CreateGroup(session, "images"), H5Gclose, "creating images");
+  Handle g(base::h5::CreateGroup(session, "images"), H5Gclose, "creating images");
   Ints(g.get(), "pose", images.pose);
   Doubles(g.get(), "time_s", images.time_s);
   for (std::size_t c = 0; c < spec.cameras.size(); ++c) {
@@ -98,7 +98,7 @@ void WriteImages(hid_t session, const SessionImages& images, const ImageSpec& sp
 
 void WriteSession(hid_t episode, int s, const sim::SessionResult& result,
                   const EpisodeSession& labels, const Episode& ep) {
-  Handle g(study::h5::CreateGroup(episode, kSessionNames[s]), H5Gclose,
+  Handle g(base::h5::CreateGroup(episode, kSessionNames[s]), H5Gclose,
            std::string("creating ") + kSessionNames[s]);
   WriteIntAttribute(g.get(), "targets", static_cast<std::int64_t>(result.targets.size()));
   std::vector<int> pose;
@@ -115,8 +115,8 @@ void WriteSession(hid_t episode, int s, const sim::SessionResult& result,
     const int dof = result.packets[r].empty() ? 6 : static_cast<int>(result.packets[r][0].q.size());
     WriteRobot(g.get(), r == 0 ? "robot1" : "robot2", result.packets[r], labels.truth[r], dof);
   }
-  Handle p(study::h5::CreateGroup(g.get(), "pipeline"), H5Gclose, "creating pipeline");
-  study::h5::WriteAttribute(p.get(), "timeline", labels.pipeline_timeline);
+  Handle p(base::h5::CreateGroup(g.get(), "pipeline"), H5Gclose, "creating pipeline");
+  base::h5::WriteAttribute(p.get(), "timeline", labels.pipeline_timeline);
   Doubles(p.get(), "time_s", labels.pipeline.t);
   Ints(p.get(), "sample_index", labels.pipeline.source_index);
   Bytes(p.get(), "stationary", labels.pipeline.stationary);
@@ -158,21 +158,21 @@ bool NumericValue(const std::string& yaml, std::vector<double>* out) {
   }
 }
 
-void WriteParameters(hid_t episode, const std::vector<study::Override>& parameters) {
-  Handle g(study::h5::CreateGroup(episode, "parameters"), H5Gclose, "creating parameters");
+void WriteParameters(hid_t episode, const std::vector<base::Override>& parameters) {
+  Handle g(base::h5::CreateGroup(episode, "parameters"), H5Gclose, "creating parameters");
   nlohmann::json json = nlohmann::json::object();
-  for (const study::Override& o : parameters) {
+  for (const base::Override& o : parameters) {
     std::vector<double> x;
     if (NumericValue(o.value, &x)) {
       Doubles(g.get(), o.key, x);
       json[o.key] = x.size() == 1 && o.value.find('[') == std::string::npos ? nlohmann::json(x[0])
                                                                              : nlohmann::json(x);
     } else {
-      study::h5::WriteAttribute(g.get(), o.key, o.value);
+      base::h5::WriteAttribute(g.get(), o.key, o.value);
       json[o.key] = o.value;
     }
   }
-  study::h5::WriteAttribute(episode, "parameters", json.dump());
+  base::h5::WriteAttribute(episode, "parameters", json.dump());
 }
 
 const char* StatusName(sim::SimStatus s) {
@@ -207,7 +207,7 @@ void WriteArray(hid_t group, const std::string& name, hid_t file_type, hid_t mem
                 const std::vector<hsize_t>& dims, const void* data) {
   Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose,
                "dataspace for " + name);
-  Handle dcpl(study::h5::UntimedCreationList(H5P_DATASET_CREATE), H5Pclose,
+  Handle dcpl(base::h5::UntimedCreationList(H5P_DATASET_CREATE), H5Pclose,
               "dataset creation list");
   hsize_t elements = 1;
   for (const hsize_t d : dims) elements *= d;
@@ -229,13 +229,13 @@ void WriteArray(hid_t group, const std::string& name, hid_t file_type, hid_t mem
 }
 
 void WriteEpisode(hid_t parent, const std::string& name, const Episode& ep) {
-  Handle g(study::h5::CreateGroup(parent, name), H5Gclose, "creating episode " + name);
+  Handle g(base::h5::CreateGroup(parent, name), H5Gclose, "creating episode " + name);
   WriteIntAttribute(g.get(), "index", static_cast<std::int64_t>(ep.index));
   WriteUintAttribute(g.get(), "seed", ep.seed);
-  study::h5::WriteAttribute(g.get(), "status", StatusName(ep.sim.status));
-  study::h5::WriteAttribute(g.get(), "message", ep.sim.message);
+  base::h5::WriteAttribute(g.get(), "status", StatusName(ep.sim.status));
+  base::h5::WriteAttribute(g.get(), "message", ep.sim.message);
   WriteParameters(g.get(), ep.parameters);
-  Handle truth(study::h5::CreateGroup(g.get(), "truth"), H5Gclose, "creating truth");
+  Handle truth(base::h5::CreateGroup(g.get(), "truth"), H5Gclose, "creating truth");
   Doubles(truth.get(), "T_M1_M2", Matrix(ep.sim.T_M1_M2), {4, 4});
   Doubles(truth.get(), "T_E1_E2", Matrix(ep.sim.T_E1_E2), {4, 4});
   Doubles(truth.get(), "T_W_M1", Matrix(ep.sim.scenario.robots[0].T_W_M), {4, 4});

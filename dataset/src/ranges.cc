@@ -10,7 +10,7 @@
 
 #include "kinecal/input_error.h"
 #include "kinecal/sim/random.h"
-#include "kinecal/study/seed.h"
+#include "kinecal/base/seed.h"
 
 namespace kinecal::dataset {
 namespace {
@@ -188,7 +188,7 @@ DatasetSpec ParseDatasetSpec(const sim::Scenario& scenario) {
   for (auto& [key, range] : sorted) {
     try {
       for (const std::string& value : Probes(range)) {
-        const std::string text = study::ApplyOverrides(scenario.text, {{key, value}}, scenario.source);
+        const std::string text = base::ApplyOverrides(scenario.text, {{key, value}}, scenario.source);
         (void)sim::ParseScenario(text, scenario.source, BaseDir(scenario));
       }
     } catch (const InputError& e) {
@@ -205,14 +205,14 @@ DatasetSpec ParseDatasetSpec(const sim::Scenario& scenario) {
 }
 
 std::uint64_t EpisodeSeed(std::uint64_t scenario_seed, std::uint64_t episode) {
-  return study::TrialSeed(scenario_seed, 0, episode);
+  return base::TrialSeed(scenario_seed, 0, episode);
 }
 
-std::vector<study::Override> DrawParameters(const DatasetSpec& spec, std::uint64_t episode_seed) {
+std::vector<base::Override> DrawParameters(const DatasetSpec& spec, std::uint64_t episode_seed) {
   sim::Rng rng(episode_seed, "dataset/ranges");
-  std::vector<study::Override> out;
+  std::vector<base::Override> out;
   for (const Range& r : spec.ranges) {
-    study::Override o{r.key, ""};
+    base::Override o{r.key, ""};
     if (r.kind == Range::Kind::kChoice) {
       const std::size_t n = r.choices.size();
       const std::size_t k = std::min(n - 1, static_cast<std::size_t>(rng.Uniform() * n));
@@ -228,11 +228,11 @@ std::vector<study::Override> DrawParameters(const DatasetSpec& spec, std::uint64
 }
 
 sim::Scenario EpisodeScenario(const sim::Scenario& scenario,
-                              const std::vector<study::Override>& parameters,
+                              const std::vector<base::Override>& parameters,
                               std::uint64_t episode_seed) {
-  std::vector<study::Override> all = parameters;
+  std::vector<base::Override> all = parameters;
   all.push_back({"seed", std::to_string(episode_seed)});
-  const std::string text = study::ApplyOverrides(scenario.text, all, scenario.source);
+  const std::string text = base::ApplyOverrides(scenario.text, all, scenario.source);
   return sim::ParseScenario(text, scenario.source, BaseDir(scenario));
 }
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "kinecal/base/overrides.h"
 #include "kinecal/input_error.h"
-#include "kinecal/study/sweep.h"
 
 namespace kinecal::study {
 namespace {
@@ -61,16 +61,16 @@ std::vector<std::string> BudgetPointNames() {
 
 std::string BudgetScenario(const std::string& yaml_text, const std::string& point) {
   if (point == kAll) return yaml_text;
-  if (point == kNone) return RemoveKeys(yaml_text, KeysExcept(""));
+  if (point == kNone) return base::RemoveKeys(yaml_text, KeysExcept(""));
   for (const ErrorSource& s : ErrorSources()) {
-    if (s.name == point) return RemoveKeys(yaml_text, KeysExcept(point));
+    if (s.name == point) return base::RemoveKeys(yaml_text, KeysExcept(point));
   }
   throw InputError("--budget", 0, kBudgetKey, std::string(kBudgetKey) + ": unknown point '" + point + "'");
 }
 
 bool ScenarioHasSource(const std::string& yaml_text, const ErrorSource& source) {
   bool changed = false;
-  RemoveKeys(yaml_text, source.keys, &changed);
+  base::RemoveKeys(yaml_text, source.keys, &changed);
   return changed;
 }
 

@@ -11,30 +11,30 @@
 namespace kinecal::study {
 namespace {
 
-std::map<std::string, std::string> Coordinates(const std::vector<Override>& sweep) {
+std::map<std::string, std::string> Coordinates(const std::vector<base::Override>& sweep) {
   std::map<std::string, std::string> m;
-  for (const Override& o : sweep) m[o.key] = o.value;
+  for (const base::Override& o : sweep) m[o.key] = o.value;
   return m;
 }
 
 std::string Label(const PointSummary& p) {
-  return p.sweep.empty() ? std::string("scenario") : DescribeOverrides(p.sweep);
+  return p.sweep.empty() ? std::string("scenario") : base::DescribeOverrides(p.sweep);
 }
 
 bool EndsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-nlohmann::json SetsJson(const std::vector<Override>& sets) {
+nlohmann::json SetsJson(const std::vector<base::Override>& sets) {
   nlohmann::json j = nlohmann::json::array();
-  for (const Override& o : sets) j.push_back({{"key", o.key}, {"value", o.value}});
+  for (const base::Override& o : sets) j.push_back({{"key", o.key}, {"value", o.value}});
   return j;
 }
 
 }  // namespace
 
 nlohmann::json BaselineJson(const std::string& scenario, int trials,
-                            const std::vector<Override>& sets, const Tolerance& tol,
+                            const std::vector<base::Override>& sets, const Tolerance& tol,
                             const std::vector<PointSummary>& points) {
   nlohmann::json j;
   j["scenario"] = scenario;
@@ -88,19 +88,20 @@ Baseline ParseBaselineText(const std::string& text, const std::string& source) {
 Baseline ReadBaseline(const std::string& path) { return ParseBaselineText(ReadFile(path), path); }
 
 void CheckBaselineMatches(const Baseline& b, const std::string& scenario, int trials,
-                          const std::vector<Override>& sets, const std::string& source) {
+                          const std::vector<base::Override>& sets, const std::string& source) {
   if (b.scenario != scenario || b.trials != trials ||
-      DescribeOverrides(b.sets) != DescribeOverrides(sets)) {
+      base::DescribeOverrides(b.sets) != base::DescribeOverrides(sets)) {
     throw InputError(source, 0, "",
                      "the baseline is of another study (scenario '" + b.scenario + "', " +
-                         std::to_string(b.trials) + " trials, --set " + DescribeOverrides(b.sets) +
-                         "); this study: '" + scenario + "', " + std::to_string(trials) +
-                         " trials, --set " + DescribeOverrides(sets));
+                         std::to_string(b.trials) + " trials, --set " +
+                         base::DescribeOverrides(b.sets) + "); this study: '" + scenario + "', " +
+                         std::to_string(trials) + " trials, --set " +
+                         base::DescribeOverrides(sets));
   }
 }
 
 Comparison CompareWithBaseline(const Baseline& b, const std::string& scenario, int trials,
-                               const std::vector<Override>& sets,
+                               const std::vector<base::Override>& sets,
                                const std::vector<PointSummary>& current,
                                const std::string& source) {
   CheckBaselineMatches(b, scenario, trials, sets, source);

@@ -95,7 +95,8 @@ std::vector<std::pair<std::string, std::string>> WritePlotScript(
     double lo = INFINITY, hi = -INFINITY;
     const std::size_t series = per_point ? points.size() : 1;
     for (std::size_t p = 0; p < series; ++p) {
-      text += DataComment(per_point ? DescribeOverrides(points[p].sweep) : std::string("all points"));
+      text += DataComment(per_point ? base::DescribeOverrides(points[p].sweep)
+                                    : std::string("all points"));
       for (const TrialRow& r : rows) {
         if (!r.ok() || (per_point && static_cast<std::size_t>(r.point) != p)) continue;
         const double x = r.numbers[m];
@@ -118,9 +119,10 @@ std::vector<std::pair<std::string, std::string>> WritePlotScript(
     gp += "set style fill transparent solid 0.4 border -1\nplot ";
     for (std::size_t p = 0; p < series; ++p) {
       if (p > 0) gp += ", ";
-      const std::string title = per_point ? (points[p].sweep.empty() ? std::string("all trials")
-                                                                     : DescribeOverrides(points[p].sweep))
-                                          : std::string("all points");
+      const std::string title =
+          per_point ? (points[p].sweep.empty() ? std::string("all trials")
+                                               : base::DescribeOverrides(points[p].sweep))
+                    : std::string("all points");
       gp += GnuplotString(data) + " index " + std::to_string(p) +
             " using (bin($1)):(1.0) smooth frequency with boxes title " + GnuplotString(title);
     }
@@ -153,8 +155,8 @@ std::string WriteReport(const std::string& dir, const ReportInput& in,
   md += "- Trials per sweep point: " + std::to_string(in.trials) + "; rows: " +
         std::to_string(rows.size()) + " of " + std::to_string(in.expected) +
         (rows.size() == in.expected ? " (complete)" : " (INCOMPLETE: run the same command again)") + "\n";
-  if (!in.sets.empty()) md += "- Set: `" + DescribeOverrides(in.sets) + "`\n";
-  for (const SweepAxis& a : in.axes) {
+  if (!in.sets.empty()) md += "- Set: `" + base::DescribeOverrides(in.sets) + "`\n";
+  for (const base::SweepAxis& a : in.axes) {
     std::string values;
     for (const std::string& v : a.values) values += (values.empty() ? "" : ", ") + v;
     md += "- Swept: `" + a.key + "` = " + values + "\n";
@@ -162,14 +164,14 @@ std::string WriteReport(const std::string& dir, const ReportInput& in,
   md += "- Seeds: TrialSeed = SplitMix64(SplitMix64(SplitMix64(scenario seed) ^ point) ^ trial)\n";
   md += "- Errors are of the estimate against the simulator's truth, over the trials with status ok.\n\n";
   md += "## Per sweep point\n\n| point |";
-  for (const SweepAxis& a : in.axes) md += " " + a.key + " |";
+  for (const base::SweepAxis& a : in.axes) md += " " + a.key + " |";
   md += " trials | ok | failed | T_M1_M2 mm: median / p90 / p99 | T_M1_M2 deg: median / p90 / p99 |"
         " coupler mm: median / p90 | coupler deg: median / p90 |\n|---|";
   for (std::size_t i = 0; i < in.axes.size(); ++i) md += "---|";
   md += "---:|---:|---:|---:|---:|---:|---:|\n";
   for (const PointSummary& p : points) {
     md += "| " + std::to_string(p.point) + " |";
-    for (const Override& o : p.sweep) md += " " + o.value + " |";
+    for (const base::Override& o : p.sweep) md += " " + o.value + " |";
     const Quantiles& mm = p.errors.at("err_M_mm");
     const Quantiles& deg = p.errors.at("err_M_deg");
     const Quantiles& emm = p.errors.at("err_E_mm");

@@ -1,13 +1,14 @@
 #include "kinecal/study/results_h5.h"
 
-#include "kinecal/study/h5.h"
-
 #include <cstdlib>
 #include <stdexcept>
+
+#include "h5.h"
 
 namespace kinecal::study {
 namespace {
 
+namespace h5 = base::h5;
 using h5::Check;
 using h5::Handle;
 using h5::StringType;

@@ -15,15 +15,15 @@
 #include <thread>
 
 #include "kinecal/atomic_file.h"
+#include "kinecal/base/parallel.h"
+#include "kinecal/base/seed.h"
+#include "kinecal/base/version.h"
 #include "kinecal/input_error.h"
 #include "kinecal/output_lock.h"
 #include "kinecal/pipeline_config.h"
 #include "kinecal/sim/experiment.h"
-#include "kinecal/study/results_h5.h"
-#include "kinecal/study/seed.h"
-#include "kinecal/study/parallel.h"
 #include "kinecal/study/progress.h"
-#include "kinecal/study/version.h"
+#include "kinecal/study/results_h5.h"
 
 namespace kinecal::study {
 namespace {
@@ -69,7 +69,7 @@ std::string BaseDir(const std::string& path) {
 // Parses one point's scenario and checks what RunExperiment would only check later (the
 // pipeline section, the method), so that bad sweep values fail before the first trial.
 sim::Scenario ParsePoint(const std::string& text, const std::string& path,
-                         const std::vector<Override>& coords, const std::string& option) {
+                         const std::vector<base::Override>& coords, const std::string& option) {
   try {
     sim::Scenario s = sim::ParseScenario(text, path, BaseDir(path));
     YAML::Node root = YAML::Load(text);
@@ -83,40 +83,40 @@ sim::Scenario ParsePoint(const std::string& text, const std::string& path,
     if (coords.empty()) throw;
     const std::string field = coords.size() == 1 ? coords.front().key : "";
     throw InputError(option, 0, field,
-                     DescribeOverrides(coords) + ": " + e.what() +
+                     base::DescribeOverrides(coords) + ": " + e.what() +
                          " (line numbers refer to the scenario with the values applied)");
   }
 }
 
-nlohmann::json OverridesJson(const std::vector<Override>& v) {
+nlohmann::json OverridesJson(const std::vector<base::Override>& v) {
   nlohmann::json j = nlohmann::json::array();
-  for (const Override& o : v) j.push_back({{"key", o.key}, {"value", o.value}});
+  for (const base::Override& o : v) j.push_back({{"key", o.key}, {"value", o.value}});
   return j;
 }
 
-nlohmann::json AxesJson(const std::vector<SweepAxis>& axes) {
+nlohmann::json AxesJson(const std::vector<base::SweepAxis>& axes) {
   nlohmann::json j = nlohmann::json::array();
-  for (const SweepAxis& a : axes) j.push_back({{"key", a.key}, {"values", a.values}});
+  for (const base::SweepAxis& a : axes) j.push_back({{"key", a.key}, {"values", a.values}});
   return j;
 }
 
-std::vector<Override> OverridesFrom(const nlohmann::json& j) {
-  std::vector<Override> v;
+std::vector<base::Override> OverridesFrom(const nlohmann::json& j) {
+  std::vector<base::Override> v;
   for (const auto& o : j) v.push_back({o.at("key").get<std::string>(), o.at("value").get<std::string>()});
   return v;
 }
 
-std::vector<SweepAxis> AxesFrom(const nlohmann::json& j) {
-  std::vector<SweepAxis> v;
+std::vector<base::SweepAxis> AxesFrom(const nlohmann::json& j) {
+  std::vector<base::SweepAxis> v;
   for (const auto& a : j) {
     v.push_back({a.at("key").get<std::string>(), a.at("values").get<std::vector<std::string>>()});
   }
   return v;
 }
 
-std::vector<std::string> Keys(const std::vector<SweepAxis>& axes) {
+std::vector<std::string> Keys(const std::vector<base::SweepAxis>& axes) {
   std::vector<std::string> k;
-  for (const SweepAxis& a : axes) k.push_back(a.key);
+  for (const base::SweepAxis& a : axes) k.push_back(a.key);
   return k;
 }
 
@@ -127,8 +127,8 @@ struct StudyFile {
   int trials = 0;
   bool budget = false;
   int shard_index = 0, shard_count = 1;
-  std::vector<Override> sets;
-  std::vector<SweepAxis> axes;
+  std::vector<base::Override> sets;
+  std::vector<base::SweepAxis> axes;
 };
 
 StudyFile ReadStudyFile(const std::string& dir) {
@@ -210,7 +210,7 @@ StudyPlan PlanStudy(const StudySpec& spec) {
     throw InputError("--budget", 0, "", "--budget cannot be combined with --sweep (use --set)");
   }
   std::set<std::string> seen;
-  for (const SweepAxis& a : spec.sweeps) {
+  for (const base::SweepAxis& a : spec.sweeps) {
     if (a.key == kBudgetKey || IsReservedColumn(a.key)) {
       throw InputError("--sweep", 0, a.key, "'" + a.key + "' cannot be swept (a column of the trial table)");
     }
@@ -219,7 +219,7 @@ StudyPlan PlanStudy(const StudySpec& spec) {
   StudyPlan plan;
   plan.spec = spec;
   plan.scenario_text = ReadFile(spec.scenario_path);
-  plan.text_after_sets = ApplyOverrides(plan.scenario_text, spec.sets, "--set");
+  plan.text_after_sets = base::ApplyOverrides(plan.scenario_text, spec.sets, "--set");
   const sim::Scenario base = ParsePoint(plan.text_after_sets, spec.scenario_path, spec.sets, "--set");
   plan.scenario_name = base.name;
   plan.seed = base.seed;
@@ -228,12 +228,13 @@ StudyPlan PlanStudy(const StudySpec& spec) {
   } else {
     plan.axes = spec.sweeps;
   }
-  const std::size_t n_points = GridSize(plan.axes);
+  const std::size_t n_points = base::GridSize(plan.axes);
   if (n_points > kMaxSweepPoints) {
-    throw InputError("--sweep", 0, "", "at most " + std::to_string(kMaxSweepPoints) +
-                                           " sweep points (the grid of the --sweep values), got " +
-                                           (n_points == kGridTooLarge ? std::string("more")
-                                                                      : std::to_string(n_points)));
+    throw InputError(
+        "--sweep", 0, "",
+        "at most " + std::to_string(kMaxSweepPoints) +
+            " sweep points (the grid of the --sweep values), got " +
+            (n_points == base::kGridTooLarge ? std::string("more") : std::to_string(n_points)));
   }
   if (static_cast<long long>(n_points) * spec.trials > kMaxStudyTrials) {
     throw InputError("--trials", 0, "", "at most " + std::to_string(kMaxStudyTrials) +
@@ -242,15 +243,15 @@ StudyPlan PlanStudy(const StudySpec& spec) {
                                             std::to_string(spec.trials));
   }
   for (std::size_t p = 0; p < n_points; ++p) {
-    const std::vector<Override> coords = GridPoint(plan.axes, p);
+    const std::vector<base::Override> coords = base::GridPoint(plan.axes, p);
     std::string text;
     if (spec.budget) {
       text = BudgetScenario(plan.text_after_sets, coords.front().value);
     } else {
-      text = ApplyOverrides(plan.text_after_sets, coords, "--sweep");
+      text = base::ApplyOverrides(plan.text_after_sets, coords, "--sweep");
     }
-    plan.points.push_back(ParsePoint(text, spec.scenario_path, spec.budget ? std::vector<Override>{} : coords,
-                                     "--sweep"));
+    plan.points.push_back(ParsePoint(
+        text, spec.scenario_path, spec.budget ? std::vector<base::Override>{} : coords, "--sweep"));
   }
   plan.keys = ShardKeys(static_cast<int>(n_points), spec.trials, spec.shard_index, spec.shard_count);
   return plan;
@@ -261,8 +262,10 @@ TrialRow RunTrial(const StudyPlan& plan, int point, int trial) {
   TrialRow row;
   row.point = point;
   row.trial = trial;
-  for (const Override& o : GridPoint(plan.axes, static_cast<std::size_t>(point))) row.sweep.push_back(o.value);
-  row.seed = TrialSeed(plan.seed, static_cast<std::uint64_t>(point), static_cast<std::uint64_t>(trial));
+  for (const base::Override& o : base::GridPoint(plan.axes, static_cast<std::size_t>(point)))
+    row.sweep.push_back(o.value);
+  row.seed = base::TrialSeed(plan.seed, static_cast<std::uint64_t>(point),
+                             static_cast<std::uint64_t>(trial));
   try {
     sim::Scenario s = plan.points[static_cast<std::size_t>(point)];
     s.seed = row.seed;
@@ -282,7 +285,7 @@ TrialRow RunTrial(const StudyPlan& plan, int point, int trial) {
 
 nlohmann::json StudyJson(const StudyPlan& plan) {
   nlohmann::json j;
-  j["kinecal_version"] = kVersion;
+  j["kinecal_version"] = base::kVersion;
   j["scenario"] = plan.spec.scenario_path;
   j["scenario_name"] = plan.scenario_name;
   j["scenario_text"] = plan.scenario_text;
@@ -386,7 +389,7 @@ StudyOutcome RunStudy(const StudySpec& spec, const StudyOptions& options) {
     ++out.run;
     return true;
   };
-  ParallelFor(pending.size(), options.jobs, run_trial);
+  base::ParallelFor(pending.size(), options.jobs, run_trial);
   progress.Finish();
   if (!first_error.empty()) throw std::runtime_error(first_error);
   const auto t_finish = Clock::now();
@@ -424,7 +427,7 @@ FinishedStudy FinishStudy(const std::string& dir, const ReportOptions& report) {
                          }),
              rows.end());
   FinishedStudy fin;
-  const int n_points = static_cast<int>(GridSize(f.axes));
+  const int n_points = static_cast<int>(base::GridSize(f.axes));
   fin.expected = ShardKeys(n_points, f.trials, f.shard_index, f.shard_count).size();
   fin.complete = rows.size() == fin.expected;
   fin.points = Summarize(rows, f.axes);
@@ -438,14 +441,14 @@ FinishedStudy FinishStudy(const std::string& dir, const ReportOptions& report) {
                                {"trials", f.trials}, {"budget", f.budget},
                                {"shard", f.json.at("shard")}};
   WriteResultsH5((fs::path(dir) / "results.h5").string(), rows, keys,
-                 {{"kinecal_version", kVersion},
+                 {{"kinecal_version", base::kVersion},
                   {"scenario", f.scenario_path},
                   {"scenario_text", f.scenario_text},
                   {"sweep_spec", sweep_spec.dump()},
                   {"seed_rule", f.json.at("seed_rule").get<std::string>()}});
 
   nlohmann::json& s = fin.summary;
-  s["kinecal_version"] = kVersion;
+  s["kinecal_version"] = base::kVersion;
   s["scenario"] = f.scenario_name;
   s["trials"] = f.trials;
   s["sets"] = f.json.at("sets");
@@ -464,7 +467,7 @@ FinishedStudy FinishStudy(const std::string& dir, const ReportOptions& report) {
   in.axes = f.axes;
   in.expected = fin.expected;
   if (f.budget) {
-    const std::string text_after_sets = ApplyOverrides(f.scenario_text, f.sets, "--set");
+    const std::string text_after_sets = base::ApplyOverrides(f.scenario_text, f.sets, "--set");
     const BudgetTable table = MakeBudgetTable(fin.points, text_after_sets);
     s["budget"] = ToJson(table);
     in.budget_markdown = BudgetMarkdown(table);

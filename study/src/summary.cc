@@ -28,14 +28,14 @@ const std::vector<std::string>& SummaryColumns() {
 }
 
 std::vector<PointSummary> Summarize(const std::vector<TrialRow>& rows,
-                                    const std::vector<SweepAxis>& axes) {
+                                    const std::vector<base::SweepAxis>& axes) {
   constexpr double kP90 = 0.90, kP99 = 0.99, kMedian = 0.5;
-  const std::size_t n_points = GridSize(axes);
+  const std::size_t n_points = base::GridSize(axes);
   std::vector<PointSummary> out(n_points);
   std::vector<std::map<std::string, std::vector<double>>> values(n_points);
   for (std::size_t p = 0; p < n_points; ++p) {
     out[p].point = static_cast<int>(p);
-    out[p].sweep = GridPoint(axes, p);
+    out[p].sweep = base::GridPoint(axes, p);
   }
   for (const TrialRow& r : rows) {
     if (r.point < 0 || static_cast<std::size_t>(r.point) >= n_points) continue;
@@ -74,7 +74,7 @@ nlohmann::json ToJson(const PointSummary& s) {
   nlohmann::json j;
   j["point"] = s.point;
   j["sweep"] = nlohmann::json::object();
-  for (const Override& o : s.sweep) j["sweep"][o.key] = o.value;
+  for (const base::Override& o : s.sweep) j["sweep"][o.key] = o.value;
   j["trials"] = s.trials;
   j["ok"] = s.ok;
   j["failed"] = s.failed;

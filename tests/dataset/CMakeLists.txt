@@ -1,9 +1,13 @@
 # dataset tests: one file per dataset/src file, label `dataset` (plus `sim` where episodes are
 # simulated). Episodes use scenarios/dataset_ur10_pair.yaml: a few poses per session.
 kinecal_test(ranges_test ranges_test.cc LIBS kinecal::dataset yaml-cpp LABELS "dataset;unit")
-foreach(name episode episode_h5 dataset)
-  kinecal_test(${name}_test ${name}_test.cc LIBS kinecal::dataset LABELS "dataset;sim")
+kinecal_test(episode_test episode_test.cc LIBS kinecal::dataset LABELS "dataset;sim")
+# These read the HDF5 file back with base's internal helpers (kinecal_base_h5); episode_h5_test
+# tests dataset's private episode_h5.h.
+foreach(name episode_h5 dataset)
+  kinecal_test(${name}_test ${name}_test.cc LIBS kinecal::dataset kinecal_base_h5 LABELS "dataset;sim")
 endforeach()
+target_include_directories(episode_h5_test PRIVATE ${PROJECT_SOURCE_DIR}/dataset/src)
 # The dataset read the way its users read it: Debian's python3-h5py (scripts/install-deps), with
 # /usr/bin/python3, not whatever python3 comes first on PATH.
 find_program(KINECAL_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)

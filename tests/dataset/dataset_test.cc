@@ -8,9 +8,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "h5.h"
 #include "kinecal/input_error.h"
 #include "kinecal/output_lock.h"
-#include "kinecal/study/h5.h"
 #include "kinecal_testing.h"
 
 namespace kinecal::dataset {
@@ -146,7 +146,7 @@ struct SeedAttributes {
 };
 
 SeedAttributes ReadSeeds(const std::string& path) {
-  using study::h5::Handle;
+  using base::h5::Handle;
   SeedAttributes out;
   Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "opening " + path);
   Handle seed(H5Aopen(f.get(), "seed", H5P_DEFAULT), H5Aclose, "seed");
@@ -154,7 +154,7 @@ SeedAttributes ReadSeeds(const std::string& path) {
   Handle ep(H5Gopen2(f.get(), "episodes/000000", H5P_DEFAULT), H5Gclose, "episode 0");
   Handle ep_seed(H5Aopen(ep.get(), "seed", H5P_DEFAULT), H5Aclose, "episode seed");
   H5Aread(ep_seed.get(), H5T_NATIVE_UINT64, &out.episode_seed);
-  study::h5::ReadAttribute(f.get(), "regenerate", &out.regenerate);
+  base::h5::ReadAttribute(f.get(), "regenerate", &out.regenerate);
   return out;
 }
 

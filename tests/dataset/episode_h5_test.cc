@@ -1,17 +1,17 @@
 // Tests of the HDF5 layout of one episode (docs/dataset.md), on a small hand-made episode.
-#include "kinecal/dataset/episode_h5.h"
+#include "episode_h5.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cstdio>
 
-#include "kinecal/study/h5.h"
+#include "h5.h"
 
 namespace kinecal::dataset {
 namespace {
 
-using study::h5::Handle;
+using base::h5::Handle;
 
 // An episode with n packets per robot and session, one stationary interval, two pictures.
 Episode MakeEpisode(std::size_t n) {
@@ -165,15 +165,15 @@ TEST_F(EpisodeH5Test, TruthParametersPipelineAndImages) {
             (std::vector<double>{1.4, 0.01, 0}));
   Handle ep(H5Gopen2(f.get(), "000012", H5P_DEFAULT), H5Gclose, "episode");
   std::string value;
-  ASSERT_TRUE(study::h5::ReadAttribute(ep.get(), "parameters", &value));
+  ASSERT_TRUE(base::h5::ReadAttribute(ep.get(), "parameters", &value));
   EXPECT_EQ(value,
             R"({"method":"park_martin","operator.calibration":7.0,"robots.1.base.translation_m":[1.4,0.01,0.0]})");
   // A value that is no number (a choice of names) is a string attribute of parameters/.
   Handle parameters(H5Gopen2(ep.get(), "parameters", H5P_DEFAULT), H5Gclose, "parameters");
-  ASSERT_TRUE(study::h5::ReadAttribute(parameters.get(), "method", &value));
+  ASSERT_TRUE(base::h5::ReadAttribute(parameters.get(), "method", &value));
   EXPECT_EQ(value, "park_martin");
   EXPECT_LE(H5Lexists(parameters.get(), "method", H5P_DEFAULT), 0) << "not also a dataset";
-  ASSERT_TRUE(study::h5::ReadAttribute(ep.get(), "status", &value));
+  ASSERT_TRUE(base::h5::ReadAttribute(ep.get(), "status", &value));
   EXPECT_EQ(value, "ok");
   std::uint64_t seed = 0;
   Handle attr(H5Aopen(ep.get(), "seed", H5P_DEFAULT), H5Aclose, "seed");
@@ -209,9 +209,9 @@ TEST(WriteEpisode, AFailedSimulationKeepsItsStatusAndTruthOnly) {
   Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open");
   Handle g(H5Gopen2(f.get(), "e", H5P_DEFAULT), H5Gclose, "e");
   std::string value;
-  ASSERT_TRUE(study::h5::ReadAttribute(g.get(), "status", &value));
+  ASSERT_TRUE(base::h5::ReadAttribute(g.get(), "status", &value));
   EXPECT_EQ(value, "diverged");
-  ASSERT_TRUE(study::h5::ReadAttribute(g.get(), "message", &value));
+  ASSERT_TRUE(base::h5::ReadAttribute(g.get(), "message", &value));
   EXPECT_EQ(value, ep.sim.message);
   EXPECT_GT(H5Lexists(g.get(), "truth", H5P_DEFAULT), 0);
   EXPECT_EQ(H5Lexists(g.get(), "calibration", H5P_DEFAULT), 0);

@@ -62,7 +62,7 @@ TEST_F(EpisodeTest, RunsWithTheDrawnParametersAndItsOwnSeed) {
   EXPECT_EQ(ep.seed, EpisodeSeed(scenario_->seed, 1));
   EXPECT_EQ(ep.sim.scenario.seed, ep.seed);
   EXPECT_EQ(ep.parameters.size(), spec_->ranges.size());
-  for (const study::Override& o : ep.parameters) {
+  for (const base::Override& o : ep.parameters) {
     if (o.key == "operator.calibration") {
       EXPECT_EQ(static_cast<int>(ep.sim.calibration.targets.size()), std::stoi(o.value));
     }

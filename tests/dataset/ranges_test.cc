@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <set>
 
+#include "kinecal/base/seed.h"
 #include "kinecal/input_error.h"
-#include "kinecal/study/seed.h"
 #include "kinecal_testing.h"
 
 namespace kinecal::dataset {
@@ -138,7 +138,7 @@ TEST(ParseDatasetSpec, ARangeGivenTwiceIsRefused) {
 }
 
 TEST(EpisodeSeed, IsTheMontecarloTrialSeedOfPointZero) {
-  EXPECT_EQ(EpisodeSeed(7, 3), study::TrialSeed(7, 0, 3));
+  EXPECT_EQ(EpisodeSeed(7, 3), base::TrialSeed(7, 0, 3));
   EXPECT_NE(EpisodeSeed(7, 3), EpisodeSeed(7, 4));
 }
 
@@ -149,7 +149,7 @@ TEST(DrawParameters, StaysInsideTheRangesAndRepeatsPerSeed) {
   std::set<std::string> first_values;
   for (std::uint64_t e = 0; e < 40; ++e) {
     const std::uint64_t seed = EpisodeSeed(s.seed, e);
-    const std::vector<study::Override> p = DrawParameters(spec, seed);
+    const std::vector<base::Override> p = DrawParameters(spec, seed);
     EXPECT_EQ(p.size(), spec.ranges.size());
     for (std::size_t i = 0; i < p.size(); ++i) {
       const Range& r = spec.ranges[i];
@@ -166,7 +166,7 @@ TEST(DrawParameters, StaysInsideTheRangesAndRepeatsPerSeed) {
       }
     }
     first_values.insert(p.front().value);
-    const std::vector<study::Override> again = DrawParameters(spec, seed);
+    const std::vector<base::Override> again = DrawParameters(spec, seed);
     for (std::size_t i = 0; i < p.size(); ++i) EXPECT_EQ(again[i].value, p[i].value);
   }
   EXPECT_EQ(calibration_values, (std::set<std::string>{"5", "6", "7"}));
@@ -177,11 +177,11 @@ TEST(EpisodeScenario, AppliesTheDrawnValuesAndTheEpisodeSeed) {
   const sim::Scenario s = sim::LoadScenario(ScenarioPath());
   const DatasetSpec spec = ParseDatasetSpec(s);
   const std::uint64_t seed = EpisodeSeed(s.seed, 5);
-  const std::vector<study::Override> p = DrawParameters(spec, seed);
+  const std::vector<base::Override> p = DrawParameters(spec, seed);
   const sim::Scenario e = EpisodeScenario(s, p, seed);
   EXPECT_EQ(e.seed, seed);
   EXPECT_EQ(e.source, s.source);
-  for (const study::Override& o : p) {
+  for (const base::Override& o : p) {
     if (o.key == "robots.0.sampling.latency_s") {
       EXPECT_EQ(e.robots[0].sampling.latency_s, std::stod(o.value)) << "parsed back exactly";
     }

@@ -11,11 +11,11 @@
 #include <fstream>
 #include <set>
 
+#include "h5_testing.h"
 #include "kinecal/atomic_file.h"
+#include "kinecal/base/seed.h"
 #include "kinecal/input_error.h"
 #include "kinecal/output_lock.h"
-#include "kinecal/study/seed.h"
-#include "h5_testing.h"
 #include "study_testing.h"
 
 namespace kinecal::study {
@@ -30,7 +30,7 @@ StudySpec Spec(const std::string& scenario) {
   StudySpec spec;
   spec.scenario_path = scenario;
   spec.trials = kTrials;
-  spec.sweeps = {ParseSweepArg("pipeline.solve.min_poses=6,50")};
+  spec.sweeps = {base::ParseSweepArg("pipeline.solve.min_poses=6,50")};
   return spec;
 }
 
@@ -92,7 +92,7 @@ TEST(Study, AnUnreachableHomeIsABadScenarioRow) {
   StudySpec spec;
   spec.scenario_path = testing::ShortPaperScenario(dir);
   spec.trials = 1;
-  spec.sets = {ParseSetArg("operator.home.translation_m=[3.7, 0, 0.5]")};
+  spec.sets = {base::ParseSetArg("operator.home.translation_m=[3.7, 0, 0.5]")};
   const StudyOutcome out = RunStudy(spec, Options(dir + "/s", 1));
   ASSERT_EQ(out.finished.rows.size(), 1u);
   EXPECT_EQ(out.finished.rows[0].status, "bad_scenario");
@@ -116,7 +116,7 @@ TEST(Study, SameResultsWithOneAndTwoJobsAndFailedTrialsAreRows) {
   ASSERT_EQ(rows.size(), 4u);
   const std::uint64_t seed = PlanStudy(Spec(scenario)).seed;
   for (const TrialRow& r : rows) {
-    EXPECT_EQ(r.seed, TrialSeed(seed, r.point, r.trial));
+    EXPECT_EQ(r.seed, base::TrialSeed(seed, r.point, r.trial));
     if (r.point == 0) {
       EXPECT_EQ(r.status, "ok") << r.message;
       EXPECT_GT(r.numbers[NumberColumn("err_M_mm")], 0.0);
@@ -245,7 +245,7 @@ TEST(Study, BudgetRunsEachSourceAloneAndReportsShares) {
   for (const auto& s : b.at("sources")) share += s.at("share_mm").get<double>();
   EXPECT_NEAR(share, 1.0, 1e-9);
   EXPECT_NE(ReadFile(dir + "/b/report.md").find("## Error budget"), std::string::npos);
-  spec.sweeps = {ParseSweepArg("operator.dwell_s=0.6,0.8")};
+  spec.sweeps = {base::ParseSweepArg("operator.dwell_s=0.6,0.8")};
   EXPECT_THROW(PlanStudy(spec), InputError);
 }
 
@@ -254,7 +254,7 @@ TEST(Study, SweepErrorsNameTheKeyBeforeAnyTrial) {
   StudySpec spec;
   spec.scenario_path = testing::ShortPaperScenario(dir);
   auto error_of = [&](const std::string& sweep) -> std::string {
-    spec.sweeps = {ParseSweepArg(sweep)};
+    spec.sweeps = {base::ParseSweepArg(sweep)};
     try {
       PlanStudy(spec);
     } catch (const InputError& e) {

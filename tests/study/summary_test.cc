@@ -32,7 +32,7 @@ TEST(Percentile, EdgeCases) {
 }
 
 TEST(Summarize, CountsFailuresAndUsesOnlyOkRows) {
-  const std::vector<SweepAxis> axes{{"k", {"a", "b"}}};
+  const std::vector<base::SweepAxis> axes{{"k", {"a", "b"}}};
   std::vector<TrialRow> rows;
   for (int t = 0; t < 4; ++t) {
     TrialRow r;

@@ -15,7 +15,7 @@
 
 namespace kinecal {
 
-/// What WriteFileAtomic (and study::h5::WriteFileAtomic) append to the target's path for the
+/// What WriteFileAtomic (and base::h5::WriteFileAtomic) append to the target's path for the
 /// mkstemp pattern of its temporary file.
 constexpr const char* kTemporarySuffix = ".tmp-XXXXXX";
 

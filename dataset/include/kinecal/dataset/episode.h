@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "kinecal/base/overrides.h"
 #include "kinecal/dataset/ranges.h"
 #include "kinecal/pipeline.h"
 #include "kinecal/sim/simulate.h"
-#include "kinecal/study/sweep.h"
 
 namespace kinecal::dataset {
 
@@ -54,7 +54,7 @@ struct EpisodeSession {
 struct Episode {
   std::uint64_t index = 0;
   std::uint64_t seed = 0;                    ///< EpisodeSeed(scenario seed, index)
-  std::vector<study::Override> parameters;   ///< drawn, in range order
+  std::vector<base::Override> parameters;    ///< drawn, in range order
   sim::SimulationResult sim;                 ///< logs and truth (sim.status: ok or not)
   std::array<EpisodeSession, 2> sessions;    ///< calibration, evaluation (when sim is ok)
   bool with_images = false;

@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "kinecal/base/overrides.h"
 #include "kinecal/sim/scenario.h"
-#include "kinecal/study/sweep.h"
 
 namespace kinecal::dataset {
 
@@ -48,19 +48,19 @@ struct DatasetSpec {
 /// exist or may not be drawn (seed, dataset.*).
 DatasetSpec ParseDatasetSpec(const sim::Scenario& scenario);
 
-/// The seed of episode `episode`: study::TrialSeed(scenario_seed, 0, episode), the rule of
+/// The seed of episode `episode`: base::TrialSeed(scenario_seed, 0, episode), the rule of
 /// kinecal montecarlo's trials.
 std::uint64_t EpisodeSeed(std::uint64_t scenario_seed, std::uint64_t episode);
 
 /// One value per range, in spec order, drawn from sim::Rng(episode_seed, "dataset/ranges"); the
 /// values are YAML text (numbers printed with 17 significant digits, so they parse back exactly).
-std::vector<study::Override> DrawParameters(const DatasetSpec& spec, std::uint64_t episode_seed);
+std::vector<base::Override> DrawParameters(const DatasetSpec& spec, std::uint64_t episode_seed);
 
 /// The scenario of one episode: the drawn parameters applied to scenario.text, `seed` set to the
 /// episode seed (so the DH deviations, the operator's targets and the sensor noise are drawn from
 /// it too), parsed again with the scenario's file name and directory.
 sim::Scenario EpisodeScenario(const sim::Scenario& scenario,
-                              const std::vector<study::Override>& parameters,
+                              const std::vector<base::Override>& parameters,
                               std::uint64_t episode_seed);
 
 }  // namespace kinecal::dataset

@@ -8,8 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "kinecal/base/overrides.h"
 #include "kinecal/study/summary.h"
-#include "kinecal/study/sweep.h"
 
 namespace kinecal::study {
 
@@ -27,14 +27,14 @@ struct Tolerance {
 struct Baseline {
   std::string scenario;          ///< scenario name
   int trials = 0;
-  std::vector<Override> sets;    ///< the --set overrides of the study
+  std::vector<base::Override> sets;  ///< the --set overrides of the study
   Tolerance tolerance;
   std::vector<PointSummary> points;
 };
 
 /// The baseline JSON for a study's summary (what --write-baseline writes).
 nlohmann::json BaselineJson(const std::string& scenario, int trials,
-                            const std::vector<Override>& sets, const Tolerance& tolerance,
+                            const std::vector<base::Override>& sets, const Tolerance& tolerance,
                             const std::vector<PointSummary>& points);
 /// Parses a baseline file's JSON. Throws InputError naming `source` and the field.
 Baseline ParseBaseline(const nlohmann::json& j, const std::string& source);
@@ -54,13 +54,13 @@ struct Comparison {
 /// Throws InputError naming `source` unless the baseline was made from a study of this scenario
 /// name, trial count and --set overrides (checked before a study runs, and again by Compare).
 void CheckBaselineMatches(const Baseline& baseline, const std::string& scenario, int trials,
-                          const std::vector<Override>& sets, const std::string& source);
+                          const std::vector<base::Override>& sets, const std::string& source);
 
 /// Compares the current study's points with the baseline's, matching points by their sweep
 /// coordinates (a baseline point the study lacks counts as worse). Throws InputError naming
 /// `source` when the study is not the baseline's (other scenario, trials or --set overrides).
 Comparison CompareWithBaseline(const Baseline& baseline, const std::string& scenario, int trials,
-                               const std::vector<Override>& sets,
+                               const std::vector<base::Override>& sets,
                                const std::vector<PointSummary>& current,
                                const std::string& source);
 

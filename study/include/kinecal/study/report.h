@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "kinecal/base/overrides.h"
 #include "kinecal/process.h"
 #include "kinecal/study/summary.h"
-#include "kinecal/study/sweep.h"
 #include "kinecal/study/trial_table.h"
 
 namespace kinecal::study {
@@ -24,8 +24,8 @@ struct ReportInput {
   std::string scenario_name;
   std::string scenario_path;
   int trials = 0;
-  std::vector<Override> sets;
-  std::vector<SweepAxis> axes;
+  std::vector<base::Override> sets;
+  std::vector<base::SweepAxis> axes;
   std::size_t expected = 0;
   std::string budget_markdown;  ///< empty unless a --budget study
 };

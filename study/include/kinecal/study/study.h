@@ -18,11 +18,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "kinecal/base/overrides.h"
 #include "kinecal/sim/scenario.h"
 #include "kinecal/study/budget.h"
 #include "kinecal/study/report.h"
 #include "kinecal/study/summary.h"
-#include "kinecal/study/sweep.h"
 #include "kinecal/study/trial_table.h"
 
 namespace kinecal::study {
@@ -36,8 +36,8 @@ inline constexpr long long kMaxStudyTrials = 10000000;
 /// What a study is: everything that determines its rows (not how it is run).
 struct StudySpec {
   std::string scenario_path;
-  std::vector<Override> sets;      ///< --set KEY=VALUE, applied before the sweep
-  std::vector<SweepAxis> sweeps;   ///< --sweep, forming a grid (last one fastest)
+  std::vector<base::Override> sets;  ///< --set KEY=VALUE, applied before the sweep
+  std::vector<base::SweepAxis> sweeps;  ///< --sweep, forming a grid (last one fastest)
   int trials = 1;                  ///< per sweep point
   bool budget = false;             ///< --budget: the sweep is over error sources (no --sweep)
   int shard_index = 0;             ///< --shard I/N: trials with (point * trials + trial) % N == I
@@ -51,7 +51,7 @@ struct StudyPlan {
   std::string text_after_sets;     ///< with --set applied
   std::string scenario_name;
   std::uint64_t seed = 0;          ///< the scenario seed (after --set) that trial seeds derive from
-  std::vector<SweepAxis> axes;     ///< the effective sweep (the budget axis for --budget)
+  std::vector<base::SweepAxis> axes;  ///< the effective sweep (the budget axis for --budget)
   std::vector<sim::Scenario> points;
   /// This shard's (point, trial) keys in (point, trial) order.
   std::vector<std::pair<int, int>> keys;

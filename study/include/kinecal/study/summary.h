@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "kinecal/study/sweep.h"
+#include "kinecal/base/overrides.h"
 #include "kinecal/study/trial_table.h"
 
 namespace kinecal::study {
@@ -29,7 +29,7 @@ const std::vector<std::string>& SummaryColumns();
 
 struct PointSummary {
   int point = 0;
-  std::vector<Override> sweep;               ///< the point's coordinates
+  std::vector<base::Override> sweep;         ///< the point's coordinates
   int trials = 0;                            ///< rows present
   int ok = 0;
   int failed = 0;                            ///< rows with status != ok
@@ -39,7 +39,7 @@ struct PointSummary {
 
 /// Summaries of every point 0 .. n_points-1 (points without rows have trials == 0).
 std::vector<PointSummary> Summarize(const std::vector<TrialRow>& rows,
-                                    const std::vector<SweepAxis>& axes);
+                                    const std::vector<base::SweepAxis>& axes);
 
 nlohmann::json ToJson(const PointSummary& s);
 /// Parses ToJson's form back (for baselines). Throws InputError naming `source`.

@@ -1,5 +1,5 @@
 // Tests of the worker pool shared by kinecal montecarlo and kinecal dataset.
-#include "kinecal/study/parallel.h"
+#include "kinecal/base/parallel.h"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <thread>
 
-namespace kinecal::study {
+namespace kinecal::base {
 namespace {
 
 TEST(ParallelFor, RunsEveryItemOnceOnUpToJobsThreads) {
@@ -71,4 +71,4 @@ TEST(ParallelFor, TheFirstExceptionIsRethrownAfterTheThreadsFinish) {
 }
 
 }  // namespace
-}  // namespace kinecal::study
+}  // namespace kinecal::base

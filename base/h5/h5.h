@@ -1,7 +1,8 @@
 // Small helpers over the HDF5 C API shared by results.h5 (study) and the training datasets
 // (kinecal::dataset): owned handles, error checks, UTF-8 string attributes, and creation property
 // lists with object time stamps off, so that the same content always gives the same bytes.
-// Including this header needs HDF5's include directories (find_package(HDF5 COMPONENTS C)).
+// An internal header of the target kinecal_base_h5 (base/CMakeLists.txt), which study and
+// dataset link privately: HDF5's types never appear in a public header of kinecal.
 #pragma once
 
 #include <hdf5.h>
@@ -9,7 +10,7 @@
 #include <functional>
 #include <string>
 
-namespace kinecal::study::h5 {
+namespace kinecal::base::h5 {
 
 /// Owns an hid_t and closes it with the matching H5*close. Throws std::runtime_error
 /// ("HDF5: <what> failed", with the operating system's reason when HDF5 gives one, e.g. ": No
@@ -52,4 +53,4 @@ void WriteAttribute(hid_t obj, const std::string& name, const std::string& value
 /// Reads a scalar string attribute; false if there is none (or it is not a string).
 bool ReadAttribute(hid_t obj, const std::string& name, std::string* value);
 
-}  // namespace kinecal::study::h5
+}  // namespace kinecal::base::h5

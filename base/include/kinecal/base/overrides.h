@@ -1,4 +1,6 @@
-// Sweeps over scenario keys. A key is a dotted path into the scenario's YAML tree:
+// Overrides of scenario keys: one key set to one value (`--set`, a dataset's drawn parameters)
+// and sweeps of a key over values (`--sweep`, the grid of a Monte Carlo study). A key is a dotted
+// path into the scenario's YAML tree:
 //   robots.*.sampling.encoder_noise_rad   every robot ('*': every element / every value)
 //   robots.0.sampling.latency_s           robot 1 only (sequence index, from 0)
 //   operator.calibration, pipeline.clustering.radius_rad, method
@@ -10,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace kinecal::study {
+namespace kinecal::base {
 
 /// One key set to one value (`--set KEY=VALUE`, or one coordinate of a sweep point).
 struct Override {
@@ -53,4 +55,4 @@ std::string RemoveKeys(const std::string& yaml_text, const std::vector<std::stri
 /// "KEY=VALUE KEY=VALUE" for messages and file attributes.
 std::string DescribeOverrides(const std::vector<Override>& overrides);
 
-}  // namespace kinecal::study
+}  // namespace kinecal::base

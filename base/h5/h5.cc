@@ -1,4 +1,4 @@
-#include "kinecal/study/h5.h"
+#include "h5.h"
 
 #include <unistd.h>
 
@@ -12,7 +12,7 @@
 
 #include "kinecal/atomic_file.h"
 
-namespace kinecal::study::h5 {
+namespace kinecal::base::h5 {
 namespace {
 
 // The operating system's reason for the failure on HDF5's error stack ("...: No space left on
@@ -180,4 +180,4 @@ bool ReadAttribute(hid_t obj, const std::string& name, std::string* value) {
   return true;
 }
 
-}  // namespace kinecal::study::h5
+}  // namespace kinecal::base::h5

@@ -1,5 +1,5 @@
 // Tests of the HDF5 helpers shared by results.h5 and the training datasets.
-#include "kinecal/study/h5.h"
+#include "h5.h"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -13,7 +13,7 @@
 
 #include "kinecal/atomic_file.h"
 
-namespace kinecal::study::h5 {
+namespace kinecal::base::h5 {
 namespace {
 
 std::string TempPath(const std::string& name) {
@@ -119,4 +119,4 @@ TEST(H5, NegativeIdsAndStatusesThrowNamingTheStep) {
 }
 
 }  // namespace
-}  // namespace kinecal::study::h5
+}  // namespace kinecal::base::h5

@@ -1,4 +1,4 @@
-#include "kinecal/study/parallel.h"
+#include "kinecal/base/parallel.h"
 
 #include <algorithm>
 #include <atomic>
@@ -7,7 +7,7 @@
 #include <thread>
 #include <vector>
 
-namespace kinecal::study {
+namespace kinecal::base {
 
 void ParallelFor(std::size_t n, int jobs, const std::function<bool(std::size_t)>& item) {
   std::atomic<std::size_t> next{0};
@@ -37,4 +37,4 @@ void ParallelFor(std::size_t n, int jobs, const std::function<bool(std::size_t)>
   if (error) std::rethrow_exception(error);
 }
 
-}  // namespace kinecal::study
+}  // namespace kinecal::base

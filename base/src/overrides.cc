@@ -1,4 +1,4 @@
-#include "kinecal/study/sweep.h"
+#include "kinecal/base/overrides.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -8,7 +8,7 @@
 
 #include "kinecal/input_error.h"
 
-namespace kinecal::study {
+namespace kinecal::base {
 namespace {
 
 std::vector<std::string> SplitKey(const std::string& key) {
@@ -233,4 +233,4 @@ std::string DescribeOverrides(const std::vector<Override>& overrides) {
   return out;
 }
 
-}  // namespace kinecal::study
+}  // namespace kinecal::base

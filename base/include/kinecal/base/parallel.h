@@ -7,11 +7,11 @@
 #include <cstddef>
 #include <functional>
 
-namespace kinecal::study {
+namespace kinecal::base {
 
 /// Runs item(k) for k = 0 .. n-1 on min(jobs, n) threads (at least 1) and waits for them. An item
 /// that returns false stops the pool: items not yet started are not run. An exception thrown by
 /// an item also stops the pool and is rethrown (the first one) after every thread has finished.
 void ParallelFor(std::size_t n, int jobs, const std::function<bool(std::size_t)>& item);
 
-}  // namespace kinecal::study
+}  // namespace kinecal::base

@@ -1,11 +1,11 @@
 // Tests of the per-trial seed derivation.
-#include "kinecal/study/seed.h"
+#include "kinecal/base/seed.h"
 
 #include <gtest/gtest.h>
 
 #include <set>
 
-namespace kinecal::study {
+namespace kinecal::base {
 namespace {
 
 TEST(SplitMix64, MatchesTheReferenceOutputs) {
@@ -34,4 +34,4 @@ TEST(TrialSeed, SwappingPointAndTrialGivesAnotherSeed) {
 }
 
 }  // namespace
-}  // namespace kinecal::study
+}  // namespace kinecal::base

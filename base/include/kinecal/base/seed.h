@@ -1,10 +1,12 @@
-// Per-trial seeds of a Monte Carlo study. A trial's seed depends only on the scenario seed, the
-// sweep point index and the trial index, never on --jobs, --shard or the order trials finish.
+// Per-trial seeds of a Monte Carlo study (kinecal::study) and per-episode seeds of a training
+// dataset (kinecal::dataset: TrialSeed(seed, 0, episode)). A trial's seed depends only on the
+// scenario seed, the sweep point index and the trial index, never on --jobs, --shard or the order
+// trials finish.
 #pragma once
 
 #include <cstdint>
 
-namespace kinecal::study {
+namespace kinecal::base {
 
 /// The SplitMix64 output function (Steele, Lea & Flood 2014, "Fast splittable pseudorandom
 /// number generators"): z = x + 0x9e3779b97f4a7c15, then two xor-shift-multiply rounds. A
@@ -17,4 +19,4 @@ std::uint64_t SplitMix64(std::uint64_t x);
 /// Documented in docs/montecarlo.md; changing it changes every study's numbers.
 std::uint64_t TrialSeed(std::uint64_t scenario_seed, std::uint64_t point, std::uint64_t trial);
 
-}  // namespace kinecal::study
+}  // namespace kinecal::base

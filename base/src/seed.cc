@@ -1,6 +1,6 @@
-#include "kinecal/study/seed.h"
+#include "kinecal/base/seed.h"
 
-namespace kinecal::study {
+namespace kinecal::base {
 
 std::uint64_t SplitMix64(std::uint64_t x) {
   constexpr std::uint64_t kGoldenGamma = 0x9e3779b97f4a7c15ULL;
@@ -16,4 +16,4 @@ std::uint64_t TrialSeed(std::uint64_t scenario_seed, std::uint64_t point, std::u
   return SplitMix64(SplitMix64(SplitMix64(scenario_seed) ^ point) ^ trial);
 }
 
-}  // namespace kinecal::study
+}  // namespace kinecal::base

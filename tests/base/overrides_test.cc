@@ -1,12 +1,12 @@
 // Tests of sweep arguments, the grid order and edits of the scenario tree.
-#include "kinecal/study/sweep.h"
+#include "kinecal/base/overrides.h"
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
 #include "kinecal/input_error.h"
 
-namespace kinecal::study {
+namespace kinecal::base {
 namespace {
 
 const char* kYaml =
@@ -108,4 +108,4 @@ TEST(RemoveKeys, RemovesWhereverPresentAndReportsChange) {
 }
 
 }  // namespace
-}  // namespace kinecal::study
+}  // namespace kinecal::base
