@@ -29,10 +29,10 @@ target_compile_definitions(pipeline_bench PRIVATE
 # Simulator: harness vs bare mj_step side by side, and the paper scenario end to end.
 if(KINECAL_BUILD_SIM)
   add_executable(sim_bench sim_bench.cc)
-  target_link_libraries(sim_bench PRIVATE kinecal::sim mujoco::mujoco benchmark::benchmark kinecal_warnings)
+  # The bare loop uses sim's internal MuJoCo loader (kinecal_sim_mujoco), to run the very same model.
+  target_link_libraries(sim_bench PRIVATE kinecal::sim kinecal_sim_mujoco benchmark::benchmark
+                        kinecal_warnings)
   target_compile_definitions(sim_bench PRIVATE KINECAL_SOURCE_DIR="${KINECAL_SOURCE_DIR}")
-  # The bare loop uses sim's private MuJoCo loader, to run the very same model.
-  target_include_directories(sim_bench PRIVATE ${PROJECT_SOURCE_DIR}/sim/src)
 endif()
 
 # Offscreen rendering: one 640x480 snapshot, and what --snapshots adds to the paper scenario.

@@ -1,10 +1,20 @@
+# kinecal_sim_mujoco — internal: sim's MuJoCo boundary (mujoco/). mj_convert.h is the one place
+# where MuJoCo's conventions meet kinecal's (quaternion order, row-major matrices, owned model and
+# data handles, the loader); urdf_links.h reads the inertials and shapes the MJCF scene is built
+# from. kinecal::sim and kinecal::render (which loads the very same scene) link it PRIVATELY, so
+# MuJoCo's types never appear in a public header. Part of sim: its errors are sim's SimError.
+add_library(kinecal_sim_mujoco STATIC mujoco/mj_convert.cc mujoco/urdf_links.cc)
+target_include_directories(kinecal_sim_mujoco
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/mujoco
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(kinecal_sim_mujoco PUBLIC kinecal::core mujoco::mujoco
+                      PRIVATE ${urdfdom_LIBRARIES} kinecal_warnings)
+
 # kinecal::sim — MuJoCo simulation of two weld-coupled robots (issue 4): scene generation from the
 # URDF models, gravity-compensating controllers, the operator's virtual hand, encoder sampling and
-# RTDE logs. MuJoCo types stay inside src/; the public headers use core types only.
+# RTDE logs. MuJoCo types stay inside src/ and mujoco/; the public headers use core types only.
 kinecal_library(sim
   SOURCES
-    src/mj_convert.cc
-    src/urdf_links.cc
     src/scenario.cc
     src/scene.cc
     src/reach.cc
@@ -17,6 +27,5 @@ kinecal_library(sim
     src/outputs.cc
     src/experiment.cc
   PUBLIC kinecal::core
-  PRIVATE mujoco::mujoco yaml-cpp ${urdfdom_LIBRARIES}
-  PRIVATE_INCLUDES ${urdfdom_INCLUDE_DIRS}
+  PRIVATE kinecal_sim_mujoco yaml-cpp
 )

@@ -1,7 +1,8 @@
 # kinecal::render — offscreen pictures of the simulated cell (issue 5): MuJoCo's renderer in an
 # OSMesa context, PNG files through libpng. A separate library so that kinecal::sim (and a
 # simulation without --snapshots) never links or touches OpenGL. Like bench/sim_bench, it uses
-# sim's private MuJoCo boundary (mj_convert.h, urdf_links.h) to load the very same scene.
+# sim's internal MuJoCo boundary (kinecal_sim_mujoco: mj_convert.h, urdf_links.h) to load the
+# very same scene.
 kinecal_library(render
   SOURCES
     src/image.cc
@@ -13,6 +14,5 @@ kinecal_library(render
     src/cell_renderer.cc
     src/snapshots.cc
   PUBLIC kinecal::sim
-  PRIVATE mujoco::mujoco kinecal::osmesa PNG::PNG yaml-cpp Threads::Threads
-  PRIVATE_INCLUDES ${PROJECT_SOURCE_DIR}/sim/src
+  PRIVATE kinecal_sim_mujoco kinecal::osmesa PNG::PNG yaml-cpp Threads::Threads
 )

@@ -3,10 +3,9 @@
 foreach(name image png_io camera cell_renderer snapshots)
   kinecal_test(${name}_test ${name}_test.cc LIBS kinecal::render kinecal::sim LABELS render)
 endforeach()
-# Tests of the renderer's private files (they see sim's and render's src/).
+# Tests of the renderer's private files (they see render's src/ and sim's MuJoCo boundary).
 foreach(name osmesa_context scene_decor gl_resources)
-  kinecal_test(${name}_test ${name}_test.cc LIBS kinecal::render kinecal::sim mujoco::mujoco
+  kinecal_test(${name}_test ${name}_test.cc LIBS kinecal::render kinecal::sim kinecal_sim_mujoco
                kinecal::osmesa LABELS render)
-  target_include_directories(${name}_test PRIVATE ${PROJECT_SOURCE_DIR}/sim/render/src
-                             ${PROJECT_SOURCE_DIR}/sim/src)
+  target_include_directories(${name}_test PRIVATE ${PROJECT_SOURCE_DIR}/sim/render/src)
 endforeach()

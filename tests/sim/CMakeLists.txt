@@ -3,8 +3,7 @@ foreach(name random scenario scene reach pair_simulator gravity_controller opera
         simulate outputs experiment)
   kinecal_test(${name}_test ${name}_test.cc LIBS kinecal::sim LABELS sim)
 endforeach()
-# Tests of sim's private MuJoCo boundary files.
+# Tests of sim's internal MuJoCo boundary (sim/mujoco/, the target kinecal_sim_mujoco).
 foreach(name mj_convert urdf_links)
-  kinecal_test(${name}_test ${name}_test.cc LIBS kinecal::sim mujoco::mujoco LABELS sim)
-  target_include_directories(${name}_test PRIVATE ${PROJECT_SOURCE_DIR}/sim/src ${urdfdom_INCLUDE_DIRS})
+  kinecal_test(${name}_test ${name}_test.cc LIBS kinecal::sim kinecal_sim_mujoco LABELS sim)
 endforeach()
