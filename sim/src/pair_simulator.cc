@@ -35,7 +35,8 @@ int BodyId(const mjModel* m, const std::string& name) {
 }  // namespace
 
 struct PairSimulator::Impl {
-  MjModelPtr m;
+  MjModelPtr m;           // stepped, with contacts off
+  MjModelPtr planning_m;  // Collisions(): a copy of m with contacts on; never stepped or changed
   MjDataPtr d;
   MjDataPtr scratch;  // planning and bias queries; never stepped
   Pose T_E1_E2;
@@ -72,7 +73,11 @@ PairSimulator::PairSimulator(const std::string& mjcf, const Pose& T_E1_E2)
   const int coupler = mj_name2id(m, mjOBJ_BODY, "r1_coupler");
   s.hand_body = coupler >= 0 ? coupler : s.flange_body[0];
   // Contacts only matter for planning queries; stepping without them is faster and the arms are
-  // kept apart by planning.
+  // kept apart by planning. The flags of each model are set here, once: the const queries below
+  // never write a model.
+  s.planning_m = MjModelPtr(mj_copyModel(nullptr, m));
+  if (!s.planning_m) throw SimError("MuJoCo could not copy the generated scene");
+  s.planning_m->opt.disableflags &= ~mjDSBL_CONTACT;
   m->opt.disableflags |= mjDSBL_CONTACT;
   mj_forward(m, s.d.get());
 }
@@ -208,18 +213,15 @@ Eigen::VectorXd PairSimulator::GravityBias(int robot, const Eigen::VectorXd& q1,
 CollisionReport PairSimulator::Collisions(const Eigen::VectorXd& q1,
                                           const Eigen::VectorXd& q2) const {
   const Impl& s = *impl_;
-  mjModel* m = s.m.get();
-  mjData* d = s.scratch.get();
+  const mjModel* m = s.planning_m.get();
+  mjData* d = s.scratch.get();  // made from s.m, of which planning_m is a copy: the same sizes
   mj_resetData(m, d);
   const Eigen::VectorXd* qs[kRobots] = {&q1, &q2};
   for (int r = 0; r < kRobots; ++r) {
     for (int i = 0; i < s.dofs[r]; ++i) d->qpos[s.dof_adr[r] + i] = (*qs[r])[i];
   }
-  const int flags = m->opt.disableflags;
-  m->opt.disableflags &= ~mjDSBL_CONTACT;
   mj_kinematics(m, d);
   mj_collision(m, d);
-  m->opt.disableflags = flags;
   CollisionReport report;
   for (int i = 0; i < d->ncon; ++i) {
     const mjContact& c = d->contact[i];

@@ -69,7 +69,8 @@ class PairSimulator {
   /// Generalised gravity force of robot's joints at configuration (q1, q2) and zero velocity:
   /// the qfrc_bias of a scratch mjData (for testing controllers).
   Eigen::VectorXd GravityBias(int robot, const Eigen::VectorXd& q1, const Eigen::VectorXd& q2) const;
-  /// Penetrating contacts at (q1, q2), with contacts enabled, on a scratch mjData.
+  /// Penetrating contacts at (q1, q2) on a scratch mjData, with a planning copy of the model that
+  /// has contacts enabled (the stepped model keeps them off; neither is written here).
   CollisionReport Collisions(const Eigen::VectorXd& q1, const Eigen::VectorXd& q2) const;
 
  private:
