@@ -18,6 +18,7 @@ target_include_directories(kinecal_base PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT
 # the dataset file (dataset) are written with. Its header includes hdf5.h, so study and dataset
 # link it PRIVATELY and no public header of kinecal carries HDF5's types.
 add_library(kinecal_base_h5 STATIC h5/h5.cc)
+add_library(kinecal::base_h5 ALIAS kinecal_base_h5)
 target_include_directories(kinecal_base_h5 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/h5)
 target_include_directories(kinecal_base_h5 SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(kinecal_base_h5 PUBLIC ${HDF5_C_DEFINITIONS} ${HDF5_DEFINITIONS})

@@ -30,7 +30,7 @@ target_compile_definitions(pipeline_bench PRIVATE
 if(KINECAL_BUILD_SIM)
   add_executable(sim_bench sim_bench.cc)
   # The bare loop uses sim's internal MuJoCo loader (kinecal_sim_mujoco), to run the very same model.
-  target_link_libraries(sim_bench PRIVATE kinecal::sim kinecal_sim_mujoco benchmark::benchmark
+  target_link_libraries(sim_bench PRIVATE kinecal::sim kinecal::sim_mujoco benchmark::benchmark
                         kinecal_warnings)
   target_compile_definitions(sim_bench PRIVATE KINECAL_SOURCE_DIR="${KINECAL_SOURCE_DIR}")
 endif()

@@ -9,7 +9,7 @@ kinecal_library(dataset
     src/episode_h5.cc
     src/dataset.cc
   PUBLIC kinecal::base kinecal::sim kinecal::core
-  PRIVATE kinecal_base_h5 yaml-cpp nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE kinecal::base_h5 yaml-cpp nlohmann_json::nlohmann_json Threads::Threads
 )
 if(TARGET kinecal_render)
   target_link_libraries(kinecal_dataset PRIVATE kinecal::render)

@@ -4,6 +4,7 @@
 # from. kinecal::sim and kinecal::render (which loads the very same scene) link it PRIVATELY, so
 # MuJoCo's types never appear in a public header. Part of sim: its errors are sim's SimError.
 add_library(kinecal_sim_mujoco STATIC mujoco/mj_convert.cc mujoco/urdf_links.cc)
+add_library(kinecal::sim_mujoco ALIAS kinecal_sim_mujoco)
 target_include_directories(kinecal_sim_mujoco
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/mujoco
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include ${urdfdom_INCLUDE_DIRS})
@@ -27,5 +28,5 @@ kinecal_library(sim
     src/outputs.cc
     src/experiment.cc
   PUBLIC kinecal::core
-  PRIVATE kinecal_sim_mujoco yaml-cpp
+  PRIVATE kinecal::sim_mujoco yaml-cpp
 )

@@ -13,5 +13,5 @@ kinecal_library(study
     src/report.cc
     src/study.cc
   PUBLIC kinecal::base kinecal::sim kinecal::core nlohmann_json::nlohmann_json
-  PRIVATE kinecal_base_h5 yaml-cpp Threads::Threads
+  PRIVATE kinecal::base_h5 yaml-cpp Threads::Threads
 )

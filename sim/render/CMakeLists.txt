@@ -14,5 +14,5 @@ kinecal_library(render
     src/cell_renderer.cc
     src/snapshots.cc
   PUBLIC kinecal::sim
-  PRIVATE kinecal_sim_mujoco kinecal::osmesa PNG::PNG yaml-cpp Threads::Threads
+  PRIVATE kinecal::sim_mujoco kinecal::osmesa PNG::PNG yaml-cpp Threads::Threads
 )

@@ -3,4 +3,4 @@ foreach(name seed overrides parallel)
   kinecal_test(${name}_test ${name}_test.cc LIBS kinecal::base)
 endforeach()
 # The HDF5 helpers (internal target kinecal_base_h5).
-kinecal_test(h5_test h5_test.cc LIBS kinecal_base_h5)
+kinecal_test(h5_test h5_test.cc LIBS kinecal::base_h5)

@@ -5,7 +5,7 @@ kinecal_test(episode_test episode_test.cc LIBS kinecal::dataset LABELS "dataset;
 # These read the HDF5 file back with base's internal helpers (kinecal_base_h5); episode_h5_test
 # tests dataset's private episode_h5.h.
 foreach(name episode_h5 dataset)
-  kinecal_test(${name}_test ${name}_test.cc LIBS kinecal::dataset kinecal_base_h5 LABELS "dataset;sim")
+  kinecal_test(${name}_test ${name}_test.cc LIBS kinecal::dataset kinecal::base_h5 LABELS "dataset;sim")
 endforeach()
 target_include_directories(episode_h5_test PRIVATE ${PROJECT_SOURCE_DIR}/dataset/src)
 # The dataset read the way its users read it: Debian's python3-h5py (scripts/install-deps), with

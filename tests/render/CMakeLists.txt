@@ -5,7 +5,7 @@ foreach(name image png_io camera cell_renderer snapshots)
 endforeach()
 # Tests of the renderer's private files (they see render's src/ and sim's MuJoCo boundary).
 foreach(name osmesa_context scene_decor gl_resources)
-  kinecal_test(${name}_test ${name}_test.cc LIBS kinecal::render kinecal::sim kinecal_sim_mujoco
+  kinecal_test(${name}_test ${name}_test.cc LIBS kinecal::render kinecal::sim kinecal::sim_mujoco
                kinecal::osmesa LABELS render)
   target_include_directories(${name}_test PRIVATE ${PROJECT_SOURCE_DIR}/sim/render/src)
 endforeach()

@@ -5,5 +5,5 @@ foreach(name random scenario scene reach pair_simulator gravity_controller opera
 endforeach()
 # Tests of sim's internal MuJoCo boundary (sim/mujoco/, the target kinecal_sim_mujoco).
 foreach(name mj_convert urdf_links)
-  kinecal_test(${name}_test ${name}_test.cc LIBS kinecal::sim kinecal_sim_mujoco LABELS sim)
+  kinecal_test(${name}_test ${name}_test.cc LIBS kinecal::sim kinecal::sim_mujoco LABELS sim)
 endforeach()
