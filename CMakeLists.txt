@@ -46,8 +46,7 @@ if(KINECAL_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Paths the tests and the CLI use to find shipped data.
-set(KINECAL_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+# Real data the tests read (shipped data they find under PROJECT_SOURCE_DIR).
 get_filename_component(_kinecal_default_shared ${CMAKE_CURRENT_SOURCE_DIR}/../shared ABSOLUTE)
 set(KINECAL_SHARED_DIR ${_kinecal_default_shared} CACHE PATH
     "Folder with datasets/ (real data the tests read; not part of the repository)")

@@ -3,7 +3,7 @@ add_executable(solver_bench solver_bench.cc ${PROJECT_SOURCE_DIR}/tests/testing/
 target_link_libraries(solver_bench PRIVATE kinecal::core benchmark::benchmark kinecal_warnings)
 target_include_directories(solver_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/testing)
 target_compile_definitions(solver_bench PRIVATE
-  KINECAL_SOURCE_DIR="${KINECAL_SOURCE_DIR}" KINECAL_SHARED_DIR="${KINECAL_SHARED_DIR}")
+  KINECAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KINECAL_SHARED_DIR="${KINECAL_SHARED_DIR}")
 # The test helpers include gtest headers; the benchmark only uses the data generators.
 target_link_libraries(solver_bench PRIVATE GTest::gtest)
 
@@ -24,13 +24,13 @@ add_executable(pipeline_bench pipeline_bench.cc ${PROJECT_SOURCE_DIR}/tests/test
 target_link_libraries(pipeline_bench PRIVATE kinecal::core benchmark::benchmark kinecal_warnings GTest::gtest)
 target_include_directories(pipeline_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/testing)
 target_compile_definitions(pipeline_bench PRIVATE
-  KINECAL_SOURCE_DIR="${KINECAL_SOURCE_DIR}" KINECAL_SHARED_DIR="${KINECAL_SHARED_DIR}")
+  KINECAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KINECAL_SHARED_DIR="${KINECAL_SHARED_DIR}")
 
 # Simulator: harness vs bare mj_step side by side, and the paper scenario end to end.
 if(KINECAL_BUILD_SIM)
   add_executable(sim_bench sim_bench.cc)
   target_link_libraries(sim_bench PRIVATE kinecal::sim mujoco::mujoco benchmark::benchmark kinecal_warnings)
-  target_compile_definitions(sim_bench PRIVATE KINECAL_SOURCE_DIR="${KINECAL_SOURCE_DIR}")
+  target_compile_definitions(sim_bench PRIVATE KINECAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # The bare loop uses sim's private MuJoCo loader, to run the very same model.
   target_include_directories(sim_bench PRIVATE ${PROJECT_SOURCE_DIR}/sim/src)
 endif()
@@ -39,5 +39,5 @@ endif()
 if(TARGET kinecal_render)
   add_executable(render_bench render_bench.cc)
   target_link_libraries(render_bench PRIVATE kinecal::render kinecal::sim benchmark::benchmark kinecal_warnings)
-  target_compile_definitions(render_bench PRIVATE KINECAL_SOURCE_DIR="${KINECAL_SOURCE_DIR}")
+  target_compile_definitions(render_bench PRIVATE KINECAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -5,7 +5,7 @@ add_library(kinecal_testing INTERFACE)
 target_include_directories(kinecal_testing INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/testing)
 target_link_libraries(kinecal_testing INTERFACE kinecal::core GTest::gtest GTest::gtest_main)
 target_compile_definitions(kinecal_testing INTERFACE
-  KINECAL_SOURCE_DIR="${KINECAL_SOURCE_DIR}"
+  KINECAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   KINECAL_SHARED_DIR="${KINECAL_SHARED_DIR}"
   KINECAL_CLI="$<TARGET_FILE:kinecal>")
 

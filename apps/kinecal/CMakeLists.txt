@@ -13,7 +13,8 @@ if(TARGET kinecal_render)
   target_link_libraries(kinecal PRIVATE kinecal::render)
   target_compile_definitions(kinecal PRIVATE KINECAL_HAVE_RENDER=1)
 endif()
-target_compile_definitions(kinecal PRIVATE KINECAL_SOURCE_DIR="${KINECAL_SOURCE_DIR}")
+# `kinecal --version`: CMake's project version, the one study/version.h records in outputs.
+target_compile_definitions(kinecal PRIVATE KINECAL_VERSION="${PROJECT_VERSION}")
 
 # MPI (KINECAL_WITH_MPI, top-level CMakeLists.txt): under `mpirun -np K kinecal montecarlo ...`
 # rank r runs shard r/K and rank 0 merges into one study.

@@ -88,7 +88,8 @@ RunFn AddCalibrateCommand(CLI::App& app) {
         calib.merged ? RunCalibration(*calib.merged, r1, r2, config, method)
                      : RunCalibration(*calib.log1, *calib.log2, r1, r2, config, method);
     std::cout << "calibration session:\n"
-              << DescribeCounts(report.counts) << DescribeSolveResult(report.solve);
+              << DescribeCounts(report.counts) << DescribeSolveResult(report.solve)
+              << "solver: " << report.solve.summary.BriefReport() << "\n";
     nlohmann::json j = ToJson(report);
     int code = report.ok() ? kExitOk : kExitFailure;
     if (report.solve.status != SolveStatus::kOk) {

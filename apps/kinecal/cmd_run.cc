@@ -25,7 +25,7 @@ RunFn AddRunCommand(CLI::App& app) {
   sub->add_option("scenario", args->scenario, "scenario YAML file")->required();
   sub->add_option("--out", args->out, "output directory (logs, truth.json, report.json)")->required();
   AddSeedOption(sub, &args->seed, "seed (overrides the scenario's)");
-  sub->add_option("--method", args->method, "solver method (overrides the scenario's method:)");
+  AddMethodOption(sub, &args->method, "the scenario's method:");
   AddPictureArgs(sub, &args->pictures);
   return [args]() {
     sim::Scenario scenario = LoadWholeScenario(args->scenario);
@@ -34,9 +34,7 @@ RunFn AddRunCommand(CLI::App& app) {
     options.out_dir = args->out;
     if (!args->method.empty()) {
       options.has_method = true;
-      if (!ParseMethod(args->method, &options.method)) {
-        throw InputError("--method", 0, "", "unknown method '" + args->method + "'");
-      }
+      options.method = MethodFromArg(args->method);
     }
     PictureSession pictures;  // only --snapshots / --frames touch OpenGL
     if (const int code = pictures.Start("kinecal run", scenario, args->pictures, args->out,
@@ -46,6 +44,10 @@ RunFn AddRunCommand(CLI::App& app) {
     const sim::ExperimentReport report = sim::RunExperiment(scenario, options);
     pictures.Finish(std::cout);
     std::cout << sim::DescribeExperiment(report);
+    if (report.status != sim::ExperimentStatus::kBadScenario &&
+        report.status != sim::ExperimentStatus::kDiverged) {
+      std::cout << "solver: " << report.calibration.solve.summary.BriefReport() << "\n";
+    }
     using S = sim::ExperimentStatus;
     if (report.status == S::kBadScenario) {
       std::cerr << "kinecal run: " << args->scenario << ": " << report.message << "\n";

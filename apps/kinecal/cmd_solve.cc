@@ -27,7 +27,7 @@ RunFn AddSolveCommand(CLI::App& app) {
     const std::vector<PosePair> pairs = ReadPosePairsCsv(args->pairs);
     const SolveResult result = Solve(pairs, method);
     std::cout << "read " << pairs.size() << " pose pairs from " << args->pairs << "\n"
-              << DescribeSolveResult(result);
+              << DescribeSolveResult(result) << "solver: " << result.summary.BriefReport() << "\n";
     if (!args->out.empty()) WriteFileAtomic(args->out, SolveResultToJson(result).dump(2) + "\n");
     if (result.status == SolveStatus::kDegenerate) {
       std::cerr << "kinecal solve: degenerate data: " << result.message << "\n";

@@ -29,8 +29,10 @@ enum ExitCode : int {
 
 using RunFn = std::function<int()>;
 
-/// Adds `--method NAME` to a subcommand, listing every method, default DefaultMethod().
-void AddMethodOption(CLI::App* sub, std::string* method);
+/// Adds `--method NAME` to a subcommand, listing every method. With no `default_is`, the default
+/// is DefaultMethod() (and *method holds its name); otherwise *method stays empty unless given,
+/// and the help says the default is `default_is` (e.g. "the scenario's method:").
+void AddMethodOption(CLI::App* sub, std::string* method, const std::string& default_is = "");
 /// The method a `--method` value names; throws InputError("--method", ...) if unknown.
 Method MethodFromArg(const std::string& name);
 

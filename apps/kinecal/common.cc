@@ -10,11 +10,16 @@
 
 namespace kinecal::cli {
 
-void AddMethodOption(CLI::App* sub, std::string* method) {
-  *method = MethodName(DefaultMethod());
+void AddMethodOption(CLI::App* sub, std::string* method, const std::string& default_is) {
   std::string names;
   for (Method m : AllMethods()) names += (names.empty() ? "" : ", ") + MethodName(m);
-  sub->add_option("--method", *method, "one of: " + names)->capture_default_str();
+  if (default_is.empty()) {
+    *method = MethodName(DefaultMethod());
+    sub->add_option("--method", *method, "one of: " + names)->capture_default_str();
+  } else {
+    method->clear();
+    sub->add_option("--method", *method, "one of: " + names + " (default: " + default_is + ")");
+  }
 }
 
 int JobsFromArg(int jobs) {

@@ -11,7 +11,7 @@ int main(int argc, char** argv) {
   using namespace kinecal::cli;
   CLI::App app{"kinecal: base-frame calibration of coupled robots (Gaspar et al. 2018)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("kinecal 0.1.0"));
+  app.set_version_flag("--version", std::string("kinecal ") + KINECAL_VERSION);
   std::vector<std::pair<CLI::App*, RunFn>> commands;
   auto add = [&](RunFn fn) { commands.emplace_back(app.get_subcommands({}).back(), std::move(fn)); };
   add(AddSolveCommand(app));

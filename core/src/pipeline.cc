@@ -103,6 +103,8 @@ CalibrationReport Calibrate(SessionPoses poses, const PipelineConfig& config, Me
     report.solve.method = method;
     report.solve.status = SolveStatus::kDegenerate;
     report.solve.message = TooFewPosesMessage(report.counts, config);
+    report.solve.summary.method = method;
+    report.solve.summary.termination_message = "not run: the pipeline found too few poses";
     return report;
   }
   report.solve = Solve(report.pairs, method, config.solve);

@@ -2,6 +2,7 @@
 
 #include <Eigen/SVD>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace kinecal {
@@ -63,6 +64,7 @@ Eigen::Vector3d LogSO3(const Eigen::Matrix3d& R) {
 }
 
 Eigen::Matrix3d ProjectToSO3(const Eigen::Matrix3d& M) {
+  if (!M.allFinite()) return Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
   if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0) D(2, 2) = -1.0;

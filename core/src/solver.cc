@@ -4,11 +4,15 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <sstream>
 #include <utility>
+
+#include "kinecal/levenberg_marquardt.h"
 
 namespace kinecal {
 namespace {
@@ -66,8 +70,39 @@ class Motions {
   std::vector<Pose> inv1_, inv2_;  ///< inverse(T_M1_E1[i]), inverse(T_M2_E2[i]), i < first_limit_
 };
 
-/// Condition threshold for the 3x3 / 6x6 normal equations of the translation solves.
+// Rank tests: a positive semi-definite system counts as singular when an eigenvalue that must
+// be nonzero is below a ratio times the largest. Sums of n unit-size terms carry round-off of
+// about n * 2.2e-16 relative to the largest eigenvalue, so every ratio sits above that.
+
+/// Translation normal equations (3x3, 6x6), solved by LDLT: the ratio is 1 / cond, and at 1e-12
+/// the solve's round-off (~eps * cond ~ 1e-4 relative) would start to show in the answer, so the
+/// translation is reported unobservable instead.
 constexpr double kMinNormalEigenRatio = 1e-12;
+/// Rotation systems (Park-Martin M^T M, Tsai-Lenz, Horaud, Andreff, Daniilidis) whose answer is
+/// a null or extreme eigenvector: the next eigenvalue below 1e-14 of the largest is round-off,
+/// i.e. the null space has more dimensions than the method allows (rotation about one axis).
+constexpr double kMinRotationEigenRatio = 1e-14;
+/// Li's joint 24x24 system is solved like the translations but half its unknowns are rotation
+/// entries: a ratio between the two above.
+constexpr double kMinJointEigenRatio = 1e-13;
+/// Floor for the largest eigenvalue in those ratios: a system that is zero up to round-off (its
+/// largest eigenvalue ~0, or slightly negative) is singular whatever the ratio.
+constexpr double kTinyEigenvalue = 1e-300;
+/// Shah: the top singular value of K is isolated unless the next one is within this fraction
+/// (a repeated top value: rotation about one axis leaves vec R_X undetermined).
+constexpr double kRepeatedSingularValue = 1e-9;
+/// Daniilidis: the quadratic coefficients u.v of the constraint q . q' = 0 count as zero below
+/// this (they are dot products of unit eigenvector halves, so absolute).
+constexpr double kZeroQuadraticCoefficient = 1e-12;
+/// Smallest |det M| of a 3x3 block that RotationFromVec9 rescales (below it the block is
+/// numerically rank deficient and not a scaled rotation).
+constexpr double kMinBlockDeterminant = 1e-300;
+
+/// The lower eigenvalue `low` of a system whose largest is `high` is round-off.
+bool Singular(double low, double high, double ratio) {
+  return low <= ratio * std::max(high, kTinyEigenvalue);
+}
+
 /// Motions rotating less than this pi-distance are used in the first pass of methods whose
 /// rotation-vector or quaternion sign is ambiguous near pi [rad].
 constexpr double kUnambiguousMaxAngle = 150.0 * M_PI / 180.0;
@@ -90,7 +125,7 @@ class TranslationAxxb {
     Eigen::Vector3d CtD = Ctp_A_;
     for (int b = 0; b < 3; ++b) CtD -= G_.block<3, 3>(0, 3 * b) * R_X.col(b);
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(CtC_);
-    if (es.eigenvalues()(0) <= kMinNormalEigenRatio * std::max(es.eigenvalues()(2), 1e-300)) {
+    if (Singular(es.eigenvalues()(0), es.eigenvalues()(2), kMinNormalEigenRatio)) {
       *why = "translation of T_M1_M2 is unobservable: C^T C is singular (rotation axes do not "
              "span enough directions)";
       return false;
@@ -132,7 +167,7 @@ bool SolveTranslationAxyb(const std::vector<PosePair>& pairs, const Eigen::Matri
     g += J.transpose() * r;
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> es(H);
-  if (es.eigenvalues()(0) <= kMinNormalEigenRatio * std::max(es.eigenvalues()(5), 1e-300)) {
+  if (Singular(es.eigenvalues()(0), es.eigenvalues()(5), kMinNormalEigenRatio)) {
     *why = "translations are unobservable: the normal matrix is singular (too little rotation)";
     return false;
   }
@@ -142,13 +177,16 @@ bool SolveTranslationAxyb(const std::vector<PosePair>& pairs, const Eigen::Matri
   return true;
 }
 
-/// Column-major reshape of a 9-vector into a rotation: scale so det = +1, then project.
-bool RotationFromVec9(const Vector9d& v, Eigen::Matrix3d* R) {
+/// Column-major reshape of a 9-vector into a rotation: scale so det = +1, then project. Raises
+/// *so3_distance (if given) to the Frobenius distance between the scaled block and the rotation,
+/// so that a projection from far off is reported, not silent.
+bool RotationFromVec9(const Vector9d& v, Eigen::Matrix3d* R, double* so3_distance) {
   Eigen::Matrix3d M = Eigen::Map<const Eigen::Matrix3d>(v.data());
   const double det = M.determinant();
-  if (!std::isfinite(det) || std::abs(det) < 1e-300) return false;
+  if (!std::isfinite(det) || std::abs(det) < kMinBlockDeterminant) return false;
   M *= (det > 0 ? 1.0 : -1.0) / std::cbrt(std::abs(det));
   *R = ProjectToSO3(M);
+  if (so3_distance) *so3_distance = std::max(*so3_distance, (M - *R).norm());
   return true;
 }
 
@@ -198,7 +236,8 @@ double RotationVectorSign(const Motion& m, const Eigen::Matrix3d& R_X) {
   return m.alpha.dot(R_X * m.beta) < 0 ? -1.0 : 1.0;
 }
 
-bool Shah(const std::vector<PosePair>& pairs, Pose* T_E1_E2, Pose* T_M1_M2, std::string* why);
+bool Shah(const std::vector<PosePair>& pairs, Pose* T_E1_E2, Pose* T_M1_M2, std::string* why,
+          double* so3_distance);
 
 /// The two passes of a sign-sensitive AX=XB rotation solver, streamed over the motions.
 /// `Accumulator` holds one method's normal equations: Add(motion, sign), Solve(R_X, why).
@@ -225,7 +264,7 @@ bool SolveWithResolvedSigns(const Motions& motions, const std::vector<PosePair>&
   if (unambiguous < 2 || !first.Solve(R_X, why)) {
     Pose shah_X, shah_Y;
     std::string shah_why;
-    if (Shah(pairs, &shah_Y, &shah_X, &shah_why)) {
+    if (Shah(pairs, &shah_Y, &shah_X, &shah_why, /*so3_distance=*/nullptr)) {
       *R_X = shah_X.rotation();
     } else {
       Accumulator all;
@@ -250,7 +289,7 @@ class ParkMartinRotation {
     const Eigen::Matrix3d MtM = M_.transpose() * M_;
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(MtM);
     const Eigen::Vector3d ev = es.eigenvalues();
-    if (ev(0) <= 1e-14 * std::max(ev(2), 1e-300)) {
+    if (Singular(ev(0), ev(2), kMinRotationEigenRatio)) {
       *why = "M^T M is singular: the rotation axes do not span three directions";
       return false;
     }
@@ -295,7 +334,7 @@ class TsaiLenzRotation {
     bool any = false;
     for (int c = 0; c < kCandidates; ++c) {
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(H_[c]);
-      if (es.eigenvalues()(0) <= 1e-14 * std::max(es.eigenvalues()(2), 1e-300)) continue;
+      if (Singular(es.eigenvalues()(0), es.eigenvalues()(2), kMinRotationEigenRatio)) continue;
       const Eigen::Vector3d Pp = H_[c].ldlt().solve(g_[c]);
       if (!Pp.allFinite() || Pp.norm() >= best_norm) continue;
       best_norm = Pp.norm();
@@ -342,7 +381,7 @@ class HoraudRotation {
 
   bool Solve(Eigen::Matrix3d* R_X, std::string* why) const {
     Eigen::SelfAdjointEigenSolver<Matrix4d> es(S_);
-    if (es.eigenvalues()(1) <= 1e-14 * std::max(es.eigenvalues()(3), 1e-300)) {
+    if (Singular(es.eigenvalues()(1), es.eigenvalues()(3), kMinRotationEigenRatio)) {
       *why = "quaternion system has a null space of dimension > 1 (rotation about one axis)";
       return false;
     }
@@ -372,13 +411,13 @@ class AndreffRotation {
     S_ += K.transpose() * K;
   }
 
-  bool Solve(Eigen::Matrix3d* R_X, std::string* why) const {
+  bool Solve(Eigen::Matrix3d* R_X, std::string* why, double* so3_distance) const {
     Eigen::SelfAdjointEigenSolver<Matrix9d> es(S_);
-    if (es.eigenvalues()(1) <= 1e-14 * std::max(es.eigenvalues()(8), 1e-300)) {
+    if (Singular(es.eigenvalues()(1), es.eigenvalues()(8), kMinRotationEigenRatio)) {
       *why = "Kronecker system has a null space of dimension > 1 (rotation about one axis)";
       return false;
     }
-    if (!RotationFromVec9(es.eigenvectors().col(0), R_X)) {
+    if (!RotationFromVec9(es.eigenvectors().col(0), R_X, so3_distance)) {
       *why = "Kronecker null vector is not a rotation";
       return false;
     }
@@ -431,7 +470,7 @@ class DaniilidisPose {
 
 bool DaniilidisPose::SolvePose(std::string* why) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 8, 8>> es(S_);
-  if (es.eigenvalues()(2) <= 1e-14 * std::max(es.eigenvalues()(7), 1e-300)) {
+  if (Singular(es.eigenvalues()(2), es.eigenvalues()(7), kMinRotationEigenRatio)) {
     *why = "dual-quaternion system has a null space of dimension > 2 (rotation about one axis)";
     return false;
   }
@@ -458,9 +497,9 @@ bool DaniilidisPose::SolvePose(std::string* why) {
       }
     }
   };
-  if (std::abs(a) > 1e-12) {
+  if (std::abs(a) > kZeroQuadraticCoefficient) {
     finish(u1, v1, u2, v2, a, b, c);
-  } else if (std::abs(c) > 1e-12) {
+  } else if (std::abs(c) > kZeroQuadraticCoefficient) {
     finish(u2, v2, u1, v1, c, b, a);
   } else {
     // a = c = 0: q . q' = 0 forces lambda1 lambda2 b = 0; take the vector with larger |u|.
@@ -507,7 +546,7 @@ bool SolveAxxb(const Motions& motions, const std::vector<PosePair>& pairs, Sign 
 }
 
 /// Andreff's rotation and the translation in one pass.
-bool Andreff(const Motions& motions, Pose* X, std::string* why) {
+bool Andreff(const Motions& motions, Pose* X, std::string* why, double* so3_distance) {
   TranslationAxxb translation;
   AndreffRotation rotation;
   motions.ForEach([&](const Motion& m) {
@@ -515,7 +554,7 @@ bool Andreff(const Motions& motions, Pose* X, std::string* why) {
     translation.Add(m);
   });
   Eigen::Matrix3d R_X;
-  if (!rotation.Solve(&R_X, why)) return false;
+  if (!rotation.Solve(&R_X, why, so3_distance)) return false;
   return FinishAxxb(translation, R_X, X, why);
 }
 
@@ -536,7 +575,8 @@ bool Daniilidis(const Motions& motions, const std::vector<PosePair>& pairs, Pose
 
 /// Shah 2013: K = sum R_B (x) R_A; vec(R_X) and vec(R_Y) are its top right / left singular
 /// vectors (column-major vec).
-bool Shah(const std::vector<PosePair>& pairs, Pose* T_E1_E2, Pose* T_M1_M2, std::string* why) {
+bool Shah(const std::vector<PosePair>& pairs, Pose* T_E1_E2, Pose* T_M1_M2, std::string* why,
+          double* so3_distance) {
   Matrix9d K = Matrix9d::Zero();
   for (const auto& p : pairs) {
     const Eigen::Matrix3d& R_A = p.T_M1_E1.rotation();
@@ -549,7 +589,7 @@ bool Shah(const std::vector<PosePair>& pairs, Pose* T_E1_E2, Pose* T_M1_M2, std:
   // the left one is K v / |K v|.
   Eigen::SelfAdjointEigenSolver<Matrix9d> es(K.transpose() * K);
   const auto& ev = es.eigenvalues();  // ascending: ev(8) = sigma_1^2
-  if (ev(7) >= (1.0 - 1e-9) * ev(8)) {
+  if (ev(7) >= (1.0 - kRepeatedSingularValue) * ev(8)) {
     *why = "Kronecker matrix has a repeated top singular value (rotation about one axis)";
     return false;
   }
@@ -561,7 +601,7 @@ bool Shah(const std::vector<PosePair>& pairs, Pose* T_E1_E2, Pose* T_M1_M2, std:
     x = -x;
     y = -y;
   }
-  if (!RotationFromVec9(x, &R_X) || !RotationFromVec9(y, &R_Y)) {
+  if (!RotationFromVec9(x, &R_X, so3_distance) || !RotationFromVec9(y, &R_Y, so3_distance)) {
     *why = "Kronecker singular vectors are not rotations";
     return false;
   }
@@ -572,7 +612,8 @@ bool Shah(const std::vector<PosePair>& pairs, Pose* T_E1_E2, Pose* T_M1_M2, std:
 ///   (I (x) R_A) vec R_X - (R_B^T (x) I) vec R_Y = 0,
 ///   R_A t_X - t_Y - (t_B^T (x) I) vec R_Y = -t_A;
 /// rotations are then projected onto SO(3) and translations re-solved with them fixed.
-bool Li(const std::vector<PosePair>& pairs, Pose* T_E1_E2, Pose* T_M1_M2, std::string* why) {
+bool Li(const std::vector<PosePair>& pairs, Pose* T_E1_E2, Pose* T_M1_M2, std::string* why,
+        double* so3_distance) {
   using Matrix24d = Eigen::Matrix<double, 24, 24>;
   using Vector24d = Eigen::Matrix<double, 24, 1>;
   Matrix24d H = Matrix24d::Zero();
@@ -599,13 +640,14 @@ bool Li(const std::vector<PosePair>& pairs, Pose* T_E1_E2, Pose* T_M1_M2, std::s
     g += J.transpose() * r;
   }
   Eigen::SelfAdjointEigenSolver<Matrix24d> es(H);
-  if (es.eigenvalues()(0) <= 1e-13 * std::max(es.eigenvalues()(23), 1e-300)) {
+  if (Singular(es.eigenvalues()(0), es.eigenvalues()(23), kMinJointEigenRatio)) {
     *why = "joint linear system is singular (rotation about one axis or too little rotation)";
     return false;
   }
   const Vector24d z = H.ldlt().solve(g);
   Eigen::Matrix3d R_X, R_Y;
-  if (!RotationFromVec9(z.segment<9>(0), &R_X) || !RotationFromVec9(z.segment<9>(9), &R_Y)) {
+  if (!RotationFromVec9(z.segment<9>(0), &R_X, so3_distance) ||
+      !RotationFromVec9(z.segment<9>(9), &R_Y, so3_distance)) {
     *why = "linear solution is not close to a pair of rotations";
     return false;
   }
@@ -623,60 +665,48 @@ Vector6d ClosureResidual(const PosePair& p, const Pose& X, const Pose& Y) {
   return r;
 }
 
+/// Half the sum of squared closure residuals (the cost kRefined minimises).
+double ClosureCost(const std::vector<PosePair>& pairs, const Pose& X, const Pose& Y) {
+  double sum = 0;
+  for (const auto& p : pairs) sum += ClosureResidual(p, X, Y).squaredNorm();
+  return 0.5 * sum;
+}
+
 /// Levenberg-Marquardt on SE(3) x SE(3) with right perturbations X Exp(dx), Y Exp(dy); the
 /// Jacobian is taken by central differences (12 parameters, cheap).
-SolveStatus Refine(const std::vector<PosePair>& pairs, const SolveOptions& options, Pose* X,
-                   Pose* Y, int* iterations) {
+LevenbergMarquardtReport Refine(const std::vector<PosePair>& pairs, const SolveOptions& options,
+                                Pose* X, Pose* Y) {
+  // Central-difference step [m, rad]: truncation error ~kStep^2, round-off ~1e-16 / kStep; both
+  // about 1e-9 relative or better at 1e-7.
   constexpr double kStep = 1e-7;
-  constexpr double kInitialDamping = 1e-6;
+  using XY = std::pair<Pose, Pose>;
   const int n = static_cast<int>(pairs.size());
-  auto residual = [&](const Pose& x, const Pose& y) {
+  auto residual = [&](const XY& xy) {
     Eigen::VectorXd r(6 * n);
-    for (int i = 0; i < n; ++i) r.segment<6>(6 * i) = ClosureResidual(pairs[i], x, y);
+    for (int i = 0; i < n; ++i) r.segment<6>(6 * i) = ClosureResidual(pairs[i], xy.first, xy.second);
     return r;
   };
-  Eigen::VectorXd r = residual(*X, *Y);
-  double cost = r.squaredNorm();
-  double lambda = kInitialDamping;
-  for (int it = 0; it < options.max_iterations; ++it) {
-    *iterations = it + 1;
+  auto jacobian = [&](const XY& xy) {
+    const Pose &x = xy.first, &y = xy.second;
     Eigen::MatrixXd J(6 * n, 12);
     for (int k = 0; k < 12; ++k) {
       Vector6d d = Vector6d::Zero();
       d(k % 6) = kStep;
-      const Pose Xp = k < 6 ? *X * ExpSE3(d) : *X, Xm = k < 6 ? *X * ExpSE3(-d) : *X;
-      const Pose Yp = k >= 6 ? *Y * ExpSE3(d) : *Y, Ym = k >= 6 ? *Y * ExpSE3(-d) : *Y;
-      J.col(k) = (residual(Xp, Yp) - residual(Xm, Ym)) / (2 * kStep);
+      const Pose Xp = k < 6 ? x * ExpSE3(d) : x, Xm = k < 6 ? x * ExpSE3(-d) : x;
+      const Pose Yp = k >= 6 ? y * ExpSE3(d) : y, Ym = k >= 6 ? y * ExpSE3(-d) : y;
+      J.col(k) = (residual({Xp, Yp}) - residual({Xm, Ym})) / (2 * kStep);
     }
-    const Eigen::Matrix<double, 12, 12> H = J.transpose() * J;
-    const Eigen::Matrix<double, 12, 1> g = J.transpose() * r;
-    bool improved = false;
-    for (int tries = 0; tries < 20 && !improved; ++tries) {
-      Eigen::Matrix<double, 12, 12> Hd = H;
-      Hd.diagonal() *= (1.0 + lambda);
-      const Eigen::Matrix<double, 12, 1> step = -Hd.ldlt().solve(g);
-      if (!step.allFinite()) return SolveStatus::kDegenerate;
-      const Pose Xn = *X * ExpSE3(step.head<6>()), Yn = *Y * ExpSE3(step.tail<6>());
-      const Eigen::VectorXd rn = residual(Xn, Yn);
-      const double cost_new = rn.squaredNorm();
-      if (cost_new <= cost) {
-        improved = true;
-        *X = Xn;
-        *Y = Yn;
-        const double decrease = cost - cost_new;
-        r = rn;
-        cost = cost_new;
-        lambda = std::max(lambda / 10.0, 1e-12);
-        if (step.norm() < options.step_tolerance || decrease <= 1e-16 * std::max(cost, 1e-300)) {
-          return SolveStatus::kOk;
-        }
-      } else {
-        lambda *= 10.0;
-      }
-    }
-    if (!improved) return SolveStatus::kOk;  // no descent direction left: at a minimum
-  }
-  return SolveStatus::kNotConverged;
+    return J;
+  };
+  auto plus = [](const XY& xy, const Eigen::Matrix<double, 12, 1>& step) {
+    return XY{xy.first * ExpSE3(step.head<6>()), xy.second * ExpSE3(step.tail<6>())};
+  };
+  XY xy{*X, *Y};
+  const LevenbergMarquardtReport report =
+      LevenbergMarquardt<12>(residual, jacobian, plus, options, &xy);
+  *X = xy.first;
+  *Y = xy.second;
+  return report;
 }
 
 using NamedPose = std::pair<const char*, const Pose*>;
@@ -830,18 +860,71 @@ std::string DegeneracyReason(const std::vector<PosePair>& pairs, const SolveOpti
   return "";
 }
 
-SolveResult Solve(const std::vector<PosePair>& pairs, Method method, const SolveOptions& options) {
+std::string TerminationName(Termination t) {
+  switch (t) {
+    case Termination::kNotSolved: return "not-solved";
+    case Termination::kDegenerate: return "degenerate";
+    case Termination::kClosedForm: return "closed-form";
+    case Termination::kConverged: return "converged";
+    case Termination::kNoProgress: return "no-progress";
+    case Termination::kMaxIterations: return "max-iterations";
+  }
+  return "unknown";
+}
+
+std::string SolveSummary::BriefReport() const {
+  // Ceres: "Ceres Solver Report: Iterations: 5, Initial cost: 1.2e+01, Final cost: 3.4e-10,
+  // Termination: CONVERGENCE".
+  std::ostringstream out;
+  out << MethodName(method) << ": " << TerminationName(termination);
+  if (termination == Termination::kNotSolved || termination == Termination::kDegenerate) {
+    out << " (" << termination_message << ")";
+  } else {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, ", iterations %d, initial cost %.6e, final cost %.6e",
+                  iterations, initial_cost, final_cost);
+    out << buf;
+    if (gradient_max_norm >= 0) {
+      std::snprintf(buf, sizeof buf, ", gradient %.3e", gradient_max_norm);
+      out << buf;
+    }
+    if (so3_projection_distance > 0) {
+      std::snprintf(buf, sizeof buf, ", SO(3) projection %.3e", so3_projection_distance);
+      out << buf;
+    }
+    if (termination != Termination::kClosedForm) out << " (" << termination_message << ")";
+  }
+  char time[64];
+  std::snprintf(time, sizeof time, ", %.3f s", wall_time_s);
+  out << time;
+  return out.str();
+}
+
+namespace {
+
+/// Solve without the clock.
+SolveResult SolveUntimed(const std::vector<PosePair>& pairs, Method method,
+                         const SolveOptions& options) {
   SolveResult result;
   result.method = method;
-  const std::string reason = DegeneracyReason(pairs, options);
-  if (!reason.empty()) {
+  SolveSummary& summary = result.summary;
+  summary.method = method;
+  auto degenerate = [&](const std::string& message, const std::string& termination_message) {
     result.status = SolveStatus::kDegenerate;
-    result.message = reason;
+    result.message = message;
+    summary.termination = Termination::kDegenerate;
+    summary.termination_message = termination_message;
+    summary.initial_cost = summary.final_cost = summary.gradient_max_norm = -1;
     return result;
-  }
+  };
+  const std::string reason = DegeneracyReason(pairs, options);
+  if (!reason.empty()) return degenerate(reason, "data rejected: " + reason);
+  summary.termination = Termination::kClosedForm;
+  summary.termination_message = "closed form";
   std::string why;
   bool ok = false;
   Pose X, Y;  // X = T_M1_M2, Y = T_E1_E2
+  double* so3 = &summary.so3_projection_distance;
   switch (method) {
     case Method::kParkMartin:
     case Method::kParkMartinPairs:
@@ -852,7 +935,7 @@ SolveResult Solve(const std::vector<PosePair>& pairs, Method method, const Solve
       const Motions motions(pairs, /*all_pairs=*/method != Method::kParkMartin);
       result.motions_used = motions.size();
       if (method == Method::kDaniilidis) ok = Daniilidis(motions, pairs, &X, &why);
-      else if (method == Method::kAndreff) ok = Andreff(motions, &X, &why);
+      else if (method == Method::kAndreff) ok = Andreff(motions, &X, &why, so3);
       else if (method == Method::kTsaiLenz) {
         ok = SolveAxxb<TsaiLenzRotation>(motions, pairs, RotationVectorSign, &X, &why);
       } else if (method == Method::kHoraud) {
@@ -865,54 +948,73 @@ SolveResult Solve(const std::vector<PosePair>& pairs, Method method, const Solve
     }
     case Method::kShah:
       result.motions_used = static_cast<int>(pairs.size());
-      ok = Shah(pairs, &Y, &X, &why);
+      ok = Shah(pairs, &Y, &X, &why, so3);
       break;
     case Method::kLi:
       result.motions_used = static_cast<int>(pairs.size());
-      ok = Li(pairs, &Y, &X, &why);
+      ok = Li(pairs, &Y, &X, &why, so3);
       break;
     case Method::kRefined: {
       result.motions_used = static_cast<int>(pairs.size());
-      ok = Shah(pairs, &Y, &X, &why);
+      ok = Shah(pairs, &Y, &X, &why, so3);
       if (!ok) break;
-      int iterations = 0;
-      const SolveStatus s = Refine(pairs, options, &X, &Y, &iterations);
-      if (s == SolveStatus::kDegenerate) {
+      const LevenbergMarquardtReport lm = Refine(pairs, options, &X, &Y);
+      summary.termination = lm.termination;
+      summary.termination_message = lm.message;
+      summary.iterations = lm.iterations;
+      summary.initial_cost = lm.initial_cost;
+      summary.final_cost = lm.final_cost;
+      summary.gradient_max_norm = lm.gradient_max_norm;
+      if (lm.termination == Termination::kDegenerate) {
         ok = false;
-        why = "Levenberg-Marquardt normal matrix is singular";
+        why = lm.message;
         break;
       }
-      if (s == SolveStatus::kNotConverged) {
-        result.status = s;
-        result.message = "Levenberg-Marquardt did not converge in " +
-                         std::to_string(options.max_iterations) + " iterations";
+      if (lm.termination == Termination::kMaxIterations ||
+          lm.termination == Termination::kNoProgress) {
+        result.status = SolveStatus::kNotConverged;
+        result.message =
+            lm.termination == Termination::kMaxIterations
+                ? "Levenberg-Marquardt did not converge in " +
+                      std::to_string(options.max_iterations) + " iterations"
+                : "Levenberg-Marquardt made no progress in iteration " +
+                      std::to_string(lm.iterations) + ": " + lm.message;
         result.T_M1_M2 = X;
         result.T_E1_E2 = Y;
         result.residuals = ComputeResiduals(pairs, X, Y);
         return result;
       }
-      why = "converged in " + std::to_string(iterations) + " Levenberg-Marquardt iterations";
+      why = "converged in " + std::to_string(lm.iterations) + " Levenberg-Marquardt iterations";
       break;
     }
   }
   if (!ok) {
-    result.status = SolveStatus::kDegenerate;
-    result.message = MethodName(method) + ": " + why;
-    return result;
+    const std::string message = MethodName(method) + ": " + why;
+    return degenerate(message, message);
   }
   // The one check every method's answer passes before it is reported ok.
   Residuals residuals = ComputeResiduals(pairs, X, Y);
   const std::string implausible = ImplausibleSolutionReason(X, Y, residuals, options);
   if (!implausible.empty()) {
-    result.status = SolveStatus::kDegenerate;
-    result.message = MethodName(method) + ": " + implausible;
-    return result;
+    const std::string message = MethodName(method) + ": " + implausible;
+    return degenerate(message, message);
   }
+  if (method != Method::kRefined) summary.initial_cost = summary.final_cost = ClosureCost(pairs, X, Y);
   result.status = SolveStatus::kOk;
   result.message = MethodName(method) + ": ok" + (why.empty() ? "" : " (" + why + ")");
   result.T_M1_M2 = X;
   result.T_E1_E2 = Y;
   result.residuals = std::move(residuals);
+  return result;
+}
+
+}  // namespace
+
+SolveResult Solve(const std::vector<PosePair>& pairs, Method method, const SolveOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  SolveResult result = SolveUntimed(pairs, method, options);
+  result.summary.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 

@@ -1,5 +1,6 @@
 # End-to-end tests of the kinecal executable (exit codes, output files, stderr messages).
 kinecal_test(cli_solve_test cli_solve_test.cc)
+target_compile_definitions(cli_solve_test PRIVATE KINECAL_VERSION="${PROJECT_VERSION}")
 add_dependencies(cli_solve_test kinecal)
 kinecal_test(cli_calibrate_test cli_calibrate_test.cc LIBS kinecal_synthetic)
 add_dependencies(cli_calibrate_test kinecal)

@@ -181,6 +181,9 @@ TEST(CliCalibrateTest, ASolverThatDoesNotConvergeIsExit3WithTheReason) {
   EXPECT_NE(r.output.find("kinecal calibrate: not-converged: Levenberg-Marquardt did not converge"),
             std::string::npos)
       << r.output;
+  EXPECT_NE(r.output.find("solver: refined: max-iterations, iterations 1, initial cost "),
+            std::string::npos)
+      << r.output;
   ASSERT_TRUE(testing::Exists(out));
   EXPECT_EQ(ReadJson(out)["status"], "not-converged");
 }

@@ -15,6 +15,7 @@ TEST(CliRun, IdealWritesReportWithTruthEstimateAndError) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("paper"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("true error / spread"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\nsolver: "), std::string::npos) << r.output;
   const nlohmann::json j = nlohmann::json::parse(ReadFile(out + "/report.json"));
   for (const char* key : {"truth", "estimate", "error", "evaluation", "pipeline", "sim"}) {
     EXPECT_TRUE(j.contains(key)) << key;
@@ -29,6 +30,9 @@ TEST(CliRun, DegenerateScriptIsExit3WithTheReason) {
   const RunResult r = RunCli("run " + ShortScenarioFile("degenerate_planar", 8, 4) + " --out " + out);
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("one axis"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(": degenerate (data rejected: all rotations are about one axis"),
+            std::string::npos)
+      << r.output;
   const nlohmann::json j = nlohmann::json::parse(ReadFile(out + "/report.json"));
   EXPECT_EQ(j["status"].get<std::string>(), "degenerate");
 }

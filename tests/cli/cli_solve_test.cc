@@ -29,6 +29,9 @@ TEST(CliSolveTest, SolvesSyntheticPairsAndWritesJson) {
   const RunResult r = RunCli("solve " + csv + " --method park-martin --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("<origin xyz="), std::string::npos);
+  EXPECT_NE(r.output.find("\nsolver: park-martin: closed-form, iterations 0, initial cost "),
+            std::string::npos)
+      << r.output;
   std::ifstream in(out);
   const nlohmann::json j = nlohmann::json::parse(in);
   EXPECT_EQ(j["method"], "park-martin");
@@ -70,6 +73,13 @@ TEST(CliSolveTest, OutputThatCannotBeWrittenIsExitOneWithThePathAndTheReason) {
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find(full + ": cannot write: File too large"), std::string::npos) << r.output;
   EXPECT_FALSE(Exists(full));
+}
+
+// (main.cc) The version is CMake's project version, not a copy of it.
+TEST(CliSolveTest, VersionIsTheProjectVersion) {
+  const RunResult r = RunCli("--version");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output, std::string("kinecal ") + KINECAL_VERSION + "\n");
 }
 
 // (main.cc) An unknown subcommand said only "A subcommand is required".

@@ -2,6 +2,7 @@
 kinecal_test(se3_test se3_test.cc)
 kinecal_test(robot_model_test robot_model_test.cc)
 kinecal_test(solver_test solver_test.cc LIBS kinecal_heap_counter)
+kinecal_test(levenberg_marquardt_test levenberg_marquardt_test.cc)
 kinecal_test(pose_pairs_io_test pose_pairs_io_test.cc)
 kinecal_test(joint_log_test joint_log_test.cc LIBS kinecal_synthetic)
 kinecal_test(log_merge_test log_merge_test.cc)

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "kinecal_testing.h"
 
 namespace kinecal {
@@ -92,6 +94,18 @@ TEST(Se3Test, ProjectionAndChordalMean) {
   const Eigen::Matrix3d mean = ChordalMean({R * ExpSO3(d), R * ExpSO3(-d)});
   EXPECT_LT(RotationAngle(mean.transpose() * R), 1e-9);
   EXPECT_THROW(ChordalMean({}), std::invalid_argument);
+}
+
+// Eigen's SVD of a matrix with a NaN returns arbitrary (even uninitialised) numbers; the
+// projection must not turn them into a "rotation" that later finiteness checks would pass.
+TEST(Se3Test, ProjectionOfANonFiniteMatrixIsNaN) {
+  for (double bad : {std::numeric_limits<double>::quiet_NaN(),
+                     std::numeric_limits<double>::infinity()}) {
+    Eigen::Matrix3d M = Eigen::Matrix3d::Identity();
+    M(1, 2) = bad;
+    EXPECT_TRUE(ProjectToSO3(M).array().isNaN().all()) << ProjectToSO3(M);
+    EXPECT_FALSE(Pose::FromProjected(M, Eigen::Vector3d::Zero()).rotation().allFinite());
+  }
 }
 
 TEST(Se3Test, RpyRoundTripIncludingNearGimbalAndPi) {

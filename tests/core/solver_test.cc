@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -372,6 +373,249 @@ TEST(SolverRealDataTest, CamodocalOutliersAreTheLargestResiduals) {
               << in.residuals.translation_rms_mm << " mm\n";
     EXPECT_LT(in.residuals.rotation_rms_deg, 2.5) << MethodName(m);
     EXPECT_LT(in.residuals.translation_rms_mm, 8.0) << MethodName(m);
+  }
+}
+
+// ---- The summary (Ceres' Solver::Summary) -----------------------------------------------------
+
+TEST_P(SolverMethodTest, SummaryReportsTheSolve) {
+  const Method m = GetParam();
+  const auto pairs = testing::PairsFromSamples(*model_, *model_, *samples_, 1e-4, 3);
+  const SolveResult r = Solve(pairs, m);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const SolveSummary& s = r.summary;
+  EXPECT_EQ(s.method, m);
+  EXPECT_GE(s.wall_time_s, 0.0);
+  // The cost is half the sum of squared closure residuals [m, rad] of the answer: at least the
+  // translation part the residuals report, in mm.
+  double translation_m2 = 0;
+  for (const auto& sample : r.residuals.samples) {
+    translation_m2 += std::pow(sample.translation_mm * 1e-3, 2);
+  }
+  EXPECT_GE(s.final_cost, 0.5 * translation_m2 * (1 - 1e-9));
+  EXPECT_GT(s.final_cost, 0.0);  // noisy data cannot be fitted exactly
+  const std::string brief = s.BriefReport();
+  EXPECT_EQ(brief.find('\n'), std::string::npos) << brief;
+  EXPECT_EQ(brief.rfind(MethodName(m) + ": " + TerminationName(s.termination), 0), 0u) << brief;
+  if (m == Method::kRefined) {
+    EXPECT_EQ(s.termination, Termination::kConverged) << s.termination_message;
+    EXPECT_GE(s.iterations, 1);
+    EXPECT_LE(s.final_cost, s.initial_cost);
+    EXPECT_GE(s.gradient_max_norm, 0.0);
+    // The count the message has always carried is the field's.
+    EXPECT_NE(r.message.find("converged in " + std::to_string(s.iterations) + " Levenberg"),
+              std::string::npos)
+        << r.message;
+    EXPECT_NE(brief.find("iterations " + std::to_string(s.iterations)), std::string::npos);
+  } else {
+    EXPECT_EQ(s.termination, Termination::kClosedForm);
+    EXPECT_EQ(s.iterations, 0);
+    EXPECT_EQ(s.initial_cost, s.final_cost);
+    EXPECT_LT(s.gradient_max_norm, 0.0);
+  }
+}
+
+TEST_F(SolverTest, RefinementLowersTheCostOfItsShahStart) {
+  const auto pairs = testing::PairsFromSamples(*model_, *model_, *samples_, 1e-4, 4);
+  const SolveResult shah = Solve(pairs, Method::kShah);
+  const SolveResult refined = Solve(pairs, Method::kRefined);
+  ASSERT_TRUE(shah.ok() && refined.ok()) << shah.message << refined.message;
+  EXPECT_NEAR(refined.summary.initial_cost, shah.summary.final_cost,
+              1e-12 * shah.summary.final_cost);
+  EXPECT_LT(refined.summary.final_cost, shah.summary.final_cost);
+}
+
+TEST_F(SolverTest, DegenerateDataHaveADegenerateSummaryWithNoCost) {
+  for (Method m : AllMethods()) {
+    const SolveResult r = Solve(PairsAboutOneAxis(10, 0.0), m);
+    ASSERT_EQ(r.status, SolveStatus::kDegenerate) << MethodName(m);
+    EXPECT_EQ(r.summary.termination, Termination::kDegenerate) << MethodName(m);
+    EXPECT_NE(r.summary.termination_message.find("one axis"), std::string::npos)
+        << r.summary.termination_message;
+    EXPECT_EQ(r.summary.final_cost, -1.0);
+    EXPECT_NE(r.summary.BriefReport().find("degenerate (data rejected: all rotations"),
+              std::string::npos)
+        << r.summary.BriefReport();
+  }
+  const SolveSummary never;
+  EXPECT_EQ(never.termination, Termination::kNotSolved);
+  EXPECT_NE(never.BriefReport().find("not-solved"), std::string::npos) << never.BriefReport();
+}
+
+// With no damped step allowed the loop only decides about Shah's start: on exact data that is
+// the minimum (convergence, ok), on noisy data it is not, and that must not be called converged.
+TEST_F(SolverTest, RefinementThatMakesNoProgressIsNotReportedConverged) {
+  SolveOptions no_steps;
+  no_steps.max_damping_tries = 0;
+  const auto noisy = testing::PairsFromSamples(*model_, *model_, *samples_, 1e-4, 5);
+  const SolveResult stalled = Solve(noisy, Method::kRefined, no_steps);
+  EXPECT_EQ(stalled.status, SolveStatus::kNotConverged) << stalled.message;
+  EXPECT_EQ(stalled.summary.termination, Termination::kNoProgress);
+  EXPECT_NE(stalled.message.find("no progress"), std::string::npos) << stalled.message;
+  EXPECT_EQ(stalled.message.find("converged in"), std::string::npos) << stalled.message;
+  EXPECT_EQ(stalled.summary.final_cost, stalled.summary.initial_cost);
+
+  // Built exactly (not through IK, which converges to ~1e-10): Shah's answer is the minimum.
+  const SolveResult at_minimum = Solve(RandomConsistentPairs(37, 7), Method::kRefined, no_steps);
+  EXPECT_TRUE(at_minimum.ok()) << at_minimum.message;
+  EXPECT_EQ(at_minimum.summary.termination, Termination::kConverged);
+  EXPECT_NE(at_minimum.summary.termination_message.find("at a minimum"), std::string::npos)
+      << at_minimum.summary.termination_message;
+}
+
+TEST_F(SolverTest, RefinementOutOfIterationsSaysSo) {
+  SolveOptions one;
+  one.max_iterations = 1;
+  const auto noisy = testing::PairsFromSamples(*model_, *model_, *samples_, 1e-4, 6);
+  const SolveResult r = Solve(noisy, Method::kRefined, one);
+  EXPECT_EQ(r.status, SolveStatus::kNotConverged) << r.message;
+  EXPECT_EQ(r.summary.termination, Termination::kMaxIterations);
+  EXPECT_EQ(r.summary.iterations, 1);
+  EXPECT_LT(r.summary.final_cost, r.summary.initial_cost);
+}
+
+TEST(SolverPlausibilityTest, NonFiniteRotationOfEitherSolutionIsImplausible) {
+  const SolveOptions options;
+  const Pose X = testing::TrueT_M1_M2(), Y = testing::TrueT_E1_E2();
+  Residuals fine;
+  fine.rotation_rms_deg = fine.rotation_max_deg = 0.1;
+  fine.translation_rms_mm = fine.translation_max_mm = 0.5;
+  Eigen::Matrix3d nan_block = Y.rotation();
+  nan_block(1, 2) = std::numeric_limits<double>::quiet_NaN();
+  const Pose nan_Y = Pose::FromProjected(nan_block, Y.translation());
+  ASSERT_FALSE(nan_Y.rotation().allFinite());
+  ASSERT_TRUE(nan_Y.translation().allFinite());
+  EXPECT_NE(ImplausibleSolutionReason(X, nan_Y, fine, options).find("T_E1_E2 has a NaN"),
+            std::string::npos);
+  const Pose nan_X = Pose::FromProjected(nan_block, X.translation());
+  EXPECT_NE(ImplausibleSolutionReason(nan_X, Y, fine, options).find("T_M1_M2 has a NaN"),
+            std::string::npos);
+}
+
+// Andreff, Shah and Li solve for 3x3 blocks and project them onto SO(3): how far they were is
+// reported. Robot 2's poses unrelated to robot 1's fit no rotation; consistent data fit exactly.
+TEST(SolverProjectionTest, HowFarALinearSolutionWasFromARotationIsReported) {
+  const auto consistent = RandomConsistentPairs(20, 31);
+  std::vector<PosePair> unrelated = consistent;
+  std::mt19937_64 rng(32);
+  for (auto& p : unrelated) p.T_M2_E2 = testing::RandomPose(rng, 0.5);
+  for (Method m : {Method::kAndreff, Method::kShah, Method::kLi, Method::kRefined}) {
+    const SolveResult good = Solve(consistent, m);
+    ASSERT_TRUE(good.ok()) << good.message;
+    EXPECT_LT(good.summary.so3_projection_distance, 1e-9) << MethodName(m);
+    const SolveResult bad = Solve(unrelated, m);
+    std::cout << MethodName(m) << " on unrelated poses: " << bad.summary.BriefReport() << "\n";
+    EXPECT_GT(bad.summary.so3_projection_distance, 0.1) << MethodName(m) << ": " << bad.message;
+    if (bad.ok()) {
+      EXPECT_NE(bad.summary.BriefReport().find("SO(3) projection"), std::string::npos);
+    }
+  }
+  for (Method m : {Method::kParkMartin, Method::kTsaiLenz, Method::kHoraud}) {
+    EXPECT_EQ(Solve(unrelated, m).summary.so3_projection_distance, 0.0) << MethodName(m);
+  }
+}
+
+// ---- Known failure modes of hand-eye methods (OpenCV's 2024 fixes) ---------------------------
+
+/// Pairs T_M1_E1[n], T_M2_E2[n] = inverse(X) T_M1_E1[n] Y, with robot 2's pose perturbed by
+/// sigma_rad and sigma_m (Gaussian, seeded).
+std::vector<PosePair> PairsFromFlangePoses(const std::vector<Pose>& T_M1_E1, double sigma_rad,
+                                           double sigma_m, uint64_t seed) {
+  const Pose X = testing::TrueT_M1_M2(), Y = testing::TrueT_E1_E2();
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0, 1);
+  std::vector<PosePair> pairs;
+  for (const Pose& T : T_M1_E1) {
+    Vector6d xi;
+    for (int k = 0; k < 3; ++k) xi(k) = sigma_m * g(rng);
+    for (int k = 3; k < 6; ++k) xi(k) = sigma_rad * g(rng);
+    pairs.push_back({T, X.inverse() * T * Y * ExpSE3(xi)});
+  }
+  return pairs;
+}
+
+// opencv/opencv#24871: Tsai-Lenz broke when many motion pairs rotate very little (their
+// Rodrigues vectors are mostly noise); OpenCV now drops pairs below 17.3 deg. Here 24 of 30
+// samples sit within 0.3 deg of each other, so 276 of the 435 motions rotate by less than
+// 0.6 deg, under 0.01 deg / 0.1 mm of noise.
+TEST(SolverKnownFailureTest, TsaiLenzWithManyMotionsOfTooLittleRotation) {
+  std::mt19937_64 rng(24871);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const Pose base = testing::RandomPose(rng, 0.5);
+  std::vector<Pose> flange;
+  for (int i = 0; i < 24; ++i) {
+    const Eigen::Vector3d w(u(rng), u(rng), u(rng));
+    flange.push_back(base * Pose::Rotation(ExpSO3(0.3 * kDeg / std::sqrt(3.0) * w)));
+  }
+  for (int i = 0; i < 6; ++i) flange.push_back(testing::RandomPose(rng, 0.5));
+  int small = 0;
+  for (size_t i = 0; i < flange.size(); ++i) {
+    for (size_t j = i + 1; j < flange.size(); ++j) {
+      small += RotationAngle((flange[j] * flange[i].inverse()).rotation()) < 0.6 * kDeg;
+    }
+  }
+  ASSERT_GE(small, 276);
+  const auto pairs = PairsFromFlangePoses(flange, 0.01 * kDeg, 1e-4, 1);
+  const SolveResult tsai = Solve(pairs, Method::kTsaiLenz);
+  const SolveResult park = Solve(pairs, Method::kParkMartinPairs);
+  ASSERT_TRUE(tsai.ok()) << tsai.message;
+  ASSERT_TRUE(park.ok()) << park.message;
+  const PoseError e = PoseDistance(tsai.T_M1_M2, testing::TrueT_M1_M2());
+  const PoseError e_park = PoseDistance(park.T_M1_M2, testing::TrueT_M1_M2());
+  std::cout << "tsai-lenz " << e.rotation_rad / kDeg << " deg " << e.translation_m * 1e3
+            << " mm; park-martin-pairs " << e_park.rotation_rad / kDeg << " deg "
+            << e_park.translation_m * 1e3 << " mm\n";
+  EXPECT_TRUE(PoseNear(tsai.T_M1_M2, testing::TrueT_M1_M2(), 0.05 * kDeg, 2e-3));
+  // No worse than Park-Martin on the same motions by more than noise would explain.
+  EXPECT_LT(e.rotation_rad, 3 * e_park.rotation_rad + 0.005 * kDeg);
+}
+
+// opencv/opencv#24897: Horaud and Daniilidis compare the quaternions of A and B, and q, -q are
+// one rotation; OpenCV now flips a quaternion with a negative real part. The hard case is a
+// motion by ~pi, where the real part is ~0 and noise gives A's and B's opposite signs. The
+// samples are three copies of {I, Rx(pi), Ry(pi), Rz(pi)} (a group: each motion within a copy
+// is an exact half turn), so 18 of the 66 motions rotate by pi before noise.
+TEST(SolverKnownFailureTest, QuaternionMethodsWithHalfTurnsOfEitherSign) {
+  std::mt19937_64 rng(24897);
+  const Pose base = testing::RandomPose(rng, 0.5);
+  const Eigen::Matrix3d half_turns[4] = {
+      Eigen::Matrix3d::Identity(),
+      Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix(),
+      Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix(),
+      Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix()};
+  std::vector<Pose> flange;
+  for (int copy = 0; copy < 3; ++copy) {
+    const Pose offset = testing::RandomPose(rng, 0.3);
+    for (const auto& G : half_turns) {
+      flange.push_back(base * offset * Pose(G, Eigen::Vector3d(0.05 * copy, 0.02, -0.03)));
+    }
+  }
+  const auto pairs = PairsFromFlangePoses(flange, 0.01 * kDeg, 1e-4, 2);
+  // The failure mode is present: motions whose quaternions, each taken with a real part >= 0,
+  // disagree in sign (q_A . (w_B, R_X v_B) < 0 for the true R_X).
+  const Eigen::Matrix3d R_X = testing::TrueT_M1_M2().rotation();
+  int opposite = 0;
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    for (size_t j = i + 1; j < pairs.size(); ++j) {
+      auto unit = [](const Eigen::Matrix3d& R) {
+        Eigen::Quaterniond q(R);
+        if (q.w() < 0) q.coeffs() *= -1.0;
+        return q;
+      };
+      const Eigen::Quaterniond qa =
+          unit((pairs[j].T_M1_E1 * pairs[i].T_M1_E1.inverse()).rotation());
+      const Eigen::Quaterniond qb =
+          unit((pairs[j].T_M2_E2 * pairs[i].T_M2_E2.inverse()).rotation());
+      opposite += qa.w() * qb.w() + qa.vec().dot(R_X * qb.vec()) < 0;
+    }
+  }
+  ASSERT_GE(opposite, 3) << "no motion exercises the sign";
+  for (Method m : {Method::kHoraud, Method::kDaniilidis, Method::kTsaiLenz,
+                   Method::kParkMartinPairs}) {
+    const SolveResult r = Solve(pairs, m);
+    ASSERT_TRUE(r.ok()) << MethodName(m) << ": " << r.message;
+    EXPECT_TRUE(PoseNear(r.T_M1_M2, testing::TrueT_M1_M2(), 0.05 * kDeg, 2e-3)) << MethodName(m);
+    EXPECT_TRUE(PoseNear(r.T_E1_E2, testing::TrueT_E1_E2(), 0.05 * kDeg, 2e-3)) << MethodName(m);
   }
 }
 

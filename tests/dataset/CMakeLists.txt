@@ -20,7 +20,7 @@ if(_h5py_result EQUAL 0)
   add_test(NAME read_dataset_test
            COMMAND ${KINECAL_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/read_dataset_test.py
                    --kinecal $<TARGET_FILE:kinecal>
-                   --scenario ${KINECAL_SOURCE_DIR}/scenarios/dataset_ur10_pair.yaml
+                   --scenario ${PROJECT_SOURCE_DIR}/scenarios/dataset_ur10_pair.yaml
                    --workdir ${CMAKE_CURRENT_BINARY_DIR}/read_dataset_test ${_images_flag})
   set_tests_properties(read_dataset_test PROPERTIES LABELS "dataset;sim")
 else()

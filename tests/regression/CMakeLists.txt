@@ -11,6 +11,6 @@ string(REPLACE ";" " " _args "${KINECAL_REGRESSION_ARGS}")
 foreach(name paper_ur10_pair ideal noisy_encoders high_latency kinematic_errors)
   set(_out ${CMAKE_CURRENT_BINARY_DIR}/${name})
   add_test(NAME regression_${name}
-    COMMAND sh -c "rm -rf '${_out}' && '$<TARGET_FILE:kinecal>' montecarlo '${KINECAL_SOURCE_DIR}/scenarios/${name}.yaml' ${_args} --out '${_out}' --compare '${KINECAL_SOURCE_DIR}/tests/baselines/${name}.json'")
+    COMMAND sh -c "rm -rf '${_out}' && '$<TARGET_FILE:kinecal>' montecarlo '${PROJECT_SOURCE_DIR}/scenarios/${name}.yaml' ${_args} --out '${_out}' --compare '${PROJECT_SOURCE_DIR}/tests/baselines/${name}.json'")
   set_tests_properties(regression_${name} PROPERTIES LABELS regression)
 endforeach()

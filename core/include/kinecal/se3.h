@@ -35,7 +35,9 @@ Eigen::Vector3d LogSO3(const Eigen::Matrix3d& R);
 /// Rotation angle of R in [0, pi] [rad], accurate at both ends of the range.
 double RotationAngle(const Eigen::Matrix3d& R);
 
-/// Nearest rotation (Frobenius norm) to M, by SVD with det(R) = +1 enforced.
+/// Nearest rotation (Frobenius norm) to M, by SVD with det(R) = +1 enforced. A matrix with a NaN
+/// or infinite entry has no nearest rotation: the result is all NaN (an SVD would return
+/// arbitrary numbers), so that finiteness checks downstream see it.
 Eigen::Matrix3d ProjectToSO3(const Eigen::Matrix3d& M);
 /// Chordal L2 mean of rotations: the projection of their arithmetic mean onto SO(3).
 /// Requires a non-empty list.
