@@ -12,6 +12,7 @@ kinecal_library(study
     src/progress.cc
     src/report.cc
     src/study.cc
+    src/shard.cc
   PUBLIC kinecal::base kinecal::sim kinecal::core nlohmann_json::nlohmann_json
   PRIVATE kinecal::base_h5 yaml-cpp Threads::Threads
 )

@@ -6,14 +6,13 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <filesystem>
-#include <iostream>
 #include <memory>
 
 #include "commands.h"
 #include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
 #include "kinecal/study/compare.h"
+#include "kinecal/study/shard.h"
 #include "kinecal/study/study.h"
 #include "scenario_check.h"
 
@@ -23,8 +22,6 @@
 
 namespace kinecal::cli {
 namespace {
-
-namespace fs = std::filesystem;
 
 #ifdef KINECAL_HAVE_MPI
 // MPI_Init / MPI_Finalize around one montecarlo command (a process started without mpirun is a
@@ -57,25 +54,6 @@ int FromRoot(int x) {
   return x;
 }
 #endif
-
-// Rank r's shard directory under an MPI study's DIR.
-std::string RankDir(const std::string& out, int rank, int size) {
-  return (fs::path(out) / "ranks" / ("rank-" + std::to_string(rank) + "-of-" + std::to_string(size))).string();
-}
-
-void ParseShard(const std::string& arg, int* index, int* count) {
-  const std::size_t slash = arg.find('/');
-  try {
-    std::size_t used = 0;
-    if (slash == std::string::npos) throw std::invalid_argument(arg);
-    *index = std::stoi(arg.substr(0, slash), &used);
-    if (used != slash) throw std::invalid_argument(arg);
-    *count = std::stoi(arg.substr(slash + 1), &used);
-    if (used != arg.size() - slash - 1) throw std::invalid_argument(arg);
-  } catch (const std::logic_error&) {
-    throw InputError("--shard", 0, "", "expected I/N (e.g. 0/4), got '" + arg + "'");
-  }
-}
 
 void PrintSummary(const study::FinishedStudy& fin) {
   for (const study::PointSummary& p : fin.points) {
@@ -127,12 +105,7 @@ int Conclude(const MontecarloArgs& args, const study::StudySpec& spec,
   return kExitOk;
 }
 
-}  // namespace
-
-RunFn AddMontecarloCommand(CLI::App& app) {
-  auto args = std::make_shared<MontecarloArgs>();
-  CLI::App* sub = app.add_subcommand(
-      "montecarlo", "Monte Carlo study: many simulated experiments, optionally over a grid of scenario keys");
+void AddMontecarloOptions(CLI::App* sub, MontecarloArgs* args) {
   sub->add_option("scenario", args->scenario, "scenario YAML file")->required();
   sub->add_option("--trials", args->trials, "trials per sweep point")->required();
   sub->add_option("--sweep", args->sweeps,
@@ -151,92 +124,111 @@ RunFn AddMontecarloCommand(CLI::App& app) {
   sub->add_flag("--no-plots", args->no_plots, "do not run gnuplot");
   sub->add_option("--gnuplot", args->gnuplot, "gnuplot executable")->capture_default_str();
   sub->add_flag("--quiet", args->quiet, "no progress on stderr");
+}
+
+study::StudySpec SpecFrom(const MontecarloArgs& args) {
+  study::StudySpec spec;
+  spec.scenario_path = args.scenario;
+  spec.trials = args.trials;
+  spec.budget = args.budget;
+  for (const std::string& s : args.sweeps) spec.sweeps.push_back(base::ParseSweepArg(s));
+  for (const std::string& s : args.sets) spec.sets.push_back(base::ParseSetArg(s));
+  if (!args.shard.empty()) {
+    const study::Shard shard = study::ParseShardArg(args.shard);
+    spec.shard_index = shard.index;
+    spec.shard_count = shard.count;
+  }
+  return spec;
+}
+
+study::StudyOptions OptionsFrom(const MontecarloArgs& args) {
+  study::StudyOptions options;
+  options.jobs = JobsFromArg(args.jobs);
+  options.out_dir = args.out;
+  options.progress = args.quiet ? nullptr : stderr;
+  options.progress_tty = ::isatty(STDERR_FILENO) != 0;
+  options.report = ReportOptionsFrom(args.no_plots, args.gnuplot);
+  return options;
+}
+
+// The --compare baseline, read and checked before any trial: a missing file should fail before
+// hours of trials. Empty without --compare.
+study::Baseline BaselineFor(const MontecarloArgs& args, const study::StudySpec& spec) {
+  study::Baseline baseline;
+  if (!args.compare.empty()) {
+    baseline = study::ReadBaseline(args.compare);
+    study::CheckBaselineMatches(baseline, study::PlanStudy(spec).scenario_name, spec.trials,
+                                spec.sets, args.compare);
+  }
+  return baseline;
+}
+
+// Runs the study (or one rank's shard of it) and prints its one-line account, prefixed by
+// `rank_prefix`.
+study::FinishedStudy RunAndPrint(const study::StudySpec& spec, const study::StudyOptions& options,
+                                 const std::string& rank_prefix) {
+  const study::StudyOutcome out = study::RunStudy(spec, options);
+  std::printf("%s%zu trials run (%zu failed), %zu already done; %.2f trials/s with %d jobs; "
+              "results in %s\n",
+              rank_prefix.c_str(), out.run, out.failed, out.skipped, out.timing.trials_per_s,
+              options.jobs, options.out_dir.c_str());
+  return out.finished;
+}
+
+#ifdef KINECAL_HAVE_MPI
+// Under mpirun each rank runs shard rank/size into its own directory (study::ShardForRank);
+// when every rank succeeded rank 0 merges them into --out and concludes. Every rank returns the
+// same exit code: the worst rank's, or rank 0's merge's.
+int RunOnRanks(const MontecarloArgs& args, study::StudySpec spec, study::StudyOptions options,
+               const study::Baseline& baseline, const MpiSession& mpi) {
+  const int rank = mpi.rank(), size = mpi.size();
+  if (!args.shard.empty()) {
+    throw InputError("--shard", 0, "", "cannot be combined with several MPI ranks");
+  }
+  study::ShardForRank(rank, size, &spec, &options);
+  std::string error;
+  const int code = RunMappingErrors(
+      [&] {
+        (void)RunAndPrint(spec, options, "rank " + std::to_string(rank) + ": ");
+        return int{kExitOk};
+      },
+      &error);
+  const int worst = AllMax(code);
+  const int root_code = FromRoot(code);
+  // One message per distinct failure: rank 0's, or a failing rank's when rank 0 was fine.
+  if (code != kExitOk && (rank == 0 || root_code == kExitOk)) {
+    std::fprintf(stderr, "rank %d: %s\n", rank, error.c_str());
+  }
+  if (worst != kExitOk) return worst;
+  int merge_code = kExitOk;
+  if (rank == 0) {
+    merge_code = RunMappingErrors([&] {
+      const study::FinishedStudy finished = study::MergeRankShards(args.out, size, options.report);
+      std::printf("merged %d ranks into %s\n", size, args.out.c_str());
+      return Conclude(args, spec, finished, baseline);
+    });
+  }
+  return FromRoot(merge_code);
+}
+#endif
+
+}  // namespace
+
+RunFn AddMontecarloCommand(CLI::App& app) {
+  auto args = std::make_shared<MontecarloArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "montecarlo", "Monte Carlo study: many simulated experiments, optionally over a grid of scenario keys");
+  AddMontecarloOptions(sub, args.get());
   return [args]() {
     (void)LoadWholeScenario(args->scenario);  // every section, before any trial
-    study::StudySpec spec;
-    spec.scenario_path = args->scenario;
-    spec.trials = args->trials;
-    spec.budget = args->budget;
-    for (const std::string& s : args->sweeps) spec.sweeps.push_back(base::ParseSweepArg(s));
-    for (const std::string& s : args->sets) spec.sets.push_back(base::ParseSetArg(s));
-    if (!args->shard.empty()) ParseShard(args->shard, &spec.shard_index, &spec.shard_count);
-    study::StudyOptions options;
-    options.jobs = JobsFromArg(args->jobs);
-    options.out_dir = args->out;
-    options.progress = args->quiet ? nullptr : stderr;
-    options.progress_tty = ::isatty(STDERR_FILENO) != 0;
-    options.report = ReportOptionsFrom(args->no_plots, args->gnuplot);
-    // Read the baseline first: a missing file should fail before hours of trials.
-    study::Baseline baseline;
-    if (!args->compare.empty()) {
-      baseline = study::ReadBaseline(args->compare);
-      study::CheckBaselineMatches(baseline, study::PlanStudy(spec).scenario_name, spec.trials,
-                                  spec.sets, args->compare);
-    }
-    int rank = 0, size = 1;
+    const study::StudySpec spec = SpecFrom(*args);
+    const study::StudyOptions options = OptionsFrom(*args);
+    const study::Baseline baseline = BaselineFor(*args, spec);
 #ifdef KINECAL_HAVE_MPI
     MpiSession mpi;
-    rank = mpi.rank();
-    size = mpi.size();
+    if (mpi.size() > 1) return RunOnRanks(*args, spec, options, baseline, mpi);
 #endif
-    if (size > 1) {
-      // Under mpirun each rank runs shard rank/size into its own directory; rank 0 merges.
-      if (!args->shard.empty()) {
-        throw InputError("--shard", 0, "", "cannot be combined with several MPI ranks");
-      }
-      spec.shard_index = rank;
-      spec.shard_count = size;
-      options.out_dir = RankDir(args->out, rank, size);
-      if (rank != 0) options.progress = nullptr;
-    }
-    study::FinishedStudy finished;
-    int code = kExitOk;
-    std::string error;
-    try {
-      const study::StudyOutcome out = study::RunStudy(spec, options);
-      finished = out.finished;
-      std::printf("%s%zu trials run (%zu failed), %zu already done; %.2f trials/s with %d jobs; "
-                  "results in %s\n",
-                  size > 1 ? ("rank " + std::to_string(rank) + ": ").c_str() : "", out.run,
-                  out.failed, out.skipped, out.timing.trials_per_s, options.jobs,
-                  options.out_dir.c_str());
-    } catch (const InputError& e) {
-      if (size == 1) throw;
-      code = kExitBadInput;
-      error = e.what();
-    } catch (const std::exception& e) {
-      if (size == 1) throw;
-      code = kExitFailure;
-      error = std::string("kinecal: error: ") + e.what();
-    }
-#ifdef KINECAL_HAVE_MPI
-    if (size > 1) {
-      const int worst = AllMax(code);
-      const int root_code = FromRoot(code);
-      // One message per distinct failure: rank 0's, or a failing rank's when rank 0 was fine.
-      if (code != kExitOk && (rank == 0 || root_code == kExitOk)) {
-        std::fprintf(stderr, "rank %d: %s\n", rank, error.c_str());
-      }
-      if (worst != kExitOk) return worst;
-      if (rank == 0) {
-        std::vector<std::string> dirs;
-        for (int r = 0; r < size; ++r) dirs.push_back(RankDir(args->out, r, size));
-        try {
-          finished = study::MergeStudies(dirs, args->out, options.report);
-          std::printf("merged %d ranks into %s\n", size, args->out.c_str());
-          code = Conclude(*args, spec, finished, baseline);
-        } catch (const InputError& e) {
-          std::fprintf(stderr, "%s\n", e.what());
-          code = kExitBadInput;
-        } catch (const std::exception& e) {
-          std::fprintf(stderr, "kinecal: error: %s\n", e.what());
-          code = kExitFailure;
-        }
-      }
-      return FromRoot(code);
-    }
-#endif
-    (void)code;  // read by the MPI path only
+    const study::FinishedStudy finished = RunAndPrint(spec, options, "");
     return Conclude(*args, spec, finished, baseline);
   };
 }

@@ -29,6 +29,13 @@ enum ExitCode : int {
 
 using RunFn = std::function<int()>;
 
+/// Runs `run` and maps what it throws to an exit code, for every subcommand alike: an InputError
+/// is kExitBadInput with its message ("file:line: ..."), any other std::exception kExitFailure
+/// with "kinecal: error: " and its message. The message (without a newline) goes to `*error`,
+/// or with a newline to stderr when `error` is nullptr. Returns run()'s code when it throws
+/// nothing.
+int RunMappingErrors(const RunFn& run, std::string* error = nullptr);
+
 /// Adds `--method NAME` to a subcommand, listing every method. With no `default_is`, the default
 /// is DefaultMethod() (and *method holds its name); otherwise *method stays empty unless given,
 /// and the help says the default is `default_is` (e.g. "the scenario's method:").

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdlib>
+#include <exception>
+#include <iostream>
 #include <thread>
 
 #include "kinecal/input_error.h"
@@ -20,6 +22,26 @@ void AddMethodOption(CLI::App* sub, std::string* method, const std::string& defa
     method->clear();
     sub->add_option("--method", *method, "one of: " + names + " (default: " + default_is + ")");
   }
+}
+
+int RunMappingErrors(const RunFn& run, std::string* error) {
+  int code = kExitOk;
+  std::string message;
+  try {
+    return run();
+  } catch (const InputError& e) {
+    code = kExitBadInput;
+    message = e.what();
+  } catch (const std::exception& e) {
+    code = kExitFailure;
+    message = std::string("kinecal: error: ") + e.what();
+  }
+  if (error != nullptr) {
+    *error = message;
+  } else {
+    std::cerr << message << "\n";
+  }
+  return code;
 }
 
 int JobsFromArg(int jobs) {

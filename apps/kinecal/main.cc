@@ -1,11 +1,9 @@
-#include <exception>
 #include <iostream>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "commands.h"
-#include "kinecal/input_error.h"
 
 int main(int argc, char** argv) {
   using namespace kinecal::cli;
@@ -45,16 +43,8 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : kExitBadInput;
   }
-  try {
-    for (auto& [sub, run] : commands) {
-      if (sub->parsed()) return run();
-    }
-  } catch (const kinecal::InputError& e) {
-    std::cerr << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "kinecal: error: " << e.what() << "\n";
-    return kExitFailure;
+  for (auto& [sub, run] : commands) {
+    if (sub->parsed()) return RunMappingErrors(run);
   }
   return kExitFailure;
 }

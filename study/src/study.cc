@@ -24,6 +24,7 @@
 #include "kinecal/sim/experiment.h"
 #include "kinecal/study/progress.h"
 #include "kinecal/study/results_h5.h"
+#include "kinecal/study/shard.h"
 
 namespace kinecal::study {
 namespace {
@@ -165,17 +166,6 @@ void FillRow(const sim::ExperimentReport& rep, TrialRow* row) {
 
 }  // namespace
 
-std::vector<std::pair<int, int>> ShardKeys(int points, int trials, int index, int count) {
-  std::vector<std::pair<int, int>> keys;
-  for (int p = 0; p < points; ++p) {
-    for (int t = 0; t < trials; ++t) {
-      const long long g = static_cast<long long>(p) * trials + t;
-      if (g % count == index) keys.push_back({p, t});
-    }
-  }
-  return keys;
-}
-
 StudyPlan PlanStudy(const StudySpec& spec) {
   if (spec.trials < 1) throw InputError("--trials", 0, "", "needs at least 1 trial per point");
   if (spec.trials > kMaxTrialsPerPoint) {
@@ -297,48 +287,55 @@ nlohmann::json ToJson(const StudyTiming& t) {
           {"max_rss_kb", t.max_rss_kb}};
 }
 
-StudyOutcome RunStudy(const StudySpec& spec, const StudyOptions& options) {
-  const auto t_start = Clock::now();
-  if (options.jobs < 1) throw InputError("--jobs", 0, "", "needs at least 1 job");
-  const StudyPlan plan = PlanStudy(spec);
-  const fs::path dir(options.out_dir);
-  CreateOutputDirectory(dir.string());
-  // One process per study folder: a second one would run every trial again into trials.csv.
-  const OutputLock folder_lock((dir / kStudyLockFile).string());
-  const std::string study_path = (dir / "study.json").string();
-  const nlohmann::json study = StudyJson(plan);
-  if (fs::exists(study_path)) {
-    nlohmann::json old;
-    try {
-      old = nlohmann::json::parse(ReadFile(study_path));
-    } catch (const nlohmann::json::exception&) {
-      throw InputError(study_path, 0, "", "not a study file; use a new --out");
-    }
-    nlohmann::json a = old, b = study;
-    a.erase("kinecal_version");
-    b.erase("kinecal_version");
-    if (a != b) {
-      throw InputError(study_path, 0, "",
-                       "the directory holds another study (scenario, --set, --sweep, --trials, "
-                       "--budget or --shard differ); use a new --out");
-    }
-  } else {
+namespace {
+
+// study.json of DIR: written for a new study; a study being resumed must be the same study
+// (kinecal's version aside).
+void WriteOrCheckStudyFile(const std::string& study_path, const nlohmann::json& study) {
+  if (!fs::exists(study_path)) {
     WriteFileAtomic(study_path, study.dump(2) + "\n");
+    return;
   }
-  TrialLog log((dir / "trials.csv").string(), CsvHeader(Keys(plan.axes)), plan.axes.size());
+  nlohmann::json old;
+  try {
+    old = nlohmann::json::parse(ReadFile(study_path));
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(study_path, 0, "", "not a study file; use a new --out");
+  }
+  nlohmann::json a = old, b = study;
+  a.erase("kinecal_version");
+  b.erase("kinecal_version");
+  if (a != b) {
+    throw InputError(study_path, 0, "",
+                     "the directory holds another study (scenario, --set, --sweep, --trials, "
+                     "--budget or --shard differ); use a new --out");
+  }
+}
+
+// The plan's keys that trials.csv does not hold yet, in (point, trial) order.
+std::vector<std::pair<int, int>> PendingKeys(const StudyPlan& plan, const TrialLog& log) {
   std::vector<std::pair<int, int>> pending;
   for (const auto& k : plan.keys) {
     if (!log.Has(k.first, k.second)) pending.push_back(k);
   }
-  StudyOutcome out;
-  out.total = plan.keys.size();
-  out.skipped = out.total - pending.size();
-  ProgressPrinter progress(options.progress, options.progress_tty, out.total, out.skipped);
-  const auto t_trials = Clock::now();
-  out.timing.setup_s = Seconds(t_start, t_trials);
+  return pending;
+}
 
-  std::mutex mutex;  // guards log, progress, out.failed, the timing sums and first_error
-  double experiment_s = 0, machinery_s = 0, cpu_s = 0;
+// Sums over the trials of one run, for timing.json.
+struct TrialTimeSums {
+  double experiment_s = 0;  // RunExperiment's time
+  double machinery_s = 0;   // the study's own per-trial work
+  double cpu_s = 0;         // the worker threads' CPU time in trials
+};
+
+// Runs the pending trials on `jobs` threads, appending each row to `log` as it finishes and
+// counting out->run and out->failed. Throws std::runtime_error when a row cannot be recorded
+// (the trials still running finish, no new one starts).
+TrialTimeSums RunPendingTrials(const StudyPlan& plan, const std::vector<std::pair<int, int>>& pending,
+                               int jobs, TrialLog& log, ProgressPrinter& progress,
+                               StudyOutcome* out) {
+  std::mutex mutex;  // guards log, progress, *out, sums and first_error
+  TrialTimeSums sums;
   std::string first_error;
   auto run_trial = [&](std::size_t k) {
     const auto t0 = Clock::now();
@@ -357,40 +354,70 @@ StudyOutcome RunStudy(const StudySpec& spec, const StudyOptions& options) {
       if (first_error.empty()) first_error = e.what();
       return false;  // stop: rows can no longer be recorded
     }
-    if (!row.ok()) ++out.failed;
+    if (!row.ok()) ++out->failed;
     progress.TrialDone(!row.ok());
     const auto t2 = Clock::now();
     // The trial's own time is RunExperiment's; the rest (scenario copy, row, write, progress)
     // is the study's machinery.
     const double trial_s = Seconds(t0, t1);
     const double experiment = std::min(trial_s, row.trial_wall_s);  // the rest: trim, row
-    experiment_s += experiment;
-    machinery_s += (trial_s - experiment) + Seconds(t1, t2);
-    cpu_s += cpu;
-    ++out.run;
+    sums.experiment_s += experiment;
+    sums.machinery_s += (trial_s - experiment) + Seconds(t1, t2);
+    sums.cpu_s += cpu;
+    ++out->run;
     return true;
   };
-  base::ParallelFor(pending.size(), options.jobs, run_trial);
+  base::ParallelFor(pending.size(), jobs, run_trial);
   progress.Finish();
   if (!first_error.empty()) throw std::runtime_error(first_error);
-  const auto t_finish = Clock::now();
+  return sums;
+}
 
-  out.finished = FinishStudy(options.out_dir, options.report);
-  const auto t_end = Clock::now();
-  StudyTiming& tm = out.timing;
-  tm.jobs = options.jobs;
-  tm.trials_run = out.run;
+// timing.json's figures from the run's sums and clock readings: start, first trial, after the
+// last trial, end.
+StudyTiming TimingOf(int jobs, std::size_t run, const TrialTimeSums& sums, Clock::time_point t_start,
+                     Clock::time_point t_trials, Clock::time_point t_finish,
+                     Clock::time_point t_end) {
+  StudyTiming tm;
+  tm.jobs = jobs;
+  tm.trials_run = run;
+  tm.setup_s = Seconds(t_start, t_trials);
   tm.trials_wall_s = Seconds(t_trials, t_finish);
-  tm.trials_per_s = tm.trials_wall_s > 0 ? static_cast<double>(out.run) / tm.trials_wall_s : 0;
-  tm.experiment_s = experiment_s;
-  tm.machinery_s = machinery_s;
-  tm.overhead_fraction = experiment_s > 0 ? machinery_s / experiment_s : 0;
-  tm.trials_cpu_s = cpu_s;
-  tm.cpu_per_wall = tm.trials_wall_s > 0 ? cpu_s / tm.trials_wall_s : 0;
+  tm.trials_per_s = tm.trials_wall_s > 0 ? static_cast<double>(run) / tm.trials_wall_s : 0;
+  tm.experiment_s = sums.experiment_s;
+  tm.machinery_s = sums.machinery_s;
+  tm.overhead_fraction = sums.experiment_s > 0 ? sums.machinery_s / sums.experiment_s : 0;
+  tm.trials_cpu_s = sums.cpu_s;
+  tm.cpu_per_wall = tm.trials_wall_s > 0 ? sums.cpu_s / tm.trials_wall_s : 0;
   tm.finish_s = Seconds(t_finish, t_end);
   tm.wall_s = Seconds(t_start, t_end);
   tm.max_rss_kb = MaxRssKb();
-  WriteFileAtomic((dir / "timing.json").string(), ToJson(tm).dump(2) + "\n");
+  return tm;
+}
+
+}  // namespace
+
+StudyOutcome RunStudy(const StudySpec& spec, const StudyOptions& options) {
+  const auto t_start = Clock::now();
+  if (options.jobs < 1) throw InputError("--jobs", 0, "", "needs at least 1 job");
+  const StudyPlan plan = PlanStudy(spec);
+  const fs::path dir(options.out_dir);
+  CreateOutputDirectory(dir.string());
+  // One process per study folder: a second one would run every trial again into trials.csv.
+  const OutputLock folder_lock((dir / kStudyLockFile).string());
+  WriteOrCheckStudyFile((dir / "study.json").string(), StudyJson(plan));
+  TrialLog log((dir / "trials.csv").string(), CsvHeader(Keys(plan.axes)), plan.axes.size());
+  const std::vector<std::pair<int, int>> pending = PendingKeys(plan, log);
+  StudyOutcome out;
+  out.total = plan.keys.size();
+  out.skipped = out.total - pending.size();
+  ProgressPrinter progress(options.progress, options.progress_tty, out.total, out.skipped);
+  const auto t_trials = Clock::now();
+  const TrialTimeSums sums = RunPendingTrials(plan, pending, options.jobs, log, progress, &out);
+  const auto t_finish = Clock::now();
+  out.finished = FinishStudy(options.out_dir, options.report);
+  out.timing = TimingOf(options.jobs, out.run, sums, t_start, t_trials, t_finish, Clock::now());
+  WriteFileAtomic((dir / "timing.json").string(), ToJson(out.timing).dump(2) + "\n");
   return out;
 }
 

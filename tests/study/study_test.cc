@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <set>
 
 #include "h5_testing.h"
 #include "kinecal/atomic_file.h"
@@ -220,14 +219,6 @@ TEST(Study, AStudyFolderAnotherWriterHoldsIsRefused) {
   one.sweeps.clear();
   EXPECT_EQ(RunStudy(one, Options(dir + "/s", 1)).run, 1u);  // released: runs
   EXPECT_FALSE(fs::exists(fs::path(dir) / "s" / kStudyLockFile));
-}
-
-TEST(Study, ShardKeysPartitionTheTrials) {
-  std::set<std::pair<int, int>> all;
-  for (int i = 0; i < 3; ++i) {
-    for (const auto& k : ShardKeys(4, 5, i, 3)) EXPECT_TRUE(all.insert(k).second);
-  }
-  EXPECT_EQ(all.size(), 20u);
 }
 
 TEST(Study, BudgetRunsEachSourceAloneAndReportsShares) {

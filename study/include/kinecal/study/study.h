@@ -41,6 +41,7 @@ struct StudySpec {
   int trials = 1;                  ///< per sweep point
   bool budget = false;             ///< --budget: the sweep is over error sources (no --sweep)
   int shard_index = 0;             ///< --shard I/N: trials with (point * trials + trial) % N == I
+                                   ///< (ShardKeys, kinecal/study/shard.h)
   int shard_count = 1;
 };
 
@@ -60,10 +61,6 @@ struct StudyPlan {
 /// Loads the scenario and parses every sweep point (scenario, pipeline section and method), so
 /// a bad key or value fails before any trial runs. Throws InputError naming the option and key.
 StudyPlan PlanStudy(const StudySpec& spec);
-
-/// The (point, trial) keys of shard `index` of `count`: global index g = point * trials + trial,
-/// kept when g % count == index.
-std::vector<std::pair<int, int>> ShardKeys(int points, int trials, int index, int count);
 
 /// Runs one trial of a plan (no file output). Never throws for a failing trial: a diverged,
 /// degenerate or otherwise failed experiment, and any exception inside it, is a row with its
