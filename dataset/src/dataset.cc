@@ -114,19 +114,8 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-}  // namespace
-
-std::string LockPath(const std::string& out) { return out + ".lock"; }
-
-std::string RegenerateCommand(const std::string& scenario_path, std::uint64_t episodes,
-                              bool images, const std::string& k,
-                              std::optional<std::uint64_t> seed) {
-  return "kinecal dataset " + ShellWord(scenario_path) + " --episodes " + std::to_string(episodes) +
-         (seed ? " --seed " + std::to_string(*seed) : "") + (images ? " --images" : "") +
-         " --episode " + k + " --out episode_" + k + ".h5";
-}
-
-DatasetOutcome RunDataset(const DatasetOptions& o) {
+// The checks of the options that need no file.
+void CheckCounts(const DatasetOptions& o) {
   if (o.episodes < 1) throw InputError("--episodes", 0, "", "needs at least 1");
   if (o.episodes > kMaxEpisodes) {
     throw InputError("--episodes", 0, "",
@@ -138,37 +127,37 @@ DatasetOutcome RunDataset(const DatasetOptions& o) {
     throw InputError("--episode", 0, "",
                      std::to_string(o.only) + " is not below --episodes " + std::to_string(o.episodes));
   }
-  sim::Scenario scenario = sim::LoadScenario(o.scenario_path);
-  if (o.seed) scenario.seed = *o.seed;  // the episodes' seeds derive from it (EpisodeSeed)
-  const DatasetSpec spec = ParseDatasetSpec(scenario);
-  if (o.images) {
-    if (!ImagesSupported()) {
-      throw InputError("--images", 0, "", "this kinecal was built without rendering "
-                                          "(needs OSMesa: apt-get install libosmesa6-dev)");
-    }
-    CheckImageSpec(scenario, spec.images);
+}
+
+// --images: this build renders, and the scenario's cameras can be rendered.
+void CheckImages(const sim::Scenario& scenario, const DatasetSpec& spec) {
+  if (!ImagesSupported()) {
+    throw InputError("--images", 0, "", "this kinecal was built without rendering "
+                                        "(needs OSMesa: apt-get install libosmesa6-dev)");
   }
-  const std::string signature = Signature(scenario, o).dump();
-  const fs::path parts(o.out + ".parts");
-  // One process per --out: a second one would write the same parts and assemble over the first.
-  const OutputLock out_lock(LockPath(o.out));
-  DatasetOutcome outcome;
-  {
-    std::lock_guard<std::mutex> lock(H5Mutex());
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported by exceptions
-    if (fs::exists(o.out)) {
-      std::string old;
-      if (FileSignature(o.out, &old) && old == signature) {
-        outcome.complete = outcome.up_to_date = true;
-        return outcome;
-      }
-      if (!o.force) {
-        throw InputError(o.out, 0, "", "exists and holds another dataset (or is not one); use "
-                                       "another --out, or --force to replace it");
-      }
-      fs::remove(o.out);
-    }
+  CheckImageSpec(scenario, spec.images);
+}
+
+// Whether o.out already holds this dataset (nothing to do). Another file there is refused, or
+// removed with --force.
+bool OutputUpToDate(const DatasetOptions& o, const std::string& signature) {
+  std::lock_guard<std::mutex> lock(H5Mutex());
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported by exceptions
+  if (!fs::exists(o.out)) return false;
+  std::string old;
+  if (FileSignature(o.out, &old) && old == signature) return true;
+  if (!o.force) {
+    throw InputError(o.out, 0, "", "exists and holds another dataset (or is not one); use "
+                                   "another --out, or --force to replace it");
   }
+  fs::remove(o.out);
+  return false;
+}
+
+// The parts directory of this dataset, ready to resume: the parts of another dataset are
+// refused (or discarded with --force), its dataset.json written, and a killed run's episode in
+// flight removed.
+void PreparePartsDirectory(const fs::path& parts, const std::string& signature, bool force) {
   const std::string run_file = (parts / "dataset.json").string();
   if (fs::exists(parts)) {
     bool same = false;
@@ -177,7 +166,7 @@ DatasetOutcome RunDataset(const DatasetOptions& o) {
     } catch (const InputError&) {
     }
     if (!same) {
-      if (!o.force) {
+      if (!force) {
         throw InputError(parts.string(), 0, "",
                          "holds the parts of another dataset (scenario, seed, --episodes, "
                          "--episode or --images differ); use another --out, or --force to "
@@ -192,32 +181,50 @@ DatasetOutcome RunDataset(const DatasetOptions& o) {
     // A killed run's episode in flight (h5::WriteFileAtomic's PART.h5.tmp-XXXXXX).
     if (IsTemporaryName(e.path().filename().string())) fs::remove(e.path());
   }
+}
 
+// The episodes this run is for: --episode K alone, or all of them.
+std::vector<std::uint64_t> EpisodeIndices(const DatasetOptions& o) {
   std::vector<std::uint64_t> indices;
   if (o.only >= 0) {
     indices.push_back(static_cast<std::uint64_t>(o.only));
   } else {
     for (std::uint64_t k = 0; k < o.episodes; ++k) indices.push_back(k);
   }
+  return indices;
+}
+
+// The episodes among `indices` without a finished part of this dataset; counts the others in
+// *skipped.
+std::vector<std::uint64_t> PendingEpisodes(const fs::path& parts,
+                                           const std::vector<std::uint64_t>& indices,
+                                           const std::string& signature, std::size_t* skipped) {
   std::vector<std::uint64_t> pending;
-  {
-    std::lock_guard<std::mutex> lock(H5Mutex());
-    for (const std::uint64_t k : indices) {
-      std::string part_signature;
-      if (FileSignature((parts / PartName(k)).string(), &part_signature) &&
-          part_signature == signature) {
-        ++outcome.skipped;
-      } else {
-        pending.push_back(k);
-      }
+  std::lock_guard<std::mutex> lock(H5Mutex());
+  for (const std::uint64_t k : indices) {
+    std::string part_signature;
+    if (FileSignature((parts / PartName(k)).string(), &part_signature) &&
+        part_signature == signature) {
+      ++*skipped;
+    } else {
+      pending.push_back(k);
     }
   }
+  return pending;
+}
 
-  std::mutex mutex;  // guards outcome and the progress stream
+// Simulates the pending episodes on o.jobs threads, each written to its part as it finishes
+// (counted in outcome->run and ->failed, with a progress line at most every 5 s), until
+// o.stop_after episodes ran. An InputError from the first episodes removes the parts directory
+// if nothing is in it yet.
+void RunPendingEpisodes(const DatasetOptions& o, const sim::Scenario& scenario,
+                        const DatasetSpec& spec, const std::string& signature,
+                        const fs::path& parts, const std::vector<std::uint64_t>& pending,
+                        std::size_t total, DatasetOutcome* outcome) {
+  std::mutex mutex;  // guards *outcome and the progress stream
   RendererPool renderers;  // --images: renderers reused from episode to episode
   const auto t0 = Clock::now();
   auto last_line = t0;
-  const std::size_t total = indices.size();
   std::size_t started = 0;  // episodes begun, for stop_after (guarded by `mutex`)
   auto run_episode = [&](std::size_t i) {
     {
@@ -236,28 +243,63 @@ DatasetOutcome RunDataset(const DatasetOptions& o) {
     ep = Episode();
     malloc_trim(0);  // as kinecal montecarlo: keep memory flat over many episodes
     std::lock_guard<std::mutex> lock(mutex);
-    ++outcome.run;
-    if (failed) ++outcome.failed;
+    ++outcome->run;
+    if (failed) ++outcome->failed;
     const auto now = Clock::now();
-    const std::size_t done = outcome.run + outcome.skipped;
+    const std::size_t done = outcome->run + outcome->skipped;
     if (o.progress != nullptr && (Seconds(last_line, now) >= 5.0 || done == total)) {
       std::fprintf(o.progress, "dataset: %zu/%zu episodes (%zu failed), %.2f episodes/s\n", done,
-                   total, outcome.failed, outcome.run / std::max(1e-9, Seconds(t0, now)));
+                   total, outcome->failed, outcome->run / std::max(1e-9, Seconds(t0, now)));
       std::fflush(o.progress);
       last_line = now;
     }
-    return o.stop_after < 0 || static_cast<std::int64_t>(outcome.run) < o.stop_after;
+    return o.stop_after < 0 || static_cast<std::int64_t>(outcome->run) < o.stop_after;
   };
   try {
     base::ParallelFor(pending.size(), o.jobs, run_episode);
   } catch (const InputError&) {
     // Bad input found by the first episodes: leave nothing behind if nothing was written.
-    if (outcome.run + outcome.skipped == 0) fs::remove_all(parts);
+    if (outcome->run + outcome->skipped == 0) fs::remove_all(parts);
     throw;
   }
+}
+
+}  // namespace
+
+std::string LockPath(const std::string& out) { return out + ".lock"; }
+
+std::string RegenerateCommand(const std::string& scenario_path, std::uint64_t episodes,
+                              bool images, const std::string& k,
+                              std::optional<std::uint64_t> seed) {
+  return "kinecal dataset " + ShellWord(scenario_path) + " --episodes " + std::to_string(episodes) +
+         (seed ? " --seed " + std::to_string(*seed) : "") + (images ? " --images" : "") +
+         " --episode " + k + " --out episode_" + k + ".h5";
+}
+
+DatasetOutcome RunDataset(const DatasetOptions& o) {
+  CheckCounts(o);
+  sim::Scenario scenario = sim::LoadScenario(o.scenario_path);
+  if (o.seed) scenario.seed = *o.seed;  // the episodes' seeds derive from it (EpisodeSeed)
+  const DatasetSpec spec = ParseDatasetSpec(scenario);
+  if (o.images) CheckImages(scenario, spec);
+  const std::string signature = Signature(scenario, o).dump();
+  const fs::path parts(o.out + ".parts");
+  // One process per --out: a second one would write the same parts and assemble over the first.
+  const OutputLock out_lock(LockPath(o.out));
+  DatasetOutcome outcome;
+  if (OutputUpToDate(o, signature)) {
+    outcome.complete = outcome.up_to_date = true;
+    return outcome;
+  }
+  PreparePartsDirectory(parts, signature, o.force);
+  const std::vector<std::uint64_t> indices = EpisodeIndices(o);
+  const std::vector<std::uint64_t> pending =
+      PendingEpisodes(parts, indices, signature, &outcome.skipped);
+  const auto t0 = Clock::now();
+  RunPendingEpisodes(o, scenario, spec, signature, parts, pending, indices.size(), &outcome);
   outcome.wall_s = Seconds(t0, Clock::now());
   outcome.episodes_per_s = outcome.wall_s > 0 ? outcome.run / outcome.wall_s : 0.0;
-  if (outcome.run + outcome.skipped < total) return outcome;  // stopped (--stop-after)
+  if (outcome.run + outcome.skipped < indices.size()) return outcome;  // stopped (--stop-after)
 
   {
     std::lock_guard<std::mutex> lock(H5Mutex());
