@@ -108,128 +108,195 @@ Cell BuildCell(const Scenario& s) {
   return cell;
 }
 
+namespace {
+
+// One session in progress: the simulator, the two encoder streams and the result being filled.
+// RunSession's parts (guiding to a target, dwelling, one physics step) are its methods; each
+// returns false (with the message) when the simulation diverged.
+class SessionRunner {
+ public:
+  SessionRunner(Cell& cell, const Scenario& s, const std::string& name,
+                const SimulateOptions& options, SessionResult* out, std::string* message)
+      : cell_(cell),
+        sim_(*cell.sim),
+        s_(s),
+        name_(name),
+        options_(options),
+        out_(out),
+        message_(message),
+        dt_(sim_.timestep()),
+        streams_{EncoderStream(s.robots[0].sampling, sim_.dof(0),
+                               Rng(s.seed, "sampling/" + name + "/robot1")),
+                 EncoderStream(s.robots[1].sampling, sim_.dof(1),
+                               Rng(s.seed, "sampling/" + name + "/robot2"))},
+        q_prev_{cell.home.q1, cell.home.q2},
+        q_now_(q_prev_),
+        traj_every_(std::max(1L, std::lround(1.0 / (options.trajectory_rate_hz * dt_)))),
+        frames_(options.on_frame && options.frame_rate_hz > 0.0),
+        frame_every_(frames_ ? std::max(1L, std::lround(1.0 / (options.frame_rate_hz * dt_))) : 0) {
+    for (int r = 0; r < 2; ++r) sim_.SetJointTorques(r, cell_.controllers[r]->Torque(q_now_[r]));
+    if (frames_) Notify(options_.on_frame);
+  }
+
+  // The operator guides robot 1's grip along a path to target n's flange pose for move_s, then
+  // holds it there for hold_s.
+  bool GuideTo(int n, const Pose& T_W_E1_target) {
+    current_target_ = n;
+    const OperatorSpec& op = s_.op;
+    const long move_steps = std::lround((op.move_s + op.hold_s) / dt_);
+    const Pose T_start = sim_.T_W_E(0);
+    const PosePath path(T_start, T_W_E1_target, op.move_s);
+    const double t_move = sim_.time();
+    for (long k = 0; k < move_steps; ++k) {
+      Eigen::Vector3d v_des, w_des, v, w;
+      const Frame desired = path.FrameAt(sim_.time() - t_move, cell_.grip_E1, &v_des, &w_des);
+      Frame now;
+      sim_.FlangeFrame(0, &now.R, &now.p);
+      const Eigen::Vector3d p_grip = now.R * cell_.grip_E1 + now.p;
+      sim_.FlangeVelocity(p_grip, &v, &w);
+      const HandWrench h = ComputeHandWrench(op, desired, v_des, w_des, now, v, w, cell_.grip_E1);
+      out_->max_hand_force_n = std::max(out_->max_hand_force_n, h.force_W.norm());
+      sim_.SetHandWrench(h.force_W, h.torque_W, p_grip);
+      if (!Step(true, false)) return false;
+    }
+    return true;
+  }
+
+  // The operator lets go for dwell_s; the interval from when every joint is slower than
+  // kRestSpeed_rad_s to the end of the dwell is target n's stationary interval.
+  bool Dwell(int n) {
+    sim_.ClearHandWrench();
+    const long dwell_steps = std::lround(s_.op.dwell_s / dt_);
+    StationaryInterval interval{n, -1.0, 0.0};
+    for (long k = 0; k < dwell_steps; ++k) {
+      const bool at_rest = interval.start_s >= 0.0;
+      if (!Step(false, at_rest)) return false;
+      if (!at_rest && sim_.qvel(0).cwiseAbs().maxCoeff() < kRestSpeed_rad_s &&
+          sim_.qvel(1).cwiseAbs().maxCoeff() < kRestSpeed_rad_s) {
+        interval.start_s = sim_.time();
+      }
+    }
+    interval.end_s = sim_.time();
+    if (interval.start_s >= 0.0) {
+      out_->stationary.push_back(interval);
+      if (options_.on_stationary) Notify(options_.on_stationary);
+    }
+    return true;
+  }
+
+  // The streams' packets and statistics, the simulated time and steps, into the result.
+  void Finish() {
+    for (int r = 0; r < 2; ++r) {
+      out_->packets[r] = streams_[r].packets();
+      out_->stream_stats[r] = streams_[r].stats();
+    }
+    out_->sim_time_s = sim_.time();
+    out_->steps = sim_.steps();
+  }
+
+ private:
+  // One physics step with controllers, sampling and bookkeeping. moving: closure counts as
+  // "while guiding"; at_rest: counts as "at rest".
+  bool Step(bool moving, bool at_rest) {
+    const double t_end = sim_.time() + dt_;
+    const bool due = streams_[0].next_sample_time() <= t_end + kTimeEps ||
+                     streams_[1].next_sample_time() <= t_end + kTimeEps;
+    if (due) {
+      q_prev_[0] = sim_.q(0);
+      q_prev_[1] = sim_.q(1);
+    }
+    const double t0 = sim_.time();
+    const StepStatus st = sim_.Step();
+    if (!st.ok) return Fail(st.message);
+    if (!CheckClosure(moving, at_rest)) return false;
+    if (due) SampleEncoders(t0);
+    if (options_.record_trajectory && sim_.steps() % traj_every_ == 0) {
+      out_->trajectory.push_back({sim_.time(), sim_.q(0), sim_.q(1)});
+    }
+    if (frames_ && sim_.steps() % frame_every_ == 0) Notify(options_.on_frame);
+    return true;
+  }
+
+  // Records the closure error of the chain after a step; false beyond the scenario's bound.
+  bool CheckClosure(bool moving, bool at_rest) {
+    const ClosureError c = sim_.Closure();
+    if (moving) {
+      out_->max_closure_moving_m = std::max(out_->max_closure_moving_m, c.translation_m);
+      out_->max_closure_moving_rad = std::max(out_->max_closure_moving_rad, c.rotation_rad);
+    }
+    if (at_rest) {
+      out_->max_closure_rest_m = std::max(out_->max_closure_rest_m, c.translation_m);
+      out_->max_closure_rest_rad = std::max(out_->max_closure_rest_rad, c.rotation_rad);
+    }
+    const PhysicsSpec& physics = s_.physics;
+    if (c.translation_m > physics.max_closure_error_m ||
+        c.rotation_rad > physics.max_closure_error_rad) {
+      std::ostringstream what;
+      what << "closure error " << c.translation_m * 1e3 << " mm / " << c.rotation_rad * 1e3
+           << " mrad exceeds the bound (" << physics.max_closure_error_m * 1e3 << " mm / "
+           << physics.max_closure_error_rad * 1e3 << " mrad)";
+      return Fail(what.str());
+    }
+    return true;
+  }
+
+  // Takes the encoder samples due within the step that began at t0, each interpolated between
+  // the joint positions before and after the step, and updates each controller's gravity torque
+  // on the same tick (zero-order hold).
+  void SampleEncoders(double t0) {
+    for (int r = 0; r < 2; ++r) {
+      q_now_[r] = sim_.q(r);
+      while (streams_[r].next_sample_time() <= sim_.time() + kTimeEps) {
+        const double alpha = std::clamp((streams_[r].next_sample_time() - t0) / dt_, 0.0, 1.0);
+        const Eigen::VectorXd q = q_prev_[r] + alpha * (q_now_[r] - q_prev_[r]);
+        streams_[r].Sample(q);
+        sim_.SetJointTorques(r, cell_.controllers[r]->Torque(q));
+      }
+    }
+  }
+
+  bool Fail(const std::string& what) {
+    std::ostringstream msg;
+    msg << name_ << " session, t = " << sim_.time() << " s: " << what;
+    *message_ = msg.str();
+    return false;
+  }
+
+  void Notify(const SessionObserver& observer) const {
+    const Eigen::VectorXd q1 = sim_.q(0), q2 = sim_.q(1);
+    observer(SessionState{&name_, current_target_, sim_.time(), &q1, &q2});
+  }
+
+  Cell& cell_;
+  PairSimulator& sim_;
+  const Scenario& s_;
+  const std::string& name_;
+  const SimulateOptions& options_;
+  SessionResult* out_;
+  std::string* message_;
+  double dt_;
+  std::array<EncoderStream, 2> streams_;
+  std::array<Eigen::VectorXd, 2> q_prev_, q_now_;
+  long traj_every_;
+  bool frames_;
+  long frame_every_;
+  int current_target_ = 0;
+};
+
+}  // namespace
+
 bool RunSession(Cell& cell, const Scenario& s, const std::vector<PlannedTarget>& targets,
                 const std::string& name, const SimulateOptions& options, SessionResult* out,
                 std::string* message) {
-  PairSimulator& sim = *cell.sim;
-  const OperatorSpec& op = s.op;
   out->name = name;
   out->targets = targets;
-  sim.Reset(cell.home.q1, cell.home.q2);
-  const double dt = sim.timestep();
-  std::array<EncoderStream, 2> streams{
-      EncoderStream(s.robots[0].sampling, sim.dof(0), Rng(s.seed, "sampling/" + name + "/robot1")),
-      EncoderStream(s.robots[1].sampling, sim.dof(1), Rng(s.seed, "sampling/" + name + "/robot2"))};
-  std::array<Eigen::VectorXd, 2> q_prev{cell.home.q1, cell.home.q2};
-  std::array<Eigen::VectorXd, 2> q_now = q_prev;
-  for (int r = 0; r < 2; ++r) sim.SetJointTorques(r, cell.controllers[r]->Torque(q_now[r]));
-  const long traj_every = std::max(1L, std::lround(1.0 / (options.trajectory_rate_hz * dt)));
-  const bool frames = options.on_frame && options.frame_rate_hz > 0.0;
-  const long frame_every = frames ? std::max(1L, std::lround(1.0 / (options.frame_rate_hz * dt))) : 0;
-  int current_target = 0;
-  auto notify = [&](const SessionObserver& observer, int pose) {
-    const Eigen::VectorXd q1 = sim.q(0), q2 = sim.q(1);
-    observer(SessionState{&name, pose, sim.time(), &q1, &q2});
-  };
-  if (frames) notify(options.on_frame, current_target);
-
-  auto fail = [&](const std::string& what) {
-    std::ostringstream msg;
-    msg << name << " session, t = " << sim.time() << " s: " << what;
-    *message = msg.str();
-    return false;
-  };
-
-  // One physics step with controllers, sampling and bookkeeping. moving: closure counts as
-  // "while guiding"; at_rest: counts as "at rest".
-  auto advance = [&](bool moving, bool at_rest) -> bool {
-    const double t_end = sim.time() + dt;
-    const bool due = streams[0].next_sample_time() <= t_end + kTimeEps ||
-                     streams[1].next_sample_time() <= t_end + kTimeEps;
-    if (due) {
-      q_prev[0] = sim.q(0);
-      q_prev[1] = sim.q(1);
-    }
-    const double t0 = sim.time();
-    const StepStatus st = sim.Step();
-    if (!st.ok) return fail(st.message);
-    const ClosureError c = sim.Closure();
-    if (moving) {
-      out->max_closure_moving_m = std::max(out->max_closure_moving_m, c.translation_m);
-      out->max_closure_moving_rad = std::max(out->max_closure_moving_rad, c.rotation_rad);
-    }
-    if (at_rest) {
-      out->max_closure_rest_m = std::max(out->max_closure_rest_m, c.translation_m);
-      out->max_closure_rest_rad = std::max(out->max_closure_rest_rad, c.rotation_rad);
-    }
-    if (c.translation_m > s.physics.max_closure_error_m ||
-        c.rotation_rad > s.physics.max_closure_error_rad) {
-      std::ostringstream what;
-      what << "closure error " << c.translation_m * 1e3 << " mm / " << c.rotation_rad * 1e3
-           << " mrad exceeds the bound (" << s.physics.max_closure_error_m * 1e3 << " mm / "
-           << s.physics.max_closure_error_rad * 1e3 << " mrad)";
-      return fail(what.str());
-    }
-    if (due) {
-      for (int r = 0; r < 2; ++r) {
-        q_now[r] = sim.q(r);
-        while (streams[r].next_sample_time() <= sim.time() + kTimeEps) {
-          const double alpha = std::clamp((streams[r].next_sample_time() - t0) / dt, 0.0, 1.0);
-          const Eigen::VectorXd q = q_prev[r] + alpha * (q_now[r] - q_prev[r]);
-          streams[r].Sample(q);
-          // The controller updates its gravity torque on the same tick (zero-order hold).
-          sim.SetJointTorques(r, cell.controllers[r]->Torque(q));
-        }
-      }
-    }
-    if (options.record_trajectory && sim.steps() % traj_every == 0) {
-      out->trajectory.push_back({sim.time(), sim.q(0), sim.q(1)});
-    }
-    if (frames && sim.steps() % frame_every == 0) notify(options.on_frame, current_target);
-    return true;
-  };
-
-  const long move_steps = std::lround((op.move_s + op.hold_s) / dt);
-  const long dwell_steps = std::lround(op.dwell_s / dt);
+  cell.sim->Reset(cell.home.q1, cell.home.q2);
+  SessionRunner session(cell, s, name, options, out, message);
   for (std::size_t n = 0; n < targets.size(); ++n) {
-    current_target = static_cast<int>(n);
-    const Pose T_start = sim.T_W_E(0);
-    const PosePath path(T_start, targets[n].T_W_E1, op.move_s);
-    const double t_move = sim.time();
-    for (long k = 0; k < move_steps; ++k) {
-      Eigen::Vector3d v_des, w_des, v, w;
-      const Frame desired = path.FrameAt(sim.time() - t_move, cell.grip_E1, &v_des, &w_des);
-      Frame now;
-      sim.FlangeFrame(0, &now.R, &now.p);
-      const Eigen::Vector3d p_grip = now.R * cell.grip_E1 + now.p;
-      sim.FlangeVelocity(p_grip, &v, &w);
-      const HandWrench h = ComputeHandWrench(op, desired, v_des, w_des, now, v, w, cell.grip_E1);
-      out->max_hand_force_n = std::max(out->max_hand_force_n, h.force_W.norm());
-      sim.SetHandWrench(h.force_W, h.torque_W, p_grip);
-      if (!advance(true, false)) return false;
-    }
-    sim.ClearHandWrench();
-    StationaryInterval interval{static_cast<int>(n), -1.0, 0.0};
-    for (long k = 0; k < dwell_steps; ++k) {
-      const bool at_rest = interval.start_s >= 0.0;
-      if (!advance(false, at_rest)) return false;
-      if (!at_rest && sim.qvel(0).cwiseAbs().maxCoeff() < kRestSpeed_rad_s &&
-          sim.qvel(1).cwiseAbs().maxCoeff() < kRestSpeed_rad_s) {
-        interval.start_s = sim.time();
-      }
-    }
-    interval.end_s = sim.time();
-    if (interval.start_s >= 0.0) {
-      out->stationary.push_back(interval);
-      if (options.on_stationary) notify(options.on_stationary, current_target);
-    }
+    if (!session.GuideTo(static_cast<int>(n), targets[n].T_W_E1)) return false;
+    if (!session.Dwell(static_cast<int>(n))) return false;
   }
-  for (int r = 0; r < 2; ++r) {
-    out->packets[r] = streams[r].packets();
-    out->stream_stats[r] = streams[r].stats();
-  }
-  out->sim_time_s = sim.time();
-  out->steps = sim.steps();
+  session.Finish();
   return true;
 }
 
