@@ -5,10 +5,11 @@
 
 #include "fuzz_target.h"
 #include "kinecal/study/trial_table.h"
+#include "kinecal/text.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text = kinecal::fuzz::Text(data, size);
-  const std::vector<std::string> first = kinecal::study::SplitCsv(text.substr(0, text.find('\n')));
+  const std::vector<std::string> first = kinecal::SplitQuotedCsvLine(text.substr(0, text.find('\n')));
   std::vector<std::string> keys;
   const auto seed = std::find(first.begin(), first.end(), "seed");
   if (first.size() > 2 && seed != first.end() && seed - first.begin() >= 2) {

@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <limits>
 #include <sstream>
 
 #include "kinecal/atomic_file.h"
@@ -19,7 +18,6 @@ namespace kinecal::sim {
 namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kDof = 6;
 
 using yaml::Bounds;

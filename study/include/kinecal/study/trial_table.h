@@ -52,9 +52,6 @@ bool ParseCsvLine(const std::string& line, std::size_t n_sweep, TrialRow* row);
 /// CsvLine without the wall-time columns, for comparing studies run with different --jobs.
 std::string CsvLineWithoutWallTime(const TrialRow& row);
 
-/// Splits a CSV line into fields (RFC 4180 quoting).
-std::vector<std::string> SplitCsv(const std::string& line);
-
 /// trials.csv of a study directory, opened for appending. On open an existing file is checked:
 /// its header must equal `header` (else InputError: the directory holds another study), a torn
 /// last line (no '\n') is cut off, and the (point, trial) keys of its complete rows are loaded
