@@ -205,10 +205,15 @@ std::string Reader::ExistingPath(const YAML::Node& map, const std::string& key,
   std::filesystem::path p(rel);
   if (p.is_relative()) p = std::filesystem::path(base_dir_) / p;
   // Absolute: the resolved copy of a scenario (ScenarioToYaml) is read from elsewhere.
-  p = std::filesystem::absolute(p).lexically_normal();
-  if (!std::filesystem::exists(p)) {
-    Fail(map[key], Join(path, key), "file '" + p.string() + "' does not exist");
-  }
+  std::error_code ec;
+  const std::filesystem::path absolute = std::filesystem::absolute(p, ec);
+  if (!ec) p = absolute;
+  p = p.lexically_normal();
+  // The error-code overloads: a name the system refuses (e.g. too long) is bad input, not an
+  // exception of the file system.
+  const bool exists = std::filesystem::exists(p, ec);
+  if (ec) Fail(map[key], Join(path, key), "file '" + rel + "': " + ec.message());
+  if (!exists) Fail(map[key], Join(path, key), "file '" + p.string() + "' does not exist");
   return p.string();
 }
 

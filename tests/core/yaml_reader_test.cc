@@ -107,6 +107,13 @@ TEST(YamlReader, PosesInEitherUnitAndPathsAgainstTheBaseDirectory) {
   EXPECT_EQ(missing.field(), "robot.f");
   EXPECT_NE(missing.message().find("'/base/no_such_file.urdf' does not exist"), std::string::npos)
       << missing.message();
+  // A name the file system refuses (found by fuzz/scenario: a 5 000-character name) is bad input
+  // naming the field, not a std::filesystem exception.
+  YAML::Node long_name;
+  long_name["f"] = std::string(5000, 'x') + ".urdf";
+  const InputError too_long = ErrorOf([&] { r.ExistingPath(long_name, "f", "robot"); });
+  EXPECT_EQ(too_long.field(), "robot.f");
+  EXPECT_NE(too_long.message().find("File name too long"), std::string::npos) << too_long.message();
 }
 
 }  // namespace
