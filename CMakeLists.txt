@@ -61,6 +61,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+# Ceres 2.1 (Debian libceres-dev): the kinematic self-calibration's least squares.
+find_package(Ceres 2.1 REQUIRED)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/KinecalLibrary.cmake)
 add_subdirectory(core)

@@ -193,6 +193,19 @@ RobotModel RobotModel::WithDhDeltas(const DhDeltas& deltas) const {
   return out;
 }
 
+RobotModel RobotModel::WithJointOrigins(const std::vector<Pose>& T_parent_joint,
+                                        const Pose& T_last_tip) const {
+  if (T_parent_joint.size() != joints_.size()) {
+    throw std::invalid_argument("WithJointOrigins: " + std::to_string(T_parent_joint.size()) +
+                                " origins for model '" + name_ + "' with " +
+                                std::to_string(joints_.size()) + " joints");
+  }
+  RobotModel out = *this;
+  for (size_t i = 0; i < joints_.size(); ++i) out.joints_[i].T_parent_joint = T_parent_joint[i];
+  out.T_last_tip_ = T_last_tip;
+  return out;
+}
+
 Pose RobotModel::Fk(const Eigen::VectorXd& q) const {
   if (q.size() != dof()) {
     throw std::invalid_argument("Fk: model '" + name_ + "' has " + std::to_string(dof()) +

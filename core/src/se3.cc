@@ -189,4 +189,12 @@ PoseError PoseDistance(const Pose& a, const Pose& b) {
   return {RotationAngle(d.rotation()), d.translation().norm()};
 }
 
+Eigen::Matrix<double, 6, 6> Adjoint(const Pose& T) {
+  Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
+  A.topLeftCorner<3, 3>() = T.rotation();
+  A.topRightCorner<3, 3>() = Hat(T.translation()) * T.rotation();
+  A.bottomRightCorner<3, 3>() = T.rotation();
+  return A;
+}
+
 }  // namespace kinecal

@@ -116,5 +116,15 @@ TEST(Se3Test, RpyRoundTripIncludingNearGimbalAndPi) {
   }
 }
 
+// T Exp(xi) T^-1 = Exp(Ad(T) xi): the adjoint carries a twist from one frame to another.
+TEST(Se3Test, AdjointMovesTwistsAcrossFrames) {
+  Vector6d a, xi;
+  a << 0.3, -0.2, 0.5, 0.4, -0.7, 1.1;
+  xi << 0.05, 0.02, -0.04, 0.3, 0.1, -0.2;
+  const Pose T = ExpSE3(a);
+  EXPECT_TRUE(testing::PoseNear(T * ExpSE3(xi) * T.inverse(), ExpSE3(Adjoint(T) * xi), 1e-12, 1e-12));
+  EXPECT_TRUE((Adjoint(T.inverse()) * Adjoint(T)).isIdentity(1e-12));
+}
+
 }  // namespace
 }  // namespace kinecal

@@ -54,6 +54,9 @@ class RobotModel {
   /// above for chains in DH form (joint axes +z, child x along the common normal), which the
   /// shipped UR models are; throws std::invalid_argument for other chains or wrong sizes.
   RobotModel WithDhDeltas(const DhDeltas& deltas) const;
+  /// Returns a copy with every moving joint's origin (T_parent_joint) and the fixed tip offset
+  /// replaced; throws std::invalid_argument if the number of origins is not dof().
+  RobotModel WithJointOrigins(const std::vector<Pose>& T_parent_joint, const Pose& T_last_tip) const;
 
   int dof() const { return static_cast<int>(joints_.size()); }
   const std::vector<JointInfo>& joints() const { return joints_; }

@@ -88,6 +88,9 @@ class Pose {
 Pose ExpSE3(const Vector6d& xi);
 /// Logarithm SE(3) -> se(3), returning xi = [v; omega].
 Vector6d LogSE3(const Pose& T);
+/// The adjoint of T on twists [v; omega]: Ad(T) = [R, [t] R; 0, R], so that
+/// T Exp(xi) = Exp(Ad(T) xi) T.
+Eigen::Matrix<double, 6, 6> Adjoint(const Pose& T);
 
 /// Fixed-axis (extrinsic) x-y-z angles: R = Rz(rz) * Ry(ry) * Rx(rx), i.e. URDF rpy. [rad]
 Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& R);
