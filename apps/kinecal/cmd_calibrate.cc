@@ -1,6 +1,8 @@
 // kinecal calibrate --robot1 URDF --robot2 URDF (--log1 F --log2 F | --log MERGED)
 //   [--eval-log1 F --eval-log2 F | --eval-log MERGED] [--config FILE] [--method NAME]
+//   [--model rigid|kinematic] [--calibration1 F] [--calibration2 F] [--write-calibration DIR]
 //   [--out result.json]
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -8,6 +10,7 @@
 #include "commands.h"
 #include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
+#include "kinecal/kinematic_model.h"
 #include "kinecal/pipeline.h"
 #include "kinecal/result_json.h"
 
@@ -54,7 +57,7 @@ void AddSessionOptions(CLI::App* sub, const std::string& prefix, const std::stri
 RunFn AddCalibrateCommand(CLI::App& app) {
   struct Args {
     std::string robot1, robot2, log1, log2, log, eval_log1, eval_log2, eval_log, config, out;
-    std::string method;
+    std::string method, model, calibration1, calibration2, write_calibration;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
@@ -68,13 +71,39 @@ RunFn AddCalibrateCommand(CLI::App& app) {
                     &args->eval_log);
   sub->add_option("--config", args->config, "pipeline parameters (YAML; see docs/pipeline.md)");
   AddMethodOption(sub, &args->method);
+  sub->add_option("--model", args->model,
+                  "rigid (the paper: T_M1_M2 and T_E1_E2 over the given kinematics) or kinematic "
+                  "(also both robots' kinematic corrections; docs/kinematic-calibration.md); "
+                  "overrides the config's model.type");
+  sub->add_option("--calibration1", args->calibration1,
+                  "robot 1's UR calibration.conf (overrides the config's robot1.calibration)");
+  sub->add_option("--calibration2", args->calibration2,
+                  "robot 2's UR calibration.conf (overrides the config's robot2.calibration)");
+  sub->add_option("--write-calibration", args->write_calibration,
+                  "kinematic model: write robot1.calibration.conf and robot2.calibration.conf "
+                  "(UR's format: the given calibration plus the estimated corrections) into this "
+                  "existing directory");
   sub->add_option("--out", args->out, "write the result as JSON to this file");
 
   return [args]() {
     // Everything is read and checked before anything is computed or written.
     const Method method = MethodFromArg(args->method);
-    const PipelineConfig config =
+    PipelineConfig config =
         args->config.empty() ? PipelineConfig() : LoadPipelineConfig(args->config);
+    if (!args->model.empty() && !ParseCalibrationModel(args->model, &config.model)) {
+      throw InputError("--model", 0, "", "must be rigid or kinematic, got '" + args->model + "'");
+    }
+    if (!args->calibration1.empty()) config.robot1_calibration = args->calibration1;
+    if (!args->calibration2.empty()) config.robot2_calibration = args->calibration2;
+    if (!args->write_calibration.empty() && config.model != CalibrationModel::kKinematic) {
+      throw InputError("--write-calibration", 0, "",
+                       "needs the kinematic model (--model kinematic): the rigid model does not "
+                       "change the robots' kinematics");
+    }
+    if (!args->write_calibration.empty() && !std::filesystem::is_directory(args->write_calibration)) {
+      throw InputError("--write-calibration", 0, "",
+                       "not an existing directory: '" + args->write_calibration + "'");
+    }
     const RobotModel r1 = LoadRobot(args->robot1, config.robot1_calibration);
     const RobotModel r2 = LoadRobot(args->robot2, config.robot2_calibration);
     const SessionLogs calib = ReadSession(args->log1, args->log2, args->log, "calibration session");
@@ -90,20 +119,27 @@ RunFn AddCalibrateCommand(CLI::App& app) {
     std::cout << "calibration session:\n"
               << DescribeCounts(report.counts) << DescribeSolveResult(report.solve)
               << "solver: " << report.solve.summary.BriefReport() << "\n";
+    if (report.model == CalibrationModel::kKinematic && report.estimate) {
+      std::cout << DescribeKinematicResult(*report.estimate)
+                << "solver: " << report.estimate->BriefReport() << "\n";
+    }
     nlohmann::json j = ToJson(report);
     int code = report.ok() ? kExitOk : kExitFailure;
-    if (report.solve.status != SolveStatus::kOk) {
+    if (report.status() != SolveStatus::kOk) {
       // Degenerate data, or a solver that did not converge on them: both say the data do not
       // determine the result (exit 3), the JSON's status tells which.
-      std::cerr << "kinecal calibrate: " << StatusName(report.solve.status) << ": "
-                << report.solve.message << "\n";
+      std::cerr << "kinecal calibrate: " << StatusName(report.status()) << ": " << report.message()
+                << "\n";
       code = kExitDegenerate;
     }
     if (report.ok() && !held_out.empty()) {
-      const Pose& T_M1_M2 = report.solve.T_M1_M2;
+      // The evaluation uses the models the answer goes with (corrected, for the kinematic model).
+      const Pose& T_M1_M2 = report.T_M1_M2();
+      const RobotModel& m1 = report.robot1;
+      const RobotModel& m2 = report.robot2;
       const Evaluation evaluation =
-          held_out.merged ? Evaluate(*held_out.merged, r1, r2, config, T_M1_M2)
-                          : Evaluate(*held_out.log1, *held_out.log2, r1, r2, config, T_M1_M2);
+          held_out.merged ? Evaluate(*held_out.merged, m1, m2, config, T_M1_M2)
+                          : Evaluate(*held_out.log1, *held_out.log2, m1, m2, config, T_M1_M2);
       std::cout << "evaluation session:\n"
                 << DescribeCounts(evaluation.counts) << DescribeTable1(evaluation.stats);
       j["evaluation"] = ToJson(evaluation);
@@ -112,6 +148,29 @@ RunFn AddCalibrateCommand(CLI::App& app) {
                   << "; hold each evaluation pose still for at least "
                   << config.stationary.min_dwell_s << " s\n";
         code = kExitDegenerate;
+      }
+    }
+    if (!args->write_calibration.empty() && report.ok()) {
+      // The given calibration plus the estimated corrections: what the robot's controller
+      // would hold, read back by `--calibration1/2` and `kinecal fk --calibration`.
+      const std::string* given[2] = {&config.robot1_calibration, &config.robot2_calibration};
+      const KinematicModel k1(r1), k2(r2);
+      for (int robot = 0; robot < 2; ++robot) {
+        const KinematicModel& km = robot == 0 ? k1 : k2;
+        const Eigen::VectorXd& p = robot == 0 ? report.estimate->p1 : report.estimate->p2;
+        if (!km.dh_form()) {
+          throw InputError(robot == 0 ? args->robot1 : args->robot2, 0, "",
+                           "--write-calibration: the chain is not in DH form, so its corrections "
+                           "have no calibration.conf form (they are in result.json)");
+        }
+        DhDeltas total = given[robot]->empty() ? DhDeltas() : ReadUrCalibration(*given[robot]);
+        if (p.size() > 0) total = AddDhDeltas(total, km.ToDhDeltas(p));
+        if (total.empty()) total = km.ToDhDeltas(Eigen::VectorXd::Zero(km.size()));
+        const std::string path = args->write_calibration + "/robot" + std::to_string(robot + 1) +
+                                 ".calibration.conf";
+        WriteFileAtomic(path, FormatUrCalibration(total, "written by kinecal calibrate --model "
+                                                         "kinematic"));
+        std::cout << "wrote " << path << "\n";
       }
     }
     if (!args->out.empty()) WriteFileAtomic(args->out, j.dump(2) + "\n");

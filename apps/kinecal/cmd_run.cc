@@ -15,7 +15,7 @@ namespace kinecal::cli {
 
 RunFn AddRunCommand(CLI::App& app) {
   struct Args {
-    std::string scenario, out, method;
+    std::string scenario, out, method, model;
     std::optional<std::uint64_t> seed;
     PictureArgs pictures;
   };
@@ -26,6 +26,9 @@ RunFn AddRunCommand(CLI::App& app) {
   sub->add_option("--out", args->out, "output directory (logs, truth.json, report.json)")->required();
   AddSeedOption(sub, &args->seed, "seed (overrides the scenario's)");
   AddMethodOption(sub, &args->method, "the scenario's method:");
+  sub->add_option("--model", args->model,
+                  "rigid or kinematic (default: the scenario's pipeline.model.type, else rigid); "
+                  "the kinematic model also reports the rigid one beside it");
   AddPictureArgs(sub, &args->pictures);
   return [args]() {
     sim::Scenario scenario = LoadWholeScenario(args->scenario);
@@ -35,6 +38,12 @@ RunFn AddRunCommand(CLI::App& app) {
     if (!args->method.empty()) {
       options.has_method = true;
       options.method = MethodFromArg(args->method);
+    }
+    if (!args->model.empty()) {
+      options.has_model = true;
+      if (!ParseCalibrationModel(args->model, &options.model)) {
+        throw InputError("--model", 0, "", "must be rigid or kinematic, got '" + args->model + "'");
+      }
     }
     PictureSession pictures;  // only --snapshots / --frames touch OpenGL
     if (const int code = pictures.Start("kinecal run", scenario, args->pictures, args->out,
@@ -47,6 +56,10 @@ RunFn AddRunCommand(CLI::App& app) {
     if (report.status != sim::ExperimentStatus::kBadScenario &&
         report.status != sim::ExperimentStatus::kDiverged) {
       std::cout << "solver: " << report.calibration.solve.summary.BriefReport() << "\n";
+      if (report.calibration.model == CalibrationModel::kKinematic && report.calibration.estimate) {
+        std::cout << DescribeKinematicResult(*report.calibration.estimate)
+                  << "solver: " << report.calibration.estimate->BriefReport() << "\n";
+      }
     }
     using S = sim::ExperimentStatus;
     if (report.status == S::kBadScenario) {

@@ -94,8 +94,12 @@ std::string TooFewPosesMessage(const StageCounts& n, const PipelineConfig& confi
 constexpr const char* kDegenerateAdvice =
     "; rotate the coupled flanges about more than one axis, by tens of degrees, between poses";
 
-CalibrationReport Calibrate(SessionPoses poses, const PipelineConfig& config, Method method) {
+CalibrationReport Calibrate(SessionPoses poses, const RobotModel& r1, const RobotModel& r2,
+                            const PipelineConfig& config, Method method) {
   CalibrationReport report;
+  report.model = config.model;
+  report.robot1 = r1;
+  report.robot2 = r2;
   report.counts = poses.counts;
   report.subsets = std::move(poses.subsets);
   report.pairs = std::move(poses.pairs);
@@ -109,6 +113,13 @@ CalibrationReport Calibrate(SessionPoses poses, const PipelineConfig& config, Me
   }
   report.solve = Solve(report.pairs, method, config.solve);
   if (report.solve.status == SolveStatus::kDegenerate) report.solve.message += kDegenerateAdvice;
+  if (!report.solve.ok()) return report;
+  report.estimate = CalibrateKinematics(report.subsets, r1, r2, report.solve, config.model,
+                                        config.kinematic);
+  if (config.model == CalibrationModel::kKinematic && report.estimate->ok()) {
+    report.robot1 = report.estimate->robot1;
+    report.robot2 = report.estimate->robot2;
+  }
   return report;
 }
 
@@ -141,13 +152,13 @@ SessionPoses ExtractPoses(const MergedLog& merged, const RobotModel& r1, const R
 CalibrationReport RunCalibration(const JointLog& calib1, const JointLog& calib2,
                                  const RobotModel& r1, const RobotModel& r2,
                                  const PipelineConfig& config, Method method) {
-  return Calibrate(ExtractPoses(calib1, calib2, r1, r2, config), config, method);
+  return Calibrate(ExtractPoses(calib1, calib2, r1, r2, config), r1, r2, config, method);
 }
 
 CalibrationReport RunCalibration(const MergedLog& calib, const RobotModel& r1,
                                  const RobotModel& r2, const PipelineConfig& config,
                                  Method method) {
-  return Calibrate(ExtractPoses(calib, r1, r2, config), config, method);
+  return Calibrate(ExtractPoses(calib, r1, r2, config), r1, r2, config, method);
 }
 
 Evaluation Evaluate(const JointLog& eval1, const JointLog& eval2, const RobotModel& r1,
@@ -176,9 +187,45 @@ nlohmann::json ToJson(const CouplerComponents& c) {
           {"rx_deg", c.rx_deg}, {"ry_deg", c.ry_deg}, {"rz_deg", c.rz_deg}};
 }
 
+SolveStatus CalibrationReport::status() const {
+  if (model == CalibrationModel::kKinematic && solve.ok() && estimate) return estimate->status;
+  return solve.status;
+}
+
+std::string CalibrationReport::message() const {
+  if (model == CalibrationModel::kKinematic && solve.ok() && estimate) return estimate->message;
+  return solve.message;
+}
+
+const Pose& CalibrationReport::T_M1_M2() const {
+  return model == CalibrationModel::kKinematic && estimate ? estimate->T_M1_M2 : solve.T_M1_M2;
+}
+
+const Pose& CalibrationReport::T_E1_E2() const {
+  return model == CalibrationModel::kKinematic && estimate ? estimate->T_E1_E2 : solve.T_E1_E2;
+}
+
 nlohmann::json ToJson(const CalibrationReport& report) {
   nlohmann::json j = SolveResultToJson(report.solve);
   j["pipeline"] = ToJson(report.counts);
+  j["model"] = CalibrationModelName(report.model);
+  if (report.estimate) {
+    nlohmann::json e = ToJson(*report.estimate);
+    if (report.model == CalibrationModel::kKinematic) {
+      j["rigid_start"] = {{"method", MethodName(report.solve.method)},
+                          {"T_M1_M2", j["T_M1_M2"]},
+                          {"T_E1_E2", j["T_E1_E2"]},
+                          {"residuals", j["residuals"]}};
+      for (const char* key : {"status", "message", "T_M1_M2", "T_E1_E2", "kinematics",
+                              "unobservable", "correlations", "warnings", "downweighted_poses"}) {
+        j[key] = e[key];
+      }
+      j["residuals"] = e["residuals"];
+      j["kinematic_summary"] = e["summary"];
+    }
+    // The rigid model's covariance is that of its weighted least-squares refit.
+    j["covariance"] = e["covariance"];
+  }
   return j;
 }
 

@@ -63,6 +63,7 @@ PipelineConfig PipelineConfigFromYaml(const YAML::Node& node, const yaml::Reader
   const MapReader solve = top.Section("solve");
   const MapReader robot1 = top.Section("robot1");
   const MapReader robot2 = top.Section("robot2");
+  const MapReader model = top.Section("model");
   const yaml::Reader& r = reader;
   const yaml::Bounds positive = yaml::Bounds::Above(0.0);
   const yaml::Bounds non_negative = yaml::Bounds::AtLeast(0.0);
@@ -124,6 +125,38 @@ PipelineConfig PipelineConfigFromYaml(const YAML::Node& node, const yaml::Reader
          robot2.Read(v, {{"calibration", [&](V x, F f) {
                             c.robot2_calibration = r.Resolve(r.String(x, f));
                           }}});
+       }},
+      {"model", [&](V v, F) {
+         KinematicCalibrationOptions& k = c.kinematic;
+         model.Read(v, {
+             {"type", [&](V x, F f) {
+                const std::string s = r.String(x, f);
+                if (!ParseCalibrationModel(s, &c.model)) {
+                  r.Fail(x, f, "must be rigid or kinematic, got '" + s + "'");
+                }
+              }},
+             {"prior_sigma_length_mm", [&](V x, F f) {
+                k.prior_sigma_length_m = 1e-3 * r.Number(x, f, positive);
+              }},
+             {"prior_sigma_angle_mrad", [&](V x, F f) {
+                k.prior_sigma_angle_rad = 1e-3 * r.Number(x, f, positive);
+              }},
+             {"joint_noise_rad", [&](V x, F f) { k.joint_noise_rad = r.Number(x, f, positive); }},
+             {"floor_sigma_mm", [&](V x, F f) { k.floor_sigma_m = 1e-3 * r.Number(x, f, positive); }},
+             {"floor_sigma_mrad", [&](V x, F f) {
+                k.floor_sigma_rad = 1e-3 * r.Number(x, f, positive);
+              }},
+             {"loss", [&](V x, F f) {
+                const std::string s = r.String(x, f);
+                if (!ParseRobustLoss(s, &k.loss)) {
+                  r.Fail(x, f, "must be none, huber or cauchy, got '" + s + "'");
+                }
+              }},
+             {"loss_scale", [&](V x, F f) { k.loss_scale = r.Number(x, f, positive); }},
+             {"estimate_robot1", [&](V x, F f) { k.estimate_robot1 = r.Bool(x, f); }},
+             {"estimate_robot2", [&](V x, F f) { k.estimate_robot2 = r.Bool(x, f); }},
+             {"max_iterations", [&](V x, F f) { k.max_iterations = r.Integer(x, f, 1); }},
+         });
        }},
   });
   c.stationary.max_gap_s = c.merge.max_gap_s;

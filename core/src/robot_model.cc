@@ -193,6 +193,41 @@ RobotModel RobotModel::WithDhDeltas(const DhDeltas& deltas) const {
   return out;
 }
 
+std::string FormatUrCalibration(const DhDeltas& deltas, const std::string& comment) {
+  std::ostringstream s;
+  s.precision(17);
+  if (!comment.empty()) s << "# " << comment << "\n";
+  s << "[mounting]\n";
+  const char* names[4] = {"delta_theta", "delta_a", "delta_d", "delta_alpha"};
+  const std::vector<double>* values[4] = {&deltas.delta_theta, &deltas.delta_a, &deltas.delta_d,
+                                          &deltas.delta_alpha};
+  for (int k = 0; k < 4; ++k) {
+    s << names[k] << " = [";
+    for (size_t i = 0; i < values[k]->size(); ++i) s << (i ? ", " : " ") << (*values[k])[i];
+    s << "]\n";
+  }
+  return s.str();
+}
+
+DhDeltas AddDhDeltas(const DhDeltas& a, const DhDeltas& b) {
+  if (a.empty()) return b;
+  if (b.empty()) return a;
+  const size_t n = a.delta_theta.size();
+  if (b.delta_theta.size() != n || a.delta_a.size() != n || b.delta_a.size() != n ||
+      a.delta_d.size() != n || b.delta_d.size() != n || a.delta_alpha.size() != n ||
+      b.delta_alpha.size() != n) {
+    throw std::invalid_argument("AddDhDeltas: the two calibrations have different sizes");
+  }
+  DhDeltas c = a;
+  for (size_t i = 0; i < n; ++i) {
+    c.delta_theta[i] += b.delta_theta[i];
+    c.delta_a[i] += b.delta_a[i];
+    c.delta_d[i] += b.delta_d[i];
+    c.delta_alpha[i] += b.delta_alpha[i];
+  }
+  return c;
+}
+
 RobotModel RobotModel::WithJointOrigins(const std::vector<Pose>& T_parent_joint,
                                         const Pose& T_last_tip) const {
   if (T_parent_joint.size() != joints_.size()) {

@@ -48,7 +48,8 @@ CouplerComponents PaperTable1Std() { return {0.82, 0.52, 0.64, 0.04, 0.06, 0.11}
 
 ExperimentReport RunExperiment(const Scenario& scenario, const ExperimentOptions& options) {
   ExperimentReport rep;
-  const PipelineConfig config = scenario.pipeline;
+  PipelineConfig config = scenario.pipeline;
+  if (options.has_model) config.model = options.model;
   rep.method = ScenarioMethod(scenario, options);
   rep.sim = Simulate(scenario, options.simulate);
   if (rep.sim.status != SimStatus::kOk) {
@@ -66,19 +67,43 @@ ExperimentReport RunExperiment(const Scenario& scenario, const ExperimentOptions
                                    LogOf(rep.sim, "calib", 1, options.out_dir), r1, r2, config,
                                    rep.method);
   if (!rep.calibration.ok()) {
-    rep.status = rep.calibration.solve.status == SolveStatus::kNotConverged
+    rep.status = rep.calibration.status() == SolveStatus::kNotConverged
                      ? ExperimentStatus::kNotConverged
                      : ExperimentStatus::kDegenerate;
-    rep.message = rep.calibration.solve.message;
+    rep.message = rep.calibration.message();
     return rep;
   }
-  rep.evaluation = Evaluate(LogOf(rep.sim, "eval", 0, options.out_dir),
-                            LogOf(rep.sim, "eval", 1, options.out_dir), r1, r2, config,
-                            rep.calibration.solve.T_M1_M2);
+  // The evaluation uses the models the answer goes with (corrected, for the kinematic model).
+  const JointLog eval1 = LogOf(rep.sim, "eval", 0, options.out_dir);
+  const JointLog eval2 = LogOf(rep.sim, "eval", 1, options.out_dir);
+  rep.evaluation = Evaluate(eval1, eval2, rep.calibration.robot1, rep.calibration.robot2, config,
+                            rep.calibration.T_M1_M2());
   rep.calibration_wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  rep.error_T_M1_M2 = Distance(rep.sim.T_M1_M2, rep.calibration.solve.T_M1_M2);
-  rep.error_T_E1_E2 = Distance(rep.sim.T_E1_E2, rep.calibration.solve.T_E1_E2);
+  rep.error_T_M1_M2 = Distance(rep.sim.T_M1_M2, rep.calibration.T_M1_M2());
+  rep.error_T_E1_E2 = Distance(rep.sim.T_E1_E2, rep.calibration.T_E1_E2());
+  {
+    // Against the truth: the true kinematics are the nominal URDF with the drawn deviations.
+    CellModel truth;
+    const RobotModel n1 = LoadRobot(scenario.robots[0].urdf_path);
+    const RobotModel n2 = LoadRobot(scenario.robots[1].urdf_path);
+    truth.robot1 = rep.sim.true_deltas[0].empty() ? n1 : n1.WithDhDeltas(rep.sim.true_deltas[0]);
+    truth.robot2 = rep.sim.true_deltas[1].empty() ? n2 : n2.WithDhDeltas(rep.sim.true_deltas[1]);
+    truth.T_M1_M2 = rep.sim.T_M1_M2;
+    truth.T_E1_E2 = rep.sim.T_E1_E2;
+    const std::vector<PoseSubset> held_out = ExtractPoses(eval1, eval2, r1, r2, config).subsets;
+    std::vector<PoseSubset> around = rep.calibration.subsets;
+    around.insert(around.end(), held_out.begin(), held_out.end());
+    const std::vector<JointPair> configurations = UncoupledConfigurations(
+        around, kAccuracyConfigurations, kAccuracySpreadRad, scenario.seed ^ 0xacc0ac1e5ULL);
+    const CellModel rigid{r1, r2, rep.calibration.solve.T_M1_M2, rep.calibration.solve.T_E1_E2};
+    rep.accuracy.emplace_back("rigid", MeasureAccuracy(rigid, truth, held_out, configurations));
+    if (rep.calibration.model == CalibrationModel::kKinematic) {
+      const CellModel kin{rep.calibration.robot1, rep.calibration.robot2,
+                          rep.calibration.T_M1_M2(), rep.calibration.T_E1_E2()};
+      rep.accuracy.emplace_back("kinematic", MeasureAccuracy(kin, truth, held_out, configurations));
+    }
+  }
   if (rep.evaluation.ok()) {
     const CouplerComponents& sd = rep.evaluation.stats.std;
     rep.spread_translation_mm = MaxOf(sd.x_mm, sd.y_mm, sd.z_mm);
@@ -130,8 +155,12 @@ nlohmann::json ExperimentJson(const ExperimentReport& r, bool with_wall_time) {
   j["pipeline"] = ToJson(r.calibration.counts);
   j["calibration"] = ToJson(r.calibration);
   if (!r.calibration.ok()) return j;
-  j["estimate"] = {{"T_M1_M2", PoseToJson(r.calibration.solve.T_M1_M2)},
-                   {"T_E1_E2", PoseToJson(r.calibration.solve.T_E1_E2)}};
+  j["model"] = CalibrationModelName(r.calibration.model);
+  j["estimate"] = {{"T_M1_M2", PoseToJson(r.calibration.T_M1_M2())},
+                   {"T_E1_E2", PoseToJson(r.calibration.T_E1_E2())}};
+  nlohmann::json accuracy = nlohmann::json::object();
+  for (const auto& [name, a] : r.accuracy) accuracy[name] = ToJson(a);
+  j["accuracy"] = accuracy;
   j["error"] = {{"T_M1_M2", ErrorJson(r.error_T_M1_M2)}, {"T_E1_E2", ErrorJson(r.error_T_E1_E2)},
                 // The flat keys: of T_M1_M2.
                 {"translation_mm", r.error_T_M1_M2.translation_mm},
@@ -165,7 +194,8 @@ std::string DescribeExperiment(const ExperimentReport& r) {
   }
   out += DescribeCounts(r.calibration.counts);
   if (!r.calibration.ok()) return out + "calibration: " + r.message + "\n";
-  out += "Method " + MethodName(r.method) + "\n";
+  out += "Method " + MethodName(r.method) + ", model " + CalibrationModelName(r.calibration.model) +
+         "\n";
   if (r.evaluation.ok()) {
     const CouplerComponents& m = r.evaluation.stats.mean;
     const CouplerComponents& d = r.evaluation.stats.std;
@@ -196,6 +226,21 @@ std::string DescribeExperiment(const ExperimentReport& r) {
                 r.spread_translation_mm, r.spread_rotation_deg, r.ratio_translation,
                 r.ratio_rotation);
   out += buf;
+  if (!r.accuracy.empty()) {
+    out += "Against the truth (" + std::to_string(r.accuracy.front().second.configurations) +
+           " uncoupled configurations, " +
+           std::to_string(r.accuracy.front().second.coupled_poses) + " held-out coupled poses):\n"
+           "  model       consistency      relative flange pose: raw    aligned          "
+           "T_M1_M2\n"
+           "              rms mm   deg     median mm  deg          median mm  p90 mm     mm      deg\n";
+    for (const auto& [name, a] : r.accuracy) {
+      std::snprintf(buf, sizeof buf,
+                    "  %-10s %8.4f %7.4f   %9.4f %7.4f     %9.4f %7.4f %8.3f %8.4f\n", name.c_str(),
+                    a.consistency_rms_mm, a.consistency_rms_deg, a.raw_median_mm, a.raw_median_deg,
+                    a.aligned_median_mm, a.aligned_p90_mm, a.T_M1_M2_mm, a.T_M1_M2_deg);
+      out += buf;
+    }
+  }
   return out;
 }
 

@@ -6,12 +6,14 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "kinecal/evaluation.h"
 #include "kinecal/joint_log.h"
+#include "kinecal/kinematic_calibration.h"
 #include "kinecal/pipeline_config.h"
 #include "kinecal/pose_clustering.h"
 #include "kinecal/robot_model.h"
@@ -72,7 +74,20 @@ struct CalibrationReport {
   /// and the message says how many poses were found and what to do. Degenerate motion (rotation
   /// about one axis) also gives kDegenerate, with advice appended to the solver's message.
   SolveResult solve;
-  bool ok() const { return solve.ok(); }
+  /// config.model, and its estimate from the averaged poses, started from `solve` (present
+  /// when solve is ok). kKinematic: the answer (T_M1_M2, T_E1_E2, corrected robot models).
+  /// kRigid: the weighted least-squares refit that gives the rigid answer's covariance; the
+  /// answer stays the method's.
+  CalibrationModel model = CalibrationModel::kRigid;
+  std::optional<KinematicCalibrationResult> estimate;
+  /// The models the answer goes with: the given ones, or the kinematic model's corrected ones.
+  RobotModel robot1, robot2;
+
+  bool ok() const { return status() == SolveStatus::kOk; }
+  SolveStatus status() const;
+  std::string message() const;
+  const Pose& T_M1_M2() const;
+  const Pose& T_E1_E2() const;
 };
 
 /// Calibrates from one session: T_M1_M2 (base of robot 2 in base of robot 1) and T_E1_E2 (flange
@@ -99,7 +114,10 @@ Evaluation Evaluate(const MergedLog& eval, const RobotModel& r1, const RobotMode
                     const PipelineConfig& config, const Pose& T_M1_M2);
 
 /// JSON forms. CalibrationReport: the keys of `kinecal solve`'s result (method, status, message,
-/// T_M1_M2, T_E1_E2 as 4x4 row-major nested lists, residuals) plus `pipeline` (the counts).
+/// T_M1_M2, T_E1_E2 as 4x4 row-major nested lists, residuals) plus `pipeline` (the counts),
+/// `model`, `covariance` (both models), and for the kinematic model `kinematics`,
+/// `unobservable`, `correlations`, `warnings` and `rigid_start` (the method's answer it started
+/// from); T_M1_M2, T_E1_E2, status and message are then the kinematic model's.
 /// Evaluation: {samples, mean, std, pipeline}, mean and std with keys x_mm, y_mm, z_mm, rx_deg,
 /// ry_deg, rz_deg.
 nlohmann::json ToJson(const StageCounts& counts);

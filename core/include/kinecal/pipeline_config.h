@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "kinecal/kinematic_calibration.h"
 #include "kinecal/log_merge.h"
 #include "kinecal/pose_clustering.h"
 #include "kinecal/solver.h"
@@ -22,6 +23,12 @@ struct PipelineConfig {
   /// resolved relative to the config file's directory; empty = the nominal URDF.
   std::string robot1_calibration;
   std::string robot2_calibration;
+  /// YAML section `model`: `type` (rigid | kinematic), and for the kinematic model
+  /// prior_sigma_length_mm, prior_sigma_angle_mrad, joint_noise_rad, floor_sigma_mm,
+  /// floor_sigma_mrad, loss (none | huber | cauchy), loss_scale, estimate_robot1,
+  /// estimate_robot2, max_iterations (docs/kinematic-calibration.md).
+  CalibrationModel model = CalibrationModel::kRigid;
+  KinematicCalibrationOptions kinematic;
 
   /// The defaults (those of the member structs, with solve.min_samples = kDefaultMinPoses).
   PipelineConfig();

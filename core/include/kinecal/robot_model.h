@@ -24,6 +24,12 @@ struct DhDeltas {
 /// Reads a UR calibration.conf. Throws InputError naming file, line and field on a missing or
 /// malformed entry.
 DhDeltas ReadUrCalibration(const std::string& path);
+/// A calibration.conf with a [mounting] section holding these deltas (17 significant digits, so
+/// that ParseUrCalibration gives the same doubles back).
+std::string FormatUrCalibration(const DhDeltas& deltas, const std::string& comment = "");
+/// The sum of two sets of deltas of the same size (WithDhDeltas(a + b) equals applying a, then b,
+/// since the x and z factors it adds commute); throws std::invalid_argument on a size mismatch.
+DhDeltas AddDhDeltas(const DhDeltas& a, const DhDeltas& b);
 /// Parses a calibration.conf held in memory; `source_name` names it in errors (as ReadUrCalibration).
 DhDeltas ParseUrCalibration(const std::string& text, const std::string& source_name);
 

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "kinecal/accuracy.h"
 #include "kinecal/pipeline.h"
 #include "kinecal/sim/simulate.h"
 
@@ -50,12 +51,23 @@ struct ExperimentReport {
   double spread_translation_mm = 0.0, spread_rotation_deg = 0.0;
   double ratio_translation = 0.0, ratio_rotation = 0.0;
   double calibration_wall_s = 0.0;  ///< pipeline + evaluation wall time
+  /// Against the truth, per model: "rigid" (the method's answer over the given kinematics)
+  /// always, and "kinematic" (its corrected models) when that model ran.
+  std::vector<std::pair<std::string, AccuracyReport>> accuracy;
 };
+
+/// The uncoupled configurations of the accuracy figures: around the calibration and evaluation
+/// poses, each joint within +-kAccuracySpreadRad, kAccuracyConfigurations of them.
+constexpr int kAccuracyConfigurations = 100;
+constexpr double kAccuracySpreadRad = 0.3;
 
 struct ExperimentOptions {
   /// Overrides the scenario's `method:` when set.
   bool has_method = false;
   Method method = Method::kParkMartin;
+  /// Overrides the pipeline's model.type when set.
+  bool has_model = false;
+  CalibrationModel model = CalibrationModel::kRigid;
   /// Where to write the simulation's files ("" = nowhere); the logs are read back from there as
   /// `kinecal calibrate` would.
   std::string out_dir;
