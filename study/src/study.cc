@@ -158,6 +158,14 @@ void FillRow(const sim::ExperimentReport& rep, TrialRow* row) {
   n[2] = rep.error_T_E1_E2.translation_mm;
   n[3] = rep.error_T_E1_E2.rotation_deg;
   n[15] = rep.evaluation.counts.used;
+  if (!rep.accuracy.empty()) {
+    const AccuracyReport& a = rep.accuracy.back().second;
+    const AccuracyReport& rigid = rep.accuracy.front().second;
+    const double accuracy[9] = {a.consistency_rms_mm, a.consistency_rms_deg, a.raw_median_mm,
+                                a.aligned_median_mm,  a.aligned_median_deg,  rigid.consistency_rms_mm,
+                                rigid.raw_median_mm,  rigid.aligned_median_mm, rigid.T_M1_M2_mm};
+    std::copy(accuracy, accuracy + 9, n + 16);
+  }
   if (!rep.evaluation.ok()) return;
   const CouplerComponents& sd = rep.evaluation.stats.std;
   const double table1_std[6] = {sd.x_mm, sd.y_mm, sd.z_mm, sd.rx_deg, sd.ry_deg, sd.rz_deg};

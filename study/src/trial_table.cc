@@ -68,7 +68,11 @@ const std::vector<std::string>& NumberColumnNames() {
       "err_M_mm",     "err_M_deg",        "err_E_mm",     "err_E_deg",
       "std_x_mm",     "std_y_mm",         "std_z_mm",     "std_rx_deg",
       "std_ry_deg",   "std_rz_deg",       "calib_merged", "calib_stationary",
-      "calib_dwells", "calib_subsets",    "calib_used",   "eval_used"};
+      "calib_dwells", "calib_subsets",    "calib_used",   "eval_used",
+      // Against the truth (core/accuracy.h): the model's, then the rigid answer's (the same
+      // numbers for the rigid model; the start of the kinematic one).
+      "consistency_mm", "consistency_deg", "raw_mm", "aligned_mm", "aligned_deg",
+      "rigid_consistency_mm", "rigid_raw_mm", "rigid_aligned_mm", "rigid_err_M_mm"};
   return kNames;
 }
 

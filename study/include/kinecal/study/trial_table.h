@@ -11,8 +11,8 @@
 
 namespace kinecal::study {
 
-/// Number of numeric result columns (errors, Table 1 std, counts) in a row.
-constexpr int kNumberColumns = 16;
+/// Number of numeric result columns (errors, Table 1 std, counts, accuracy) in a row.
+constexpr int kNumberColumns = 25;
 /// Number of wall-time columns (the only columns that differ between identical studies).
 constexpr int kWallColumns = 2;
 
@@ -27,7 +27,9 @@ struct TrialRow {
   std::string message;                  ///< the reason when status != ok (newlines become spaces)
   /// err_M_mm, err_M_deg: T_M1_M2 vs truth; err_E_mm, err_E_deg: coupler T_E1_E2 vs truth;
   /// std_x_mm .. std_rz_deg: Table 1 std over the evaluation poses; calib_merged,
-  /// calib_stationary, calib_dwells, calib_subsets, calib_used, eval_used: pipeline counts.
+  /// calib_stationary, calib_dwells, calib_subsets, calib_used, eval_used: pipeline counts;
+  /// consistency_mm .. aligned_deg: the model against the truth, rigid_*: the rigid answer's
+  /// (kinecal/accuracy.h).
   double numbers[kNumberColumns];
   double sim_wall_s = 0.0;              ///< wall time of the simulation
   double trial_wall_s = 0.0;            ///< wall time of the whole trial
