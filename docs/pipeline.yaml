@@ -21,3 +21,25 @@ solve:
 #   calibration: calibration.conf   # UR calibration.conf of robot 1, relative to this file
 # robot2:
 #   calibration: calibration.conf
+
+# What is estimated (docs/kinematic-calibration.md).
+model:
+  # rigid: T_M1_M2 and T_E1_E2 over the given kinematics (the paper); kinematic: also both
+  # robots' kinematic corrections through the closed chain.
+  type: rigid
+  # The kinematic model's prior: std of every length (delta_a, delta_d) and angle (delta_theta,
+  # delta_alpha) correction.
+  prior_sigma_length_mm: 0.5
+  prior_sigma_angle_mrad: 2.0
+  # Std of one logged joint angle [rad]; a pose averaged over n samples has it / sqrt(n).
+  joint_noise_rad: 2.0e-5
+  # Noise floor of every closure residual.
+  floor_sigma_mm: 0.001
+  floor_sigma_mrad: 0.001
+  # Robust loss on each pose's whitened residual (none, huber, cauchy) and its scale in sigmas.
+  loss: none
+  loss_scale: 5.0
+  # Estimate each robot's corrections (false: hold that robot at its given model).
+  estimate_robot1: true
+  estimate_robot2: true
+  max_iterations: 100

@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <random>
 #include <nlohmann/json.hpp>
 
 #include "cli_testing.h"
@@ -212,6 +213,115 @@ TEST(CliCalibrateTest, RotationAboutOneAxisExitsThree) {
                              " --method park-martin");
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("more than one axis"), std::string::npos) << r.output;
+}
+
+// --- The kinematic model (issue 15) on logs of robots whose kinematics deviate ---
+
+DhDeltas Deviations(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> L(0, 0.4e-3), A(0, 0.8e-3);
+  DhDeltas d;
+  for (int i = 0; i < 6; ++i) {
+    d.delta_theta.push_back(A(rng));
+    d.delta_a.push_back(i < 5 ? L(rng) : 0);
+    d.delta_d.push_back(L(rng));
+    d.delta_alpha.push_back(i < 5 ? A(rng) : 0);
+  }
+  return d;
+}
+
+testing::SyntheticSession DeviatedSession(std::uint64_t seed) {
+  const RobotModel ur10 = RobotModel::FromUrdfFile(Ur10Urdf());
+  testing::SessionSpec spec;
+  spec.noise_rad = kNoise;
+  spec.seed = seed;
+  spec.distinct_poses = 30;
+  spec.returns = 0;
+  spec.pose_spread_m = 0.15;
+  spec.pose_spread_rad = 0.6;
+  return testing::MakeSession(ur10.WithDhDeltas(Deviations(101)), ur10.WithDhDeltas(Deviations(102)),
+                              {testing::TrueT_M1_M2(), testing::TrueT_E1_E2()}, spec);
+}
+
+TEST(CliCalibrateTest, KinematicModelIdentifiesDeviationsAndWritesUrCalibrations) {
+  const std::string dir = testing::FreshTempDir("kinematic_calibration");
+  const std::string logs = WriteRtdePair(DeviatedSession(41), "kin_calib", "") +
+                           WriteRtdePair(DeviatedSession(42), "kin_eval", "eval-");
+  const testing::RunResult rigid =
+      testing::RunCli("calibrate" + Robots() + logs + " --out " + dir + "/rigid.json");
+  ASSERT_EQ(rigid.exit_code, 0) << rigid.output;
+  const testing::RunResult kin =
+      testing::RunCli("calibrate" + Robots() + logs + " --model kinematic --write-calibration " +
+                      dir + " --out " + dir + "/kinematic.json");
+  ASSERT_EQ(kin.exit_code, 0) << kin.output;
+  EXPECT_NE(kin.output.find("not observable from joint data"), std::string::npos) << kin.output;
+  EXPECT_NE(kin.output.find("robot1.calibration.conf"), std::string::npos) << kin.output;
+  const nlohmann::json r = ReadJson(dir + "/rigid.json");
+  const nlohmann::json k = ReadJson(dir + "/kinematic.json");
+  EXPECT_EQ(r["model"], "rigid");
+  EXPECT_EQ(k["model"], "kinematic");
+  EXPECT_EQ(k["status"], "ok");
+  EXPECT_EQ(k["rigid_start"]["method"], "refined");
+  ASSERT_EQ(k["kinematics"]["robot2"].size(), 24u);
+  EXPECT_EQ(r["covariance"]["T_M1_M2"].size(), 6u);  // every model has a covariance
+  // The held-out closure: the kinematic model's spread is far below the rigid one's.
+  const double rigid_std = r["evaluation"]["std"]["y_mm"].get<double>() +
+                           r["evaluation"]["std"]["x_mm"].get<double>();
+  const double kin_std = k["evaluation"]["std"]["y_mm"].get<double>() +
+                         k["evaluation"]["std"]["x_mm"].get<double>();
+  EXPECT_LT(kin_std * 10, rigid_std) << kin_std << " vs " << rigid_std;
+  // Round trip: the written calibrations, read back as --calibration1/2, make the rigid model's
+  // closure as consistent as the kinematic model's.
+  ASSERT_TRUE(testing::Exists(dir + "/robot1.calibration.conf"));
+  ASSERT_TRUE(testing::Exists(dir + "/robot2.calibration.conf"));
+  const testing::RunResult back = testing::RunCli(
+      "calibrate" + Robots() + logs + " --calibration1 " + dir + "/robot1.calibration.conf" +
+      " --calibration2 " + dir + "/robot2.calibration.conf --out " + dir + "/back.json");
+  ASSERT_EQ(back.exit_code, 0) << back.output;
+  const nlohmann::json b = ReadJson(dir + "/back.json");
+  EXPECT_NEAR(b["residuals"]["translation_rms_mm"].get<double>(),
+              k["residuals"]["translation_rms_mm"].get<double>(), 2e-3);
+  EXPECT_LT(b["residuals"]["translation_rms_mm"].get<double>() * 10,
+            r["residuals"]["translation_rms_mm"].get<double>());
+  // kinecal fk reads the written file too.
+  const testing::RunResult fk = testing::RunCli("fk --urdf " + Ur10Urdf() + " --calibration " + dir +
+                                                "/robot1.calibration.conf --joints 0,0,0,0,0,0");
+  EXPECT_EQ(fk.exit_code, 0) << fk.output;
+}
+
+TEST(CliCalibrateTest, KinematicOptionsAreCheckedBeforeAnythingIsComputed) {
+  const std::string logs = WriteRtdePair(Session(kCalibrationSeed), "kin_bad", "");
+  const testing::RunResult bad_model = testing::RunCli("calibrate" + Robots() + logs + " --model elastic");
+  EXPECT_EQ(bad_model.exit_code, 2);
+  EXPECT_NE(bad_model.output.find("--model"), std::string::npos) << bad_model.output;
+  EXPECT_NE(bad_model.output.find("rigid or kinematic"), std::string::npos) << bad_model.output;
+  const testing::RunResult rigid_write =
+      testing::RunCli("calibrate" + Robots() + logs + " --write-calibration " + ::testing::TempDir());
+  EXPECT_EQ(rigid_write.exit_code, 2);
+  EXPECT_NE(rigid_write.output.find("needs the kinematic model"), std::string::npos) << rigid_write.output;
+  const testing::RunResult no_dir = testing::RunCli("calibrate" + Robots() + logs +
+                                                    " --model kinematic --write-calibration /nonexistent/dir");
+  EXPECT_EQ(no_dir.exit_code, 2);
+  EXPECT_NE(no_dir.output.find("not an existing directory"), std::string::npos) << no_dir.output;
+  // A pipeline config with a bad model section names file, line and field.
+  const std::string cfg = testing::Tmp("kin_bad.yaml");
+  Write(cfg, "model:\n  type: kinematic\n  loss: tukey\n");
+  const testing::RunResult bad_loss = testing::RunCli("calibrate" + Robots() + logs + " --config " + cfg);
+  EXPECT_EQ(bad_loss.exit_code, 2);
+  EXPECT_NE(bad_loss.output.find(cfg + ":3"), std::string::npos) << bad_loss.output;
+  EXPECT_NE(bad_loss.output.find("model.loss"), std::string::npos) << bad_loss.output;
+}
+
+// Too few poses for the kinematic model's unknowns: exit 3 with the count and the advice.
+TEST(CliCalibrateTest, KinematicModelWithTooFewPosesIsDegenerate) {
+  testing::SessionSpec spec;
+  spec.distinct_poses = 8;
+  spec.returns = 0;
+  const std::string logs = WriteRtdePair(Session(kCalibrationSeed, spec), "kin_few", "");
+  const testing::RunResult r = testing::RunCli("calibrate" + Robots() + logs + " --model kinematic");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("8 poses give 48 closure equations for 60 unknowns"), std::string::npos)
+      << r.output;
 }
 
 }  // namespace

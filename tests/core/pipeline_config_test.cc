@@ -42,6 +42,49 @@ void ExpectSameConfig(const PipelineConfig& c, const PipelineConfig& d) {
   EXPECT_EQ(c.solve.max_iterations, d.solve.max_iterations);
   EXPECT_EQ(c.robot1_calibration, d.robot1_calibration);
   EXPECT_EQ(c.robot2_calibration, d.robot2_calibration);
+  EXPECT_EQ(c.model, d.model);
+  const KinematicCalibrationOptions &k = c.kinematic, &l = d.kinematic;
+  EXPECT_DOUBLE_EQ(k.prior_sigma_length_m, l.prior_sigma_length_m);
+  EXPECT_DOUBLE_EQ(k.prior_sigma_angle_rad, l.prior_sigma_angle_rad);
+  EXPECT_DOUBLE_EQ(k.joint_noise_rad, l.joint_noise_rad);
+  EXPECT_DOUBLE_EQ(k.floor_sigma_m, l.floor_sigma_m);
+  EXPECT_DOUBLE_EQ(k.floor_sigma_rad, l.floor_sigma_rad);
+  EXPECT_EQ(k.loss, l.loss);
+  EXPECT_DOUBLE_EQ(k.loss_scale, l.loss_scale);
+  EXPECT_EQ(k.estimate_robot1, l.estimate_robot1);
+  EXPECT_EQ(k.estimate_robot2, l.estimate_robot2);
+  EXPECT_EQ(k.max_iterations, l.max_iterations);
+}
+
+TEST(PipelineConfigTest, ReadsTheModelSection) {
+  const PipelineConfig c = ParsePipelineConfig(R"(
+model:
+  type: kinematic
+  prior_sigma_length_mm: 0.25
+  prior_sigma_angle_mrad: 4
+  joint_noise_rad: 1.0e-5
+  floor_sigma_mm: 0.002
+  floor_sigma_mrad: 0.003
+  loss: cauchy
+  loss_scale: 4
+  estimate_robot1: false
+  max_iterations: 30
+)", "config.yaml");
+  EXPECT_EQ(c.model, CalibrationModel::kKinematic);
+  EXPECT_DOUBLE_EQ(c.kinematic.prior_sigma_length_m, 0.25e-3);
+  EXPECT_DOUBLE_EQ(c.kinematic.prior_sigma_angle_rad, 4e-3);
+  EXPECT_DOUBLE_EQ(c.kinematic.joint_noise_rad, 1e-5);
+  EXPECT_DOUBLE_EQ(c.kinematic.floor_sigma_m, 2e-6);
+  EXPECT_DOUBLE_EQ(c.kinematic.floor_sigma_rad, 3e-6);
+  EXPECT_EQ(c.kinematic.loss, RobustLoss::kCauchy);
+  EXPECT_DOUBLE_EQ(c.kinematic.loss_scale, 4);
+  EXPECT_FALSE(c.kinematic.estimate_robot1);
+  EXPECT_TRUE(c.kinematic.estimate_robot2);
+  EXPECT_EQ(c.kinematic.max_iterations, 30);
+  ExpectConfigError("model:\n  type: elastic\n", 2, "model.type", "rigid or kinematic");
+  ExpectConfigError("model:\n  loss: tukey\n", 2, "model.loss", "none, huber or cauchy");
+  ExpectConfigError("model:\n  prior_sigma_length_mm: 0\n", 2, "model.prior_sigma_length_mm", "");
+  ExpectConfigError("model:\n  prior: 1\n", 2, "model.prior", "");
 }
 
 TEST(PipelineConfigTest, EmptyFileGivesTheDefaults) {

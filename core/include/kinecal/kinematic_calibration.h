@@ -57,9 +57,10 @@ struct KinematicCalibrationOptions {
   double floor_sigma_m = 1e-6;
   double floor_sigma_rad = 1e-6;
   /// Robust loss on each pose's whitened residual norm, and its scale (in sigmas): a pose whose
-  /// whitened residual exceeds the scale is down-weighted and reported.
+  /// whitened residual exceeds the scale is down-weighted and reported. The norm of a 6-vector
+  /// of unit-variance noise exceeds 5 with probability 3e-4 (chi^2_6 > 25).
   RobustLoss loss = RobustLoss::kNone;
-  double loss_scale = 3.0;
+  double loss_scale = 5.0;
   /// An optional prior on the coupler (its drawing): T_E1_E2 ~ T_E1_E2_prior Exp(xi), xi with
   /// these stds [m], [rad]; pins the flange offsets the joint data cannot see.
   bool use_coupler_prior = false;
