@@ -411,12 +411,23 @@ Scenario ParseScenario(const std::string& yaml, const std::string& source_name,
   if (const YAML::Node method = root["method"]; method.IsDefined()) {
     const std::string name = r.String(method, "method");
     Method m;
-    if (!ParseMethod(name, &m)) {
+    if (name == "kinematic") {
+      // An explicit `pipeline.model.type: rigid` says otherwise.
+      const YAML::Node pipeline_node = root["pipeline"];
+      const YAML::Node model_node = pipeline_node.IsMap() ? pipeline_node["model"] : YAML::Node();
+      if (s.pipeline.model != CalibrationModel::kKinematic && model_node && model_node.IsMap() &&
+          model_node["type"]) {
+        r.Fail(method, "method", "'kinematic' contradicts pipeline.model.type: rigid");
+      }
+      s.method_kinematic = true;
+      s.pipeline.model = CalibrationModel::kKinematic;
+    } else if (!ParseMethod(name, &m)) {
       std::string known;
       for (const Method k : AllMethods()) known += (known.empty() ? "" : ", ") + MethodName(k);
-      r.Fail(method, "method", "unknown method '" + name + "' (known: " + known + ")");
+      r.Fail(method, "method", "unknown method '" + name + "' (known: " + known + ", kinematic)");
+    } else {
+      s.method = m;
     }
-    s.method = m;
   }
   s.cameras = ReadCameras(r, root["cameras"]);
   return s;
@@ -609,6 +620,7 @@ std::string ScenarioToYaml(const Scenario& s, const std::array<DhDeltas, 2>& tru
     e << YAML::Key << "pipeline" << YAML::Value << pipeline;
   }
   if (s.method) e << YAML::Key << "method" << YAML::Value << MethodName(*s.method);
+  if (s.method_kinematic) e << YAML::Key << "method" << YAML::Value << "kinematic";
   // The `cameras:` section belongs to the renderer (kinecal::render); carried through unchanged.
   if (src.IsMap() && src["cameras"]) e << YAML::Key << "cameras" << YAML::Value << src["cameras"];
   e << YAML::EndMap;

@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <chrono>
 #include <ctime>
@@ -165,6 +166,9 @@ void FillRow(const sim::ExperimentReport& rep, TrialRow* row) {
                                 a.aligned_median_mm,  a.aligned_median_deg,  rigid.consistency_rms_mm,
                                 rigid.raw_median_mm,  rigid.aligned_median_mm, rigid.T_M1_M2_mm};
     std::copy(accuracy, accuracy + 9, n + 16);
+  }
+  if (rep.calibration.estimate && rep.calibration.estimate->ok()) {
+    n[25] = 1e3 * std::sqrt(rep.calibration.estimate->covariance_T_M1_M2.topLeftCorner<3, 3>().trace());
   }
   if (!rep.evaluation.ok()) return;
   const CouplerComponents& sd = rep.evaluation.stats.std;

@@ -72,7 +72,9 @@ const std::vector<std::string>& NumberColumnNames() {
       // Against the truth (core/accuracy.h): the model's, then the rigid answer's (the same
       // numbers for the rigid model; the start of the kinematic one).
       "consistency_mm", "consistency_deg", "raw_mm", "aligned_mm", "aligned_deg",
-      "rigid_consistency_mm", "rigid_raw_mm", "rigid_aligned_mm", "rigid_err_M_mm"};
+      "rigid_consistency_mm", "rigid_raw_mm", "rigid_aligned_mm", "rigid_err_M_mm",
+      // The model's predicted std of T_M1_M2's translation, sqrt(trace) of its covariance.
+      "pred_M_mm"};
   return kNames;
 }
 

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <iostream>
 #include <random>
 
 #include "kinecal_testing.h"
@@ -246,7 +247,7 @@ TEST(KinematicCalibrationTest, NamesWhatJointDataCannotObserve) {
 TEST(KinematicCalibrationTest, CovarianceIsConsistentWithEncoderNoise) {
   const RobotModel r = Ur10();
   std::vector<double> nees_rigid, nees_kin;
-  for (int trial = 0; trial < 20; ++trial) {
+  for (int trial = 0; trial < 50; ++trial) {
     const Cell c = MakeCell(0, 0, 100 + trial);
     const std::vector<PoseSubset> poses = CoupledPoses(c, 30, 0.5, 2e-5, 200 + trial);
     const SolveResult start = RigidStart(poses, r, r);
@@ -274,6 +275,9 @@ TEST(KinematicCalibrationTest, CovarianceIsConsistentWithEncoderNoise) {
     }
     nees_kin.push_back(err.dot(cov.ldlt().solve(err)) / static_cast<double>(idx.size()));
   }
+  std::cout << "NEES / dof, median over " << nees_rigid.size() << " trials: rigid T_M1_M2 "
+            << Median(nees_rigid) << ", kinematic identified corrections " << Median(nees_kin)
+            << "\n";
   EXPECT_GT(Median(nees_rigid), 0.5);
   EXPECT_LT(Median(nees_rigid), 2.0);
   EXPECT_GT(Median(nees_kin), 0.5);

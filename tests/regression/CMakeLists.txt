@@ -25,4 +25,11 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME regression_paper_table1
     COMMAND sh -c "rm -rf '${_out}' && '${Python3_EXECUTABLE}' '${PROJECT_SOURCE_DIR}/scripts/validate-paper' --build '${PROJECT_BINARY_DIR}' --scenario '${PROJECT_SOURCE_DIR}/scenarios/paper_ur10_pair.yaml' --trials 8 --jobs 2 --out '${_out}' --check --band 0.333,3")
   set_tests_properties(regression_paper_table1 PROPERTIES LABELS regression)
+  # The kinematic model's floors (docs/kinematic-calibration.md): 8 seeds of the paper scenario
+  # (about 8 s on 2 cores); consistency >= 10x and flange-aligned accuracy >= 5x better than the
+  # rigid model's, medians of the per-seed ratios (24 seeds: scripts/kinematic-study --check).
+  set(_out ${CMAKE_CURRENT_BINARY_DIR}/paper_kinematic)
+  add_test(NAME regression_paper_kinematic
+    COMMAND sh -c "rm -rf '${_out}' && '${Python3_EXECUTABLE}' '${PROJECT_SOURCE_DIR}/scripts/kinematic-study' --build '${PROJECT_BINARY_DIR}' --scenario '${PROJECT_SOURCE_DIR}/scenarios/paper_ur10_pair.yaml' --trials 8 --jobs 2 --only floors --out '${_out}' --check")
+  set_tests_properties(regression_paper_kinematic PROPERTIES LABELS regression)
 endif()

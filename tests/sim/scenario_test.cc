@@ -176,6 +176,31 @@ std::string ReplaceLine(std::string text, const std::string& prefix, const std::
   return text.replace(at, text.find('\n', at) - at, line);
 }
 
+// `method: kinematic` selects the kinematic model (pipeline.model.type), survives re-emission,
+// and contradicting an explicit rigid model is an error naming the field.
+TEST(Scenario, MethodKinematicSelectsTheKinematicModel) {
+  const std::string text = ReadFile(testing::ScenarioPath("kinematic_errors"));
+  const std::string dir = SourcePath("scenarios");
+  const Scenario k = ParseScenario(text + "method: kinematic\n", "kin.yaml", dir);
+  EXPECT_TRUE(k.method_kinematic);
+  EXPECT_FALSE(k.method.has_value());
+  EXPECT_EQ(k.pipeline.model, CalibrationModel::kKinematic);
+  const Scenario again = ParseScenario(ScenarioToYaml(k, {}), "again.yaml", "/");
+  EXPECT_EQ(again.pipeline.model, CalibrationModel::kKinematic);
+  EXPECT_TRUE(again.method_kinematic);
+  EXPECT_EQ(ParseScenario(text, "rigid.yaml", dir).pipeline.model, CalibrationModel::kRigid);
+  const std::string contradiction =
+      Replace(text, "pipeline:\n", "pipeline:\n  model: {type: rigid}\n") + "method: kinematic\n";
+  ASSERT_NE(contradiction, text + "method: kinematic\n");
+  try {
+    ParseScenario(contradiction, "both.yaml", dir);
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "method");
+    EXPECT_NE(std::string(e.what()).find("contradicts pipeline.model.type"), std::string::npos) << e.what();
+  }
+}
+
 // Each kind of DH deviation has its own sigma, for every joint or per joint, in the key's unit;
 // the shorthand sets two kinds at once.
 TEST(Scenario, DeviationKindsHaveTheirOwnSigmaPerJoint) {

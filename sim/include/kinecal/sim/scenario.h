@@ -139,6 +139,9 @@ struct Scenario {
   PipelineConfig pipeline;          ///< the `pipeline:` section (the defaults if absent)
   bool has_pipeline = false;        ///< whether the file has a `pipeline:` section
   std::optional<Method> method;     ///< the `method:` field (absent: the caller's default)
+  /// `method: kinematic`: the kinematic model (pipeline.model = kKinematic) from the default
+  /// rigid start; `method` is then empty.
+  bool method_kinematic = false;
   std::vector<CameraSpec> cameras;  ///< the `cameras:` section, in file order (names plain)
                                     ///< (the `dataset:` section is read from `text` by
                                     ///< kinecal::dataset, which checks its ranges against

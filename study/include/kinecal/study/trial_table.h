@@ -12,7 +12,7 @@
 namespace kinecal::study {
 
 /// Number of numeric result columns (errors, Table 1 std, counts, accuracy) in a row.
-constexpr int kNumberColumns = 25;
+constexpr int kNumberColumns = 26;
 /// Number of wall-time columns (the only columns that differ between identical studies).
 constexpr int kWallColumns = 2;
 
@@ -29,7 +29,7 @@ struct TrialRow {
   /// std_x_mm .. std_rz_deg: Table 1 std over the evaluation poses; calib_merged,
   /// calib_stationary, calib_dwells, calib_subsets, calib_used, eval_used: pipeline counts;
   /// consistency_mm .. aligned_deg: the model against the truth, rigid_*: the rigid answer's
-  /// (kinecal/accuracy.h).
+  /// (kinecal/accuracy.h); pred_M_mm: the model's predicted std of T_M1_M2's translation.
   double numbers[kNumberColumns];
   double sim_wall_s = 0.0;              ///< wall time of the simulation
   double trial_wall_s = 0.0;            ///< wall time of the whole trial
