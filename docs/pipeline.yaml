@@ -43,3 +43,8 @@ model:
   estimate_robot1: true
   estimate_robot2: true
   max_iterations: 100
+  # The coupler's drawing as a prior on T_E1_E2 (pins the flange offsets joint data cannot see):
+  # coupler_prior:
+  #   pose: {translation_mm: [0, 0, 25.8], rpy_deg: [180, 0, 0]}
+  #   sigma_mm: 0.1
+  #   sigma_mrad: 1

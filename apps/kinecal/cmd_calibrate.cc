@@ -81,7 +81,8 @@ RunFn AddCalibrateCommand(CLI::App& app) {
                   "robot 2's UR calibration.conf (overrides the config's robot2.calibration)");
   sub->add_option("--write-calibration", args->write_calibration,
                   "kinematic model: write robot1.calibration.conf and robot2.calibration.conf "
-                  "(UR's format: the given calibration plus the estimated corrections) into this "
+                  "(UR's format: the given calibration plus the estimated corrections) and "
+                  "robot1.urdf, robot2.urdf (the URDFs with the corrected joint origins) into this "
                   "existing directory");
   sub->add_option("--out", args->out, "write the result as JSON to this file");
 
@@ -170,7 +171,14 @@ RunFn AddCalibrateCommand(CLI::App& app) {
                                  ".calibration.conf";
         WriteFileAtomic(path, FormatUrCalibration(total, "written by kinecal calibrate --model "
                                                          "kinematic"));
-        std::cout << "wrote " << path << "\n";
+        // And the URDF with those origins (what a URDF-based tool would load).
+        const std::string& urdf = robot == 0 ? args->robot1 : args->robot2;
+        const RobotModel& corrected = robot == 0 ? report.robot1 : report.robot2;
+        const std::string urdf_path =
+            args->write_calibration + "/robot" + std::to_string(robot + 1) + ".urdf";
+        WriteFileAtomic(urdf_path,
+                        CorrectedUrdf(ReadFile(urdf), urdf, RobotModel::FromUrdfFile(urdf), corrected));
+        std::cout << "wrote " << path << " and " << urdf_path << "\n";
       }
     }
     if (!args->out.empty()) WriteFileAtomic(args->out, j.dump(2) + "\n");

@@ -156,6 +156,24 @@ PipelineConfig PipelineConfigFromYaml(const YAML::Node& node, const yaml::Reader
              {"estimate_robot1", [&](V x, F f) { k.estimate_robot1 = r.Bool(x, f); }},
              {"estimate_robot2", [&](V x, F f) { k.estimate_robot2 = r.Bool(x, f); }},
              {"max_iterations", [&](V x, F f) { k.max_iterations = r.Integer(x, f, 1); }},
+             {"coupler_prior", [&](V x, F f) {
+                // The coupler's drawing: T_E1_E2 as a pose (the scenario files' form), with its
+                // stds.
+                const MapReader prior(r, f);
+                bool has_pose = false;
+                prior.Read(x, {
+                    {"pose", [&](V y, F g) {
+                       k.T_E1_E2_prior = r.ReadPose(y, g);
+                       has_pose = true;
+                     }},
+                    {"sigma_mm", [&](V y, F g) { k.coupler_sigma_m = 1e-3 * r.Number(y, g, positive); }},
+                    {"sigma_mrad", [&](V y, F g) {
+                       k.coupler_sigma_rad = 1e-3 * r.Number(y, g, positive);
+                     }},
+                });
+                if (!has_pose) r.Fail(x, f, "needs pose: {translation_mm: [x, y, z], rpy_deg: [r, p, y]}");
+                k.use_coupler_prior = true;
+              }},
          });
        }},
   });

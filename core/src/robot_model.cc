@@ -1,6 +1,8 @@
 #include "kinecal/robot_model.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <fstream>
 #include <limits>
@@ -238,6 +240,105 @@ RobotModel RobotModel::WithJointOrigins(const std::vector<Pose>& T_parent_joint,
   RobotModel out = *this;
   for (size_t i = 0; i < joints_.size(); ++i) out.joints_[i].T_parent_joint = T_parent_joint[i];
   out.T_last_tip_ = T_last_tip;
+  return out;
+}
+
+namespace {
+
+std::string OriginElement(const Pose& T) {
+  const Eigen::Vector3d t = T.translation();
+  const Eigen::Vector3d rpy = RpyFromRotation(T.rotation());
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "<origin xyz=\"%.17g %.17g %.17g\" rpy=\"%.17g %.17g %.17g\"/>",
+                t.x(), t.y(), t.z(), rpy.x(), rpy.y(), rpy.z());
+  return buf;
+}
+
+// The [begin, end) of the <joint> element named `name` in xml, or npos.
+std::pair<size_t, size_t> JointElement(const std::string& xml, const std::string& name) {
+  for (size_t at = xml.find("<joint"); at != std::string::npos; at = xml.find("<joint", at + 1)) {
+    const size_t tag_end = xml.find('>', at);
+    if (tag_end == std::string::npos) break;
+    const std::string tag = xml.substr(at, tag_end - at);
+    if (tag.find("name=\"" + name + "\"") == std::string::npos &&
+        tag.find("name='" + name + "'") == std::string::npos) {
+      continue;
+    }
+    if (xml[tag_end - 1] == '/') return {at, tag_end + 1};
+    const size_t close = xml.find("</joint>", tag_end);
+    if (close == std::string::npos) break;
+    return {at, close + 8};
+  }
+  return {std::string::npos, std::string::npos};
+}
+
+// Replaces (or inserts) the <origin> of joint `name`.
+void SetJointOrigin(std::string* xml, const std::string& name, const Pose& origin,
+                    const std::string& source_name) {
+  const auto [begin, end] = JointElement(*xml, name);
+  if (begin == std::string::npos) {
+    throw InputError(source_name, 0, "joint " + name, "its <joint> element was not found in the text");
+  }
+  const size_t o = xml->find("<origin", begin);
+  if (o != std::string::npos && o < end) {
+    const size_t o_end = xml->find('>', o);
+    if (o_end == std::string::npos || (*xml)[o_end - 1] != '/') {
+      throw InputError(source_name, 0, "joint " + name, "its <origin> is not an empty element");
+    }
+    xml->replace(o, o_end + 1 - o, OriginElement(origin));
+    return;
+  }
+  if ((*xml)[end - 2] == '/') {
+    throw InputError(source_name, 0, "joint " + name, "an empty <joint/> element has no place for an origin");
+  }
+  xml->insert(xml->find('>', begin) + 1, OriginElement(origin));
+}
+
+}  // namespace
+
+std::string CorrectedUrdf(const std::string& xml, const std::string& source_name,
+                          const RobotModel& nominal, const RobotModel& corrected) {
+  urdf::ModelInterfaceSharedPtr urdf_model = urdf::parseURDF(xml);
+  if (!urdf_model) throw InputError(source_name, 0, "", "not a valid URDF");
+  const ReleaseLinks release{urdf_model};
+  if (nominal.dof() != corrected.dof()) {
+    throw std::invalid_argument("CorrectedUrdf: the models have different numbers of joints");
+  }
+  std::vector<urdf::JointConstSharedPtr> chain;
+  for (urdf::LinkConstSharedPtr link = urdf_model->getLink(nominal.tip_link());
+       link && link->name != nominal.root_link(); link = urdf_model->getLink(link->parent_joint->parent_link_name)) {
+    if (!link->parent_joint) break;
+    chain.push_back(link->parent_joint);
+  }
+  std::reverse(chain.begin(), chain.end());
+  std::string out = xml;
+  int i = 0;
+  urdf::JointConstSharedPtr last_fixed;
+  for (const auto& joint : chain) {
+    if (joint->type == urdf::Joint::FIXED) {
+      last_fixed = joint;
+      continue;
+    }
+    if (i >= nominal.dof() || nominal.joints()[i].name != joint->name) {
+      throw InputError(source_name, 0, "joint " + joint->name, "is not the model's joint " + std::to_string(i));
+    }
+    const Pose O = ToPose(joint->parent_to_joint_origin_transform);
+    SetJointOrigin(&out, joint->name,
+                   O * nominal.joints()[i].T_parent_joint.inverse() * corrected.joints()[i].T_parent_joint,
+                   source_name);
+    last_fixed = nullptr;
+    ++i;
+  }
+  const PoseError tip = PoseDistance(nominal.T_last_tip(), corrected.T_last_tip());
+  if (tip.translation_m > 0 || tip.rotation_rad > 0) {
+    if (!last_fixed) {
+      throw InputError(source_name, 0, "link " + nominal.tip_link(),
+                       "the tip offset changed but no fixed joint follows the last moving joint");
+    }
+    const Pose O = ToPose(last_fixed->parent_to_joint_origin_transform);
+    SetJointOrigin(&out, last_fixed->name,
+                   O * nominal.T_last_tip().inverse() * corrected.T_last_tip(), source_name);
+  }
   return out;
 }
 

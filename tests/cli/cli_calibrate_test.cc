@@ -283,6 +283,14 @@ TEST(CliCalibrateTest, KinematicModelIdentifiesDeviationsAndWritesUrCalibrations
               k["residuals"]["translation_rms_mm"].get<double>(), 2e-3);
   EXPECT_LT(b["residuals"]["translation_rms_mm"].get<double>() * 10,
             r["residuals"]["translation_rms_mm"].get<double>());
+  // The corrected URDF, read with no calibration file, gives the same closure.
+  ASSERT_TRUE(testing::Exists(dir + "/robot2.urdf"));
+  const testing::RunResult urdf_back = testing::RunCli(
+      "calibrate --robot1 " + dir + "/robot1.urdf --robot2 " + dir + "/robot2.urdf" + logs +
+      " --out " + dir + "/urdf_back.json");
+  ASSERT_EQ(urdf_back.exit_code, 0) << urdf_back.output;
+  EXPECT_NEAR(ReadJson(dir + "/urdf_back.json")["residuals"]["translation_rms_mm"].get<double>(),
+              b["residuals"]["translation_rms_mm"].get<double>(), 1e-6);
   // kinecal fk reads the written file too.
   const testing::RunResult fk = testing::RunCli("fk --urdf " + Ur10Urdf() + " --calibration " + dir +
                                                 "/robot1.calibration.conf --joints 0,0,0,0,0,0");

@@ -54,6 +54,7 @@ void ExpectSameConfig(const PipelineConfig& c, const PipelineConfig& d) {
   EXPECT_EQ(k.estimate_robot1, l.estimate_robot1);
   EXPECT_EQ(k.estimate_robot2, l.estimate_robot2);
   EXPECT_EQ(k.max_iterations, l.max_iterations);
+  EXPECT_EQ(k.use_coupler_prior, l.use_coupler_prior);
 }
 
 TEST(PipelineConfigTest, ReadsTheModelSection) {
@@ -81,6 +82,21 @@ model:
   EXPECT_FALSE(c.kinematic.estimate_robot1);
   EXPECT_TRUE(c.kinematic.estimate_robot2);
   EXPECT_EQ(c.kinematic.max_iterations, 30);
+  const PipelineConfig drawing = ParsePipelineConfig(
+      "model:\n  coupler_prior: {pose: {translation_mm: [1, 2, 25.8], rpy_deg: [180, 0, 90]}, "
+      "sigma_mm: 0.05, sigma_mrad: 0.5}\n",
+      "config.yaml");
+  EXPECT_TRUE(drawing.kinematic.use_coupler_prior);
+  EXPECT_TRUE(drawing.kinematic.T_E1_E2_prior.translation().isApprox(Eigen::Vector3d(1e-3, 2e-3, 25.8e-3)));
+  EXPECT_TRUE(drawing.kinematic.T_E1_E2_prior.rotation().isApprox(
+      RotationFromRpy(Eigen::Vector3d(M_PI, 0, M_PI / 2)), 1e-12));
+  EXPECT_DOUBLE_EQ(drawing.kinematic.coupler_sigma_m, 0.05e-3);
+  EXPECT_DOUBLE_EQ(drawing.kinematic.coupler_sigma_rad, 0.5e-3);
+  EXPECT_FALSE(c.kinematic.use_coupler_prior);
+  ExpectConfigError("model:\n  coupler_prior: {sigma_mm: 0.1}\n", 2, "model.coupler_prior",
+                    "needs pose");
+  ExpectConfigError("model:\n  coupler_prior: {pose: {translation_mm: [0, 0]}}\n", 2,
+                    "model.coupler_prior.pose.translation_mm", "");
   ExpectConfigError("model:\n  type: elastic\n", 2, "model.type", "rigid or kinematic");
   ExpectConfigError("model:\n  loss: tukey\n", 2, "model.loss", "none, huber or cauchy");
   ExpectConfigError("model:\n  prior_sigma_length_mm: 0\n", 2, "model.prior_sigma_length_mm", "");

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 #include "kinecal/atomic_file.h"
@@ -263,6 +264,37 @@ TEST(RobotModelTest, JointsFormingACycleAreBadInput) {
       EXPECT_NE(std::string(e.what()).find("own ancestor"), std::string::npos) << e.what();
     }
   }
+}
+
+// A corrected model written back as URDF reads as the corrected model; the rest of the text stays.
+TEST(RobotModelTest, CorrectedUrdfReadsAsTheCorrectedModel) {
+  const std::string path = SourcePath("models/ur10/ur10.urdf");
+  const std::string xml = ReadFile(path);
+  const RobotModel nominal = RobotModel::FromUrdfFile(path);
+  DhDeltas d;
+  for (int i = 0; i < 6; ++i) {
+    d.delta_theta.push_back(1e-3 * (i + 1));
+    d.delta_a.push_back(i < 5 ? 2e-4 * (i - 2) : 3e-4);
+    d.delta_d.push_back(-1e-4 * i);
+    d.delta_alpha.push_back(i < 5 ? 5e-4 * (3 - i) : -7e-4);
+  }
+  const RobotModel corrected = nominal.WithDhDeltas(d);
+  const std::string text = CorrectedUrdf(xml, path, nominal, corrected);
+  EXPECT_NE(text, xml);
+  EXPECT_NE(text.find("<visual"), std::string::npos);  // the rest of the file is kept
+  const RobotModel back = RobotModel::FromUrdfString(text, "corrected.urdf");
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(-M_PI, M_PI);
+  for (int k = 0; k < 20; ++k) {
+    Eigen::VectorXd q(6);
+    for (int i = 0; i < 6; ++i) q[i] = u(rng);
+    EXPECT_TRUE(PoseNear(back.Fk(q), corrected.Fk(q), 1e-12, 1e-12));
+  }
+  // Nothing changed: the same FK.
+  const RobotModel same = RobotModel::FromUrdfString(CorrectedUrdf(xml, path, nominal, nominal), "same.urdf");
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(6, 0.3);
+  EXPECT_TRUE(PoseNear(same.Fk(q), nominal.Fk(q), 1e-14, 1e-14));
+  EXPECT_THROW(CorrectedUrdf("<robot", path, nominal, corrected), InputError);
 }
 
 }  // namespace

@@ -26,7 +26,8 @@ struct PipelineConfig {
   /// YAML section `model`: `type` (rigid | kinematic), and for the kinematic model
   /// prior_sigma_length_mm, prior_sigma_angle_mrad, joint_noise_rad, floor_sigma_mm,
   /// floor_sigma_mrad, loss (none | huber | cauchy), loss_scale, estimate_robot1,
-  /// estimate_robot2, max_iterations (docs/kinematic-calibration.md).
+  /// estimate_robot2, max_iterations, coupler_prior {pose, sigma_mm, sigma_mrad}
+  /// (docs/kinematic-calibration.md).
   CalibrationModel model = CalibrationModel::kRigid;
   KinematicCalibrationOptions kinematic;
 

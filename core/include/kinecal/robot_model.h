@@ -86,6 +86,15 @@ class RobotModel {
   Pose T_last_tip_;  // fixed offset from the last moving joint's child link to the tip
 };
 
+/// The URDF text `xml` (the file `nominal` was read from) with its joint origins changed so that
+/// it reads as `corrected` (the same chain with other origins, e.g. KinematicModel::Apply's):
+/// each moving joint's <origin> becomes origin * (T_parent_joint^-1 T_parent_joint') and the
+/// last fixed joint before the tip takes the tip offset's change; everything else in the text is
+/// kept. Values with 17 significant digits. Throws InputError naming `source_name` if the text
+/// is not that chain or a joint's element cannot be found.
+std::string CorrectedUrdf(const std::string& xml, const std::string& source_name,
+                          const RobotModel& nominal, const RobotModel& corrected);
+
 /// Where model `b` puts the tip against model `a` at each configuration: the distance between
 /// the two tip origins [m] and the angle of R_a^T R_b [rad] (e.g. nominal against true
 /// kinematics). Both models must have the dof of every q (std::invalid_argument otherwise).
