@@ -159,18 +159,19 @@ RunFn AddCalibrateCommand(CLI::App& app) {
       for (int robot = 0; robot < 2; ++robot) {
         const KinematicModel& km = robot == 0 ? k1 : k2;
         const Eigen::VectorXd& p = robot == 0 ? report.estimate->p1 : report.estimate->p2;
-        if (!km.dh_form()) {
-          throw InputError(robot == 0 ? args->robot1 : args->robot2, 0, "",
-                           "--write-calibration: the chain is not in DH form, so its corrections "
-                           "have no calibration.conf form (they are in result.json)");
-        }
-        DhDeltas total = given[robot]->empty() ? DhDeltas() : ReadUrCalibration(*given[robot]);
-        if (p.size() > 0) total = AddDhDeltas(total, km.ToDhDeltas(p));
-        if (total.empty()) total = km.ToDhDeltas(Eigen::VectorXd::Zero(km.size()));
         const std::string path = args->write_calibration + "/robot" + std::to_string(robot + 1) +
                                  ".calibration.conf";
-        WriteFileAtomic(path, FormatUrCalibration(total, "written by kinecal calibrate --model "
-                                                         "kinematic"));
+        if (km.dh_form()) {
+          DhDeltas total = given[robot]->empty() ? DhDeltas() : ReadUrCalibration(*given[robot]);
+          if (p.size() > 0) total = AddDhDeltas(total, km.ToDhDeltas(p));
+          if (total.empty()) total = km.ToDhDeltas(Eigen::VectorXd::Zero(km.size()));
+          WriteFileAtomic(path, FormatUrCalibration(total, "written by kinecal calibrate --model "
+                                                           "kinematic"));
+        } else {
+          std::cout << "robot " << robot + 1
+                    << ": not in DH form, so no calibration.conf (its origin corrections are in "
+                       "result.json and the URDF)\n";
+        }
         // And the URDF with those origins (what a URDF-based tool would load).
         const std::string& urdf = robot == 0 ? args->robot1 : args->robot2;
         const RobotModel& corrected = robot == 0 ? report.robot1 : report.robot2;
@@ -178,7 +179,7 @@ RunFn AddCalibrateCommand(CLI::App& app) {
             args->write_calibration + "/robot" + std::to_string(robot + 1) + ".urdf";
         WriteFileAtomic(urdf_path,
                         CorrectedUrdf(ReadFile(urdf), urdf, RobotModel::FromUrdfFile(urdf), corrected));
-        std::cout << "wrote " << path << " and " << urdf_path << "\n";
+        std::cout << "wrote " << (km.dh_form() ? path + " and " : std::string()) << urdf_path << "\n";
       }
     }
     if (!args->out.empty()) WriteFileAtomic(args->out, j.dump(2) + "\n");
