@@ -462,8 +462,10 @@ KinematicCalibrationResult CalibrateKinematics(const std::vector<PoseSubset>& po
   Eigen::VectorXd q1 = Eigen::VectorXd::Zero(P.n1()), q2 = Eigen::VectorXd::Zero(P.n2());
   ceres::Problem::Options problem_options;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(problem_options);
+  // The manifolds outlive the problem that points to them (it does not own them).
   Se3Manifold manifold;
+  std::vector<std::unique_ptr<ceres::Manifold>> subsets;
+  ceres::Problem problem(problem_options);
   std::vector<double*> blocks = {x, y};
   if (P.estimate1) blocks.push_back(q1.data());
   if (P.estimate2) blocks.push_back(q2.data());
@@ -476,7 +478,6 @@ KinematicCalibrationResult CalibrateKinematics(const std::vector<PoseSubset>& po
   }
   problem.SetManifold(x, &manifold);
   problem.SetManifold(y, &manifold);
-  std::vector<std::unique_ptr<ceres::Manifold>> subsets;
   auto hold = [&](double* block, int size, const std::vector<int>& held) {
     if (held.empty()) return;
     if (static_cast<int>(held.size()) == size) {
