@@ -7,6 +7,7 @@
 #include <iostream>
 #include <random>
 
+#include "kinecal/atomic_file.h"
 #include "kinecal_testing.h"
 
 namespace kinecal {
@@ -400,6 +401,61 @@ TEST(KinematicCalibrationTest, FlangeAlignmentRemovesConstantOffsets) {
   EXPECT_LT(*std::max_element(a.translation_m.begin(), a.translation_m.end()), 1e-12);
   EXPECT_TRUE(testing::PoseNear(a.C1, ExpSE3(c1), 1e-10, 1e-10));
   EXPECT_THROW(AlignFlangeOffsets({}, {}), std::invalid_argument);
+}
+
+// A chain not in DH form (the UR-10 with its last axis flipped) gets origin corrections; on
+// noise-free coupled poses of a truth with perturbed origins (coupled through RobotModel's own
+// inverse kinematics), the closure becomes consistent and the unobservable directions are named.
+TEST(KinematicCalibrationTest, OtherChainsAreCorrectedThroughTheirOrigins) {
+  std::string xml = ReadFile(SourcePath("models/ur10/ur10.urdf"));
+  const std::string from = "<origin xyz=\"0 0.0922 0\" rpy=\"-1.570796326795 0 0\"/>\n    <axis xyz=\"0 0 1\"/>";
+  const size_t at = xml.find(from);
+  ASSERT_NE(at, std::string::npos);
+  xml.replace(at, from.size(), "<origin xyz=\"0 0.0922 0\" rpy=\"-1.570796326795 0 0\"/>\n    <axis xyz=\"0 0 -1\"/>");
+  const RobotModel nominal = RobotModel::FromUrdfString(xml, "flipped.urdf");
+  const KinematicModel km(nominal);
+  ASSERT_FALSE(km.dh_form());
+  ASSERT_EQ(km.size(), 42);
+  std::mt19937_64 rng(21);
+  std::normal_distribution<double> g(0, 3e-4);
+  Eigen::VectorXd t1(km.size()), t2(km.size());
+  for (int i = 0; i < km.size(); ++i) t1[i] = g(rng), t2[i] = g(rng);
+  const RobotModel true1 = km.Apply(t1), true2 = km.Apply(t2);
+  const Pose X(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
+               Eigen::Vector3d(1.4, 0.1, 0));
+  Vector6d q1h, q2h;
+  q1h << 0.2, -1.2, 1.6, -1.9, -1.5, 0.3;
+  q2h << -0.1, -1.9, 1.7, -1.2, -1.6, -0.4;
+  const Pose Y = true1.Fk(q1h).inverse() * X * true2.Fk(q2h);
+  std::uniform_real_distribution<double> u(-0.4, 0.4);
+  auto coupled = [&](int n) {
+    std::vector<PoseSubset> out;
+    while (static_cast<int>(out.size()) < n) {
+      PoseSubset s;
+      for (int i = 0; i < 6; ++i) s.q1[i] = q1h[i] + u(rng);
+      const IkResult ik = SolveIk(true2, X.inverse() * true1.Fk(s.q1) * Y, q2h, 500);
+      if (!ik.converged) continue;
+      s.q2 = ik.q;
+      s.samples = 1;
+      out.push_back(s);
+    }
+    return out;
+  };
+  const std::vector<PoseSubset> poses = coupled(40), held_out = coupled(15);
+  KinematicCalibrationOptions o;
+  o.joint_noise_rad = 1e-7;
+  o.floor_sigma_m = o.floor_sigma_rad = 1e-8;
+  const KinematicCalibrationResult kin = CalibrateKinematics(
+      poses, nominal, nominal, RigidStart(poses, nominal, nominal), CalibrationModel::kKinematic, o);
+  ASSERT_TRUE(kin.ok()) << kin.message;
+  EXPECT_EQ(kin.p1.size(), 42);
+  EXPECT_EQ(kin.parameters.front().parameter.name, "shoulder_pan_joint.origin.x");
+  EXPECT_LT(ConsistencyMm(kin, held_out), 1e-3);
+  const KinematicCalibrationResult rigid = CalibrateKinematics(
+      poses, nominal, nominal, RigidStart(poses, nominal, nominal), CalibrationModel::kRigid, o);
+  EXPECT_GT(ConsistencyMm(rigid, held_out), 0.05);
+  // Six origin corrections per joint are redundant: many directions are named unobservable.
+  EXPECT_GT(kin.unobservable.size(), 17u);
 }
 
 }  // namespace
