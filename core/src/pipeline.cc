@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "kinecal/input_error.h"
 #include "kinecal/log_merge.h"
@@ -163,14 +164,14 @@ CalibrationReport RunCalibration(const MergedLog& calib, const RobotModel& r1,
 
 Evaluation Evaluate(const JointLog& eval1, const JointLog& eval2, const RobotModel& r1,
                     const RobotModel& r2, const PipelineConfig& config, const Pose& T_M1_M2) {
-  const SessionPoses poses = ExtractPoses(eval1, eval2, r1, r2, config);
-  return {poses.counts, EvaluateCoupler(poses.pairs, T_M1_M2)};
+  SessionPoses poses = ExtractPoses(eval1, eval2, r1, r2, config);
+  return {poses.counts, EvaluateCoupler(poses.pairs, T_M1_M2), std::move(poses.subsets)};
 }
 
 Evaluation Evaluate(const MergedLog& eval, const RobotModel& r1, const RobotModel& r2,
                     const PipelineConfig& config, const Pose& T_M1_M2) {
-  const SessionPoses poses = ExtractPoses(eval, r1, r2, config);
-  return {poses.counts, EvaluateCoupler(poses.pairs, T_M1_M2)};
+  SessionPoses poses = ExtractPoses(eval, r1, r2, config);
+  return {poses.counts, EvaluateCoupler(poses.pairs, T_M1_M2), std::move(poses.subsets)};
 }
 
 nlohmann::json ToJson(const StageCounts& n) {

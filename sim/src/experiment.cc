@@ -91,7 +91,7 @@ ExperimentReport RunExperiment(const Scenario& scenario, const ExperimentOptions
     truth.robot2 = rep.sim.true_deltas[1].empty() ? n2 : n2.WithDhDeltas(rep.sim.true_deltas[1]);
     truth.T_M1_M2 = rep.sim.T_M1_M2;
     truth.T_E1_E2 = rep.sim.T_E1_E2;
-    const std::vector<PoseSubset> held_out = ExtractPoses(eval1, eval2, r1, r2, config).subsets;
+    const std::vector<PoseSubset>& held_out = rep.evaluation.subsets;
     std::vector<PoseSubset> around = rep.calibration.subsets;
     around.insert(around.end(), held_out.begin(), held_out.end());
     const std::vector<JointPair> configurations = UncoupledConfigurations(

@@ -103,6 +103,8 @@ CalibrationReport RunCalibration(const MergedLog& calib, const RobotModel& r1,
 struct Evaluation {
   StageCounts counts;  ///< of the evaluation session
   CouplerStats stats;  ///< T_E1_E2 over the evaluation poses (Table 1)
+  /// The averaged evaluation poses (joint angles as logged; they do not depend on the models).
+  std::vector<PoseSubset> subsets;
   bool ok() const { return stats.ok(); }
 };
 
