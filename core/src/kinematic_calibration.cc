@@ -289,7 +289,8 @@ std::vector<NullDirection> NullDirections(const Eigen::MatrixXd& F_scaled,
     std::sort(order.begin(), order.end(),
               [&](int a, int b) { return std::abs(v[a]) > std::abs(v[b]); });
     for (int i : order) {
-      if (std::abs(v[i]) < 0.1 || d.components.size() >= 6) break;
+      // The largest component always, then those of at least 0.1, six at most.
+      if (!d.components.empty() && (std::abs(v[i]) < 0.1 || d.components.size() >= 6)) break;
       d.components.emplace_back(names[i], v[i]);
     }
     out.push_back(d);
@@ -303,7 +304,6 @@ std::vector<NullDirection> NullDirections(const Eigen::MatrixXd& F_scaled,
 // A direction whose data information is below this fraction of the prior's is not observed.
 constexpr double kUnobservedInformation = 0.01;
 
-double Round(double v, double unit) { return std::round(v / unit) * unit; }
 
 }  // namespace
 
@@ -459,7 +459,8 @@ KinematicCalibrationResult CalibrateKinematics(const std::vector<PoseSubset>& po
   double x[kPoseAmbient], y[kPoseAmbient];
   PoseToAmbient(X0, x);
   PoseToAmbient(Y0, y);
-  Eigen::VectorXd q1 = Eigen::VectorXd::Zero(P.n1()), q2 = Eigen::VectorXd::Zero(P.n2());
+  // The estimated corrections (Ceres' parameter blocks; zero-size for a robot not estimated).
+  Eigen::VectorXd est1 = Eigen::VectorXd::Zero(P.n1()), est2 = Eigen::VectorXd::Zero(P.n2());
   ceres::Problem::Options problem_options;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   // The manifolds outlive the problem that points to them (it does not own them).
@@ -467,8 +468,8 @@ KinematicCalibrationResult CalibrateKinematics(const std::vector<PoseSubset>& po
   std::vector<std::unique_ptr<ceres::Manifold>> subsets;
   ceres::Problem problem(problem_options);
   std::vector<double*> blocks = {x, y};
-  if (P.estimate1) blocks.push_back(q1.data());
-  if (P.estimate2) blocks.push_back(q2.data());
+  if (P.estimate1) blocks.push_back(est1.data());
+  if (P.estimate2) blocks.push_back(est2.data());
   std::vector<ceres::ResidualBlockId> closure_ids;
   for (int k = 0; k < N; ++k) {
     ceres::LossFunction* loss = nullptr;
@@ -487,13 +488,13 @@ KinematicCalibrationResult CalibrateKinematics(const std::vector<PoseSubset>& po
     subsets.push_back(std::make_unique<ceres::SubsetManifold>(size, held));
     problem.SetManifold(block, subsets.back().get());
   };
-  if (P.estimate1) problem.AddResidualBlock(new PriorCost(sigma1), nullptr, q1.data());
-  if (P.estimate2) problem.AddResidualBlock(new PriorCost(sigma2), nullptr, q2.data());
+  if (P.estimate1) problem.AddResidualBlock(new PriorCost(sigma1), nullptr, est1.data());
+  if (P.estimate2) problem.AddResidualBlock(new PriorCost(sigma2), nullptr, est2.data());
   if (options.use_coupler_prior) {
     problem.AddResidualBlock(new CouplerPriorCost(options.T_E1_E2_prior, coupler_sigma), nullptr, y);
   }
-  if (P.estimate1) hold(q1.data(), P.n1(), held1);
-  if (P.estimate2) hold(q2.data(), P.n2(), held2);
+  if (P.estimate1) hold(est1.data(), P.n1(), held1);
+  if (P.estimate2) hold(est2.data(), P.n2(), held2);
   ceres::Solver::Options so;
   so.minimizer_type = ceres::TRUST_REGION;
   so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
@@ -515,12 +516,12 @@ KinematicCalibrationResult CalibrateKinematics(const std::vector<PoseSubset>& po
   out.summary.termination_message = summary.message;
   out.T_M1_M2 = PoseFromAmbient(x);
   out.T_E1_E2 = PoseFromAmbient(y);
-  out.p1 = q1;
-  out.p2 = q2;
-  Eigen::VectorXd p1_full = P.estimate1 ? Eigen::VectorXd(q1) : p1;
-  Eigen::VectorXd p2_full = P.estimate2 ? Eigen::VectorXd(q2) : p2;
-  if (P.estimate1) out.robot1 = P.k1.Apply(q1);
-  if (P.estimate2) out.robot2 = P.k2.Apply(q2);
+  out.p1 = est1;
+  out.p2 = est2;
+  Eigen::VectorXd p1_full = P.estimate1 ? Eigen::VectorXd(est1) : p1;
+  Eigen::VectorXd p2_full = P.estimate2 ? Eigen::VectorXd(est2) : p2;
+  if (P.estimate1) out.robot1 = P.k1.Apply(est1);
+  if (P.estimate2) out.robot2 = P.k2.Apply(est2);
   if (summary.termination_type != ceres::CONVERGENCE) {
     out.status = SolveStatus::kNotConverged;
     out.summary.termination = summary.termination_type == ceres::NO_CONVERGENCE
@@ -552,11 +553,11 @@ KinematicCalibrationResult CalibrateKinematics(const std::vector<PoseSubset>& po
   double chi2_prior = 0;
   if (P.estimate1) {
     prior_info.segment(12, P.n1()) = sigma1.array().inverse().square().matrix();
-    chi2_prior += q1.cwiseQuotient(sigma1).squaredNorm();
+    chi2_prior += est1.cwiseQuotient(sigma1).squaredNorm();
   }
   if (P.estimate2) {
     prior_info.segment(12 + P.n1(), P.n2()) = sigma2.array().inverse().square().matrix();
-    chi2_prior += q2.cwiseQuotient(sigma2).squaredNorm();
+    chi2_prior += est2.cwiseQuotient(sigma2).squaredNorm();
   }
   Eigen::MatrixXd H = F_data;
   H.diagonal() += prior_info;
@@ -596,7 +597,7 @@ KinematicCalibrationResult CalibrateKinematics(const std::vector<PoseSubset>& po
     const bool est = robot == 1 ? P.estimate1 : P.estimate2;
     if (!est) continue;
     const KinematicModel& km = robot == 1 ? P.k1 : P.k2;
-    const Eigen::VectorXd& v = robot == 1 ? q1 : q2;
+    const Eigen::VectorXd& v = robot == 1 ? est1 : est2;
     const Eigen::VectorXd& sig = robot == 1 ? sigma1 : sigma2;
     for (int i = 0; i < km.size(); ++i, ++col) {
       ParameterEstimate e;
@@ -808,9 +809,9 @@ std::string DescribeKinematicResult(const KinematicCalibrationResult& r) {
       << " held at the prior\n";
     for (const auto& e : r.parameters) {
       if (e.identifiability == "prior") continue;
-      const double unit = e.parameter.is_length ? 1e3 : 1e3;
+      // mm for lengths, mrad for angles: both 1e3 times the SI value.
       s << "  robot" << e.robot << "." << e.parameter.name << " = " << std::setprecision(4)
-        << Round(e.value * unit, 1e-4) << " +- " << e.std * unit
+        << e.value * 1e3 << " +- " << e.std * 1e3
         << (e.parameter.is_length ? " mm" : " mrad") << " (" << e.identifiability << ")\n";
     }
     if (!r.unobservable.empty()) {
