@@ -21,8 +21,12 @@ endif()
 
 # The kinematic self-calibration beside the rigid refined solve (37 and 1 000 poses).
 add_executable(kinematic_bench kinematic_bench.cc)
-target_link_libraries(kinematic_bench PRIVATE kinecal::core benchmark::benchmark kinecal_warnings)
-target_compile_definitions(kinematic_bench PRIVATE KINECAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Its poses come from the tests' synthetic cell (tests/testing), whose headers include gtest.
+target_link_libraries(kinematic_bench PRIVATE kinecal::core benchmark::benchmark kinecal_warnings
+                      GTest::gtest)
+target_include_directories(kinematic_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/testing)
+target_compile_definitions(kinematic_bench PRIVATE
+  KINECAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KINECAL_SHARED_DIR="${KINECAL_SHARED_DIR}")
 
 # The calibration pipeline on 10-minute synthetic logs (issue 3's speed floors).
 add_executable(pipeline_bench pipeline_bench.cc ${PROJECT_SOURCE_DIR}/tests/testing/synthetic_session.cc)

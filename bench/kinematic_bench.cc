@@ -10,6 +10,7 @@
 
 #include "kinecal/kinematic_calibration.h"
 #include "kinecal/robot_model.h"
+#include "synthetic_cell.h"
 
 namespace kinecal {
 namespace {
@@ -20,18 +21,6 @@ struct Data {
   std::vector<PosePair> pairs;
 };
 
-DhDeltas Draw(std::mt19937_64& rng) {
-  std::normal_distribution<double> L(0, 0.5e-3), A(0, 1e-3);
-  DhDeltas d;
-  for (int i = 0; i < 6; ++i) {
-    d.delta_theta.push_back(A(rng));
-    d.delta_a.push_back(i < 5 ? L(rng) : 0);
-    d.delta_d.push_back(L(rng));
-    d.delta_alpha.push_back(i < 5 ? A(rng) : 0);
-  }
-  return d;
-}
-
 const Data& Poses(int n) {
   static std::map<int, Data> cache;
   auto it = cache.find(n);
@@ -39,27 +28,16 @@ const Data& Poses(int n) {
   Data d;
   d.nominal = RobotModel::FromUrdfFile(std::string(KINECAL_SOURCE_DIR) + "/models/ur10/ur10.urdf");
   std::mt19937_64 rng(7);
-  const RobotModel t1 = d.nominal.WithDhDeltas(Draw(rng));
-  const RobotModel t2 = d.nominal.WithDhDeltas(Draw(rng));
+  const RobotModel t1 = d.nominal.WithDhDeltas(testing::DrawUrDeviations(0.5e-3, 1e-3, rng));
+  const RobotModel t2 = d.nominal.WithDhDeltas(testing::DrawUrDeviations(0.5e-3, 1e-3, rng));
   const Pose X(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
                Eigen::Vector3d(1.4, 0.0, 0.0));
   Vector6d q1h, q2h;
   q1h << 0.2, -1.2, 1.6, -1.9, -1.5, 0.3;
   q2h << -0.1, -1.9, 1.7, -1.2, -1.6, -0.4;
   const Pose Y = t1.Fk(q1h).inverse() * X * t2.Fk(q2h);
-  std::uniform_real_distribution<double> u(-0.4, 0.4);
-  std::normal_distribution<double> noise(0, 2e-5);
-  while (static_cast<int>(d.poses.size()) < n) {
-    PoseSubset s;
-    for (int i = 0; i < 6; ++i) s.q1[i] = q1h[i] + u(rng);
-    const IkResult ik = SolveIk(t2, X.inverse() * t1.Fk(s.q1) * Y, q2h, 500);
-    if (!ik.converged) continue;
-    s.q2 = ik.q;
-    for (int i = 0; i < 6; ++i) s.q1[i] += noise(rng), s.q2[i] += noise(rng);
-    s.samples = 1;
-    d.poses.push_back(s);
-    d.pairs.push_back({d.nominal.Fk(s.q1), d.nominal.Fk(s.q2)});
-  }
+  d.poses = testing::CoupledSubsets(t1, t2, X, Y, q1h, q2h, n, 0.4, 2e-5, rng);
+  for (const PoseSubset& s : d.poses) d.pairs.push_back({d.nominal.Fk(s.q1), d.nominal.Fk(s.q2)});
   return cache.emplace(n, std::move(d)).first->second;
 }
 

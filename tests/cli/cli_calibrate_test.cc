@@ -219,15 +219,7 @@ TEST(CliCalibrateTest, RotationAboutOneAxisExitsThree) {
 
 DhDeltas Deviations(std::uint64_t seed) {
   std::mt19937_64 rng(seed);
-  std::normal_distribution<double> L(0, 0.4e-3), A(0, 0.8e-3);
-  DhDeltas d;
-  for (int i = 0; i < 6; ++i) {
-    d.delta_theta.push_back(A(rng));
-    d.delta_a.push_back(i < 5 ? L(rng) : 0);
-    d.delta_d.push_back(L(rng));
-    d.delta_alpha.push_back(i < 5 ? A(rng) : 0);
-  }
-  return d;
+  return testing::DrawUrDeviations(0.4e-3, 0.8e-3, rng);
 }
 
 testing::SyntheticSession DeviatedSession(std::uint64_t seed) {

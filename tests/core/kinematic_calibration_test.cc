@@ -9,6 +9,7 @@
 
 #include "kinecal/atomic_file.h"
 #include "kinecal_testing.h"
+#include "synthetic_cell.h"
 
 namespace kinecal {
 namespace {
@@ -427,19 +428,8 @@ TEST(KinematicCalibrationTest, OtherChainsAreCorrectedThroughTheirOrigins) {
   q1h << 0.2, -1.2, 1.6, -1.9, -1.5, 0.3;
   q2h << -0.1, -1.9, 1.7, -1.2, -1.6, -0.4;
   const Pose Y = true1.Fk(q1h).inverse() * X * true2.Fk(q2h);
-  std::uniform_real_distribution<double> u(-0.4, 0.4);
   auto coupled = [&](int n) {
-    std::vector<PoseSubset> out;
-    while (static_cast<int>(out.size()) < n) {
-      PoseSubset s;
-      for (int i = 0; i < 6; ++i) s.q1[i] = q1h[i] + u(rng);
-      const IkResult ik = SolveIk(true2, X.inverse() * true1.Fk(s.q1) * Y, q2h, 500);
-      if (!ik.converged) continue;
-      s.q2 = ik.q;
-      s.samples = 1;
-      out.push_back(s);
-    }
-    return out;
+    return testing::CoupledSubsets(true1, true2, X, Y, q1h, q2h, n, 0.4, 0, rng);
   };
   const std::vector<PoseSubset> poses = coupled(40), held_out = coupled(15);
   KinematicCalibrationOptions o;

@@ -6,6 +6,7 @@
 #include <random>
 #include <vector>
 
+#include "kinecal/pose_clustering.h"
 #include "kinecal/robot_model.h"
 #include "kinecal/solver.h"
 #include "kinecal_testing.h"
@@ -83,6 +84,48 @@ inline std::vector<PosePair> PairsFromSamples(const RobotModel& robot1, const Ro
     pairs.push_back({robot1.Fk(q1), robot2.Fk(q2)});
   }
   return pairs;
+}
+
+/// UR-style DH deviations in calibration.conf form (UR keeps the last joint's a and alpha at 0):
+/// per joint theta ~ N(0, sigma_angle), a ~ N(0, sigma_length), d ~ N(0, sigma_length),
+/// alpha ~ N(0, sigma_angle), drawn from rng in that order.
+inline DhDeltas DrawUrDeviations(double sigma_length_m, double sigma_angle_rad, std::mt19937_64& rng) {
+  std::normal_distribution<double> L(0, sigma_length_m), A(0, sigma_angle_rad);
+  DhDeltas d;
+  for (int i = 0; i < 6; ++i) {
+    d.delta_theta.push_back(A(rng));
+    d.delta_a.push_back(i < 5 ? L(rng) : 0);
+    d.delta_d.push_back(L(rng));
+    d.delta_alpha.push_back(i < 5 ? A(rng) : 0);
+  }
+  return d;
+}
+
+/// `n` coupled poses of two robots with the given (true) kinematics: robot 1's joints uniform
+/// within +-spread_rad of q1_home, robot 2's from RobotModel's inverse kinematics (from q2_home)
+/// for the coupler T_E1_E2; a draw IK does not solve is skipped. Then each pose's joints get
+/// N(0, noise_rad) (none for 0), robot 1's and robot 2's in turn; samples = 1.
+inline std::vector<PoseSubset> CoupledSubsets(const RobotModel& robot1, const RobotModel& robot2,
+                                              const Pose& T_M1_M2, const Pose& T_E1_E2,
+                                              const Vector6d& q1_home, const Vector6d& q2_home,
+                                              int n, double spread_rad, double noise_rad,
+                                              std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-spread_rad, spread_rad);
+  std::normal_distribution<double> noise(0, noise_rad > 0 ? noise_rad : 1);
+  std::vector<PoseSubset> out;
+  while (static_cast<int>(out.size()) < n) {
+    PoseSubset s;
+    for (int i = 0; i < 6; ++i) s.q1[i] = q1_home[i] + u(rng);
+    const IkResult ik = SolveIk(robot2, T_M1_M2.inverse() * robot1.Fk(s.q1) * T_E1_E2, q2_home, 500);
+    if (!ik.converged) continue;
+    s.q2 = ik.q;
+    if (noise_rad > 0) {
+      for (int i = 0; i < 6; ++i) s.q1[i] += noise(rng), s.q2[i] += noise(rng);
+    }
+    s.samples = 1;
+    out.push_back(s);
+  }
+  return out;
 }
 
 }  // namespace kinecal::testing
