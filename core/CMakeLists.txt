@@ -24,6 +24,8 @@ kinecal_library(core
     src/kinematic_model.cc
     src/kinematic_calibration.cc
     src/accuracy.cc
+    src/uncertainty.cc
+    src/next_pose.cc
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE ${urdfdom_LIBRARIES} yaml-cpp Ceres::ceres
   PRIVATE_INCLUDES ${urdfdom_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR}/yaml

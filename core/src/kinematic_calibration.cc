@@ -100,6 +100,26 @@ Matrix6d InverseRightJacobian(const Vector6d& r) {
 
 // --- the problem ---
 
+// L^-1 of a pose's closure residual covariance: the averaged joint angles' encoder noise carried
+// through both arms, plus the floor.
+Matrix6d ClosureWhitening(const KinematicModel& k1, const KinematicModel& k2,
+                          const Eigen::VectorXd& p1, const Eigen::VectorXd& p2, const Pose& X,
+                          const Pose& Y, const PoseSubset& pose,
+                          const KinematicCalibrationOptions& options) {
+  Eigen::MatrixXd J1q, J2q;
+  const Pose F1 = k1.Fk(p1, pose.q1, nullptr, &J1q);
+  const Pose F2 = k2.Fk(p2, pose.q2, nullptr, &J2q);
+  const Pose E = Y.inverse() * F1.inverse() * X * F2;
+  const Eigen::MatrixXd A1 = -Adjoint(E.inverse() * Y.inverse()) * J1q;
+  const double var_q =
+      options.joint_noise_rad * options.joint_noise_rad / std::max(1, pose.samples);
+  Matrix6d cov = var_q * (A1 * A1.transpose() + J2q * J2q.transpose());
+  for (int i = 0; i < 3; ++i) cov(i, i) += options.floor_sigma_m * options.floor_sigma_m;
+  for (int i = 3; i < 6; ++i) cov(i, i) += options.floor_sigma_rad * options.floor_sigma_rad;
+  const Eigen::LLT<Matrix6d> llt(cov);
+  return llt.matrixL().solve(Matrix6d::Identity());
+}
+
 struct Problem {
   const std::vector<PoseSubset>* poses;
   KinematicModel k1, k2;
@@ -114,7 +134,10 @@ struct Problem {
   // (columns: X, Y, p1, p2 as estimated).
   Vector6d Residual(int k, const Pose& X, const Pose& Y, const Eigen::VectorXd& p1,
                     const Eigen::VectorXd& p2, Eigen::MatrixXd* J) const {
-    const PoseSubset& s = (*poses)[k];
+    return ResidualAt((*poses)[k], X, Y, p1, p2, J);
+  }
+  Vector6d ResidualAt(const PoseSubset& s, const Pose& X, const Pose& Y, const Eigen::VectorXd& p1,
+                      const Eigen::VectorXd& p2, Eigen::MatrixXd* J) const {
     Eigen::MatrixXd J1, J2;
     const Pose F1 = k1.Fk(p1, s.q1, J ? &J1 : nullptr);
     const Pose F2 = k2.Fk(p2, s.q2, J ? &J2 : nullptr);
@@ -395,18 +418,7 @@ KinematicCalibrationResult CalibrateKinematics(const std::vector<PoseSubset>& po
   Eigen::VectorXd p1 = Eigen::VectorXd::Zero(P.k1.size()), p2 = Eigen::VectorXd::Zero(P.k2.size());
   const Pose X0 = start.T_M1_M2, Y0 = start.T_E1_E2;
   for (int k = 0; k < N; ++k) {
-    Eigen::MatrixXd J1q, J2q;
-    const Pose F1 = P.k1.Fk(p1, poses[k].q1, nullptr, &J1q);
-    const Pose F2 = P.k2.Fk(p2, poses[k].q2, nullptr, &J2q);
-    const Pose E = Y0.inverse() * F1.inverse() * X0 * F2;
-    const Eigen::MatrixXd A1 = -Adjoint(E.inverse() * Y0.inverse()) * J1q;
-    const double var_q = options.joint_noise_rad * options.joint_noise_rad /
-                         std::max(1, poses[k].samples);
-    Matrix6d cov = var_q * (A1 * A1.transpose() + J2q * J2q.transpose());
-    for (int i = 0; i < 3; ++i) cov(i, i) += options.floor_sigma_m * options.floor_sigma_m;
-    for (int i = 3; i < 6; ++i) cov(i, i) += options.floor_sigma_rad * options.floor_sigma_rad;
-    const Eigen::LLT<Matrix6d> llt(cov);
-    P.whiten.push_back(llt.matrixL().solve(Matrix6d::Identity()));
+    P.whiten.push_back(ClosureWhitening(P.k1, P.k2, p1, p2, X0, Y0, poses[k], options));
   }
 
   // Prior-scaled units (the nulls are found in them): corrections by their prior std, the two
@@ -651,27 +663,105 @@ KinematicCalibrationResult CalibrateKinematics(const std::vector<PoseSubset>& po
 
 Pose PredictRelativePose(const KinematicCalibrationResult& r, const Eigen::VectorXd& q1,
                          const Eigen::VectorXd& q2, Eigen::Matrix<double, 6, 6>* covariance) {
+  Eigen::MatrixXd J;
+  const Pose T = RelativePoseJacobian(r, q1, q2, covariance ? &J : nullptr);
+  if (covariance) *covariance = J * r.covariance * J.transpose();
+  return T;
+}
+
+Pose RelativePoseJacobian(const KinematicCalibrationResult& r, const Eigen::VectorXd& q1,
+                          const Eigen::VectorXd& q2, Eigen::MatrixXd* J) {
   const KinematicModel k1(r.robot1), k2(r.robot2);
   const bool e1 = r.p1.size() > 0, e2 = r.p2.size() > 0;
   Eigen::MatrixXd J1, J2;
   const Eigen::VectorXd z1 = Eigen::VectorXd::Zero(k1.size()), z2 = Eigen::VectorXd::Zero(k2.size());
   // The corrected models at zero correction: their Jacobians are those of the estimate.
-  const Pose F1 = k1.Fk(z1, q1, &J1);
-  const Pose F2 = k2.Fk(z2, q2, &J2);
+  const Pose F1 = k1.Fk(z1, q1, J && e1 ? &J1 : nullptr);
+  const Pose F2 = k2.Fk(z2, q2, J && e2 ? &J2 : nullptr);
   const Pose T = F1.inverse() * r.T_M1_M2 * F2;
-  if (covariance) {
-    const int n = static_cast<int>(r.covariance.rows());
-    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(6, n);
-    J.block<6, 6>(0, 0) = Adjoint(F2.inverse());
+  if (J) {
+    const int n = 12 + static_cast<int>(r.p1.size() + r.p2.size());
+    J->setZero(6, n);
+    J->block<6, 6>(0, 0) = Adjoint(F2.inverse());
     int col = 12;
     if (e1) {
-      J.block(0, col, 6, r.p1.size()) = -Adjoint(T.inverse()) * J1;
+      J->block(0, col, 6, r.p1.size()) = -Adjoint(T.inverse()) * J1;
       col += static_cast<int>(r.p1.size());
     }
-    if (e2) J.block(0, col, 6, r.p2.size()) = J2;
-    *covariance = J * r.covariance * J.transpose();
+    if (e2) J->block(0, col, 6, r.p2.size()) = J2;
   }
   return T;
+}
+
+Eigen::MatrixXd ClosureInformationRows(const KinematicCalibrationResult& r, const PoseSubset& pose,
+                                       const KinematicCalibrationOptions& options) {
+  // The corrected models at zero correction: their Jacobians are those of the estimate.
+  const Problem P{nullptr, KinematicModel(r.robot1), KinematicModel(r.robot2), r.p1.size() > 0,
+                  r.p2.size() > 0, {}};
+  const Eigen::VectorXd z1 = Eigen::VectorXd::Zero(P.k1.size());
+  const Eigen::VectorXd z2 = Eigen::VectorXd::Zero(P.k2.size());
+  Eigen::MatrixXd J;
+  P.ResidualAt(pose, r.T_M1_M2, r.T_E1_E2, z1, z2, &J);
+  return ClosureWhitening(P.k1, P.k2, z1, z2, r.T_M1_M2, r.T_E1_E2, pose, options) * J;
+}
+
+Eigen::VectorXd PriorInformation(const KinematicCalibrationResult& r,
+                                 const KinematicCalibrationOptions& options) {
+  const int n1 = static_cast<int>(r.p1.size()), n2 = static_cast<int>(r.p2.size());
+  Eigen::VectorXd info = Eigen::VectorXd::Zero(12 + n1 + n2);
+  if (options.use_coupler_prior) {
+    info.segment<3>(6).setConstant(1.0 / (options.coupler_sigma_m * options.coupler_sigma_m));
+    info.segment<3>(9).setConstant(1.0 / (options.coupler_sigma_rad * options.coupler_sigma_rad));
+  }
+  if (n1 > 0) {
+    info.segment(12, n1) = PriorSigma(KinematicModel(r.robot1), options).array().inverse().square();
+  }
+  if (n2 > 0) {
+    info.segment(12 + n1, n2) =
+        PriorSigma(KinematicModel(r.robot2), options).array().inverse().square();
+  }
+  return info;
+}
+
+KinematicCalibrationResult PredictCalibration(const std::vector<PoseSubset>& poses,
+                                              const RobotModel& robot1, const RobotModel& robot2,
+                                              const Pose& T_M1_M2, const Pose& T_E1_E2,
+                                              CalibrationModel model,
+                                              const KinematicCalibrationOptions& options) {
+  KinematicCalibrationResult out;
+  out.model = model;
+  out.robot1 = robot1;
+  out.robot2 = robot2;
+  out.T_M1_M2 = T_M1_M2;
+  out.T_E1_E2 = T_E1_E2;
+  const bool kinematic = model == CalibrationModel::kKinematic;
+  out.p1 = Eigen::VectorXd::Zero(kinematic && options.estimate_robot1 ? KinematicModel(robot1).size() : 0);
+  out.p2 = Eigen::VectorXd::Zero(kinematic && options.estimate_robot2 ? KinematicModel(robot2).size() : 0);
+  const Eigen::VectorXd prior = PriorInformation(out, options);
+  const int n = static_cast<int>(prior.size());
+  Eigen::MatrixXd H = prior.asDiagonal();
+  for (const PoseSubset& pose : poses) {
+    const Eigen::MatrixXd rows = ClosureInformationRows(out, pose, options);
+    H.noalias() += rows.transpose() * rows;
+  }
+  out.degrees_of_freedom = 6 * static_cast<int>(poses.size()) - n;
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(H);
+  out.covariance = ldlt.solve(Eigen::MatrixXd::Identity(n, n));
+  if (ldlt.info() != Eigen::Success || !out.covariance.allFinite() ||
+      (out.covariance.diagonal().array() <= 0).any() ||
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(H).eigenvalues().minCoeff() <=
+          1e-12 * H.diagonal().maxCoeff()) {
+    out.status = SolveStatus::kDegenerate;
+    out.message = std::to_string(poses.size()) +
+                  " poses do not determine T_M1_M2 and T_E1_E2 (singular information matrix)";
+    out.covariance.resize(0, 0);
+    return out;
+  }
+  out.status = SolveStatus::kOk;
+  out.message = "predicted from the configurations (no data residuals)";
+  out.covariance_T_M1_M2 = out.covariance.block<6, 6>(0, 0);
+  out.covariance_T_E1_E2 = out.covariance.block<6, 6>(6, 6);
+  return out;
 }
 
 FlangeAlignment AlignFlangeOffsets(const std::vector<Pose>& predicted,

@@ -146,6 +146,28 @@ KinematicCalibrationResult CalibrateKinematics(const std::vector<PoseSubset>& po
 Pose PredictRelativePose(const KinematicCalibrationResult& r, const Eigen::VectorXd& q1,
                          const Eigen::VectorXd& q2, Eigen::Matrix<double, 6, 6>* covariance = nullptr);
 
+/// The same pose, and its Jacobian (6 x n) in the covariance's unknowns (zero columns for
+/// T_E1_E2): covariance = J r.covariance J^T.
+Pose RelativePoseJacobian(const KinematicCalibrationResult& r, const Eigen::VectorXd& q1,
+                          const Eigen::VectorXd& q2, Eigen::MatrixXd* J);
+/// The whitened closure Jacobian (6 x r.covariance.rows(), the covariance's tangent convention)
+/// that one more pose (its joint angles averaged over pose.samples samples) adds to the problem
+/// at r's answer: its information is rows^T rows. For "how much would this pose help" without
+/// re-solving (kinecal/next_pose.h).
+Eigen::MatrixXd ClosureInformationRows(const KinematicCalibrationResult& r, const PoseSubset& pose,
+                                       const KinematicCalibrationOptions& options);
+/// The prior's information (diagonal, same order): 0 for T_M1_M2, the coupler's drawing for
+/// T_E1_E2 when options.use_coupler_prior, 1 / sigma^2 for every estimated correction.
+Eigen::VectorXd PriorInformation(const KinematicCalibrationResult& r,
+                                 const KinematicCalibrationOptions& options);
+/// The covariance a calibration from these joint configurations would have, linearised at the
+/// given T_M1_M2, T_E1_E2 and the models (no solve, no residuals: variance factor 1). For
+/// planning a session before its data exist. kDegenerate when the information is singular.
+KinematicCalibrationResult PredictCalibration(const std::vector<PoseSubset>& poses,
+                                              const RobotModel& robot1, const RobotModel& robot2,
+                                              const Pose& T_M1_M2, const Pose& T_E1_E2,
+                                              CalibrationModel model,
+                                              const KinematicCalibrationOptions& options = {});
 /// The two constant flange offsets the joint data cannot observe, removed by least squares:
 /// C1, C2 minimising sum_k |Log(truth_k^-1 C1^-1 predicted_k C2)|^2 (m and rad alike). Returns
 /// each pair's remaining translation [m] and rotation [rad] errors.

@@ -1,0 +1,74 @@
+// How well a calibration is determined, in the units an operator thinks in, and whether that is
+// enough: the predicted std of T_M1_M2 and of the relative flange pose from a calibration's
+// covariance (kinecal/kinematic_calibration.h), for the notifier of `kinecal calibrate --follow`
+// and the pose advice of kinecal/next_pose.h.
+//
+// Every std here is along the worst direction: sqrt of the largest eigenvalue of the 3 x 3
+// translation (or rotation) block of a covariance, in mm (deg).
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "kinecal/kinematic_calibration.h"
+#include "kinecal/pose_clustering.h"
+
+namespace kinecal {
+
+/// The default target of "enough data" (docs/enough-data.md): 0.1 mm and 0.01 deg.
+struct UncertaintyTarget {
+  double mm = 0.1, deg = 0.01;
+};
+
+struct PredictedUncertainty {
+  /// T_M1_M2's predicted std [mm], [deg] (the full covariance: for the kinematic model this
+  /// includes what only the prior decides, e.g. robot 1's base corrections).
+  double T_M1_M2_mm = 0, T_M1_M2_deg = 0;
+  /// The largest predicted std of the relative flange pose FK1(q1)^-1 T_M1_M2 FK2(q2) over the
+  /// given configurations [mm], [deg], with the directions the data cannot observe (information
+  /// below 1% of the prior's: the flange offsets, the common scale, ...) removed: what the data
+  /// determine. For the rigid model there are none to remove when T_M1_M2 is determined.
+  double relative_mm = 0, relative_deg = 0;
+  bool ok = false;  ///< false: the estimate has no covariance (not solved, degenerate)
+};
+
+/// From the estimate's covariance (T_M1_M2) and its information at the estimate (the relative
+/// pose), over `poses` (the relative pose is evaluated at their joint angles).
+PredictedUncertainty SummarizeUncertainty(const KinematicCalibrationResult& estimate,
+                                          const std::vector<PoseSubset>& poses,
+                                          const KinematicCalibrationOptions& options = {});
+
+/// The same from an information matrix of the data (n x n, the covariance's order) and the
+/// prior's diagonal information: covariance = variance_scale (F_data + diag(prior))^-1; the
+/// relative pose through the Jacobians of RelativePoseJacobians. For "what if this pose were
+/// added" (F_data + rows^T rows) without re-solving.
+PredictedUncertainty SummarizeInformation(const KinematicCalibrationResult& estimate,
+                                          const Eigen::MatrixXd& F_data,
+                                          const Eigen::VectorXd& prior_information,
+                                          double variance_scale,
+                                          const std::vector<Eigen::MatrixXd>& relative_jacobians,
+                                          const KinematicCalibrationOptions& options = {});
+
+/// RelativePoseJacobian at each pose's joint angles.
+std::vector<Eigen::MatrixXd> RelativePoseJacobians(const KinematicCalibrationResult& estimate,
+                                                   const std::vector<PoseSubset>& poses);
+
+/// The data's information at the estimate over `poses` (sum of ClosureInformationRows^T rows).
+Eigen::MatrixXd DataInformation(const KinematicCalibrationResult& estimate,
+                                const std::vector<PoseSubset>& poses,
+                                const KinematicCalibrationOptions& options = {});
+
+/// What `enough` means for a model: the rigid model's target is T_M1_M2 (the paper's answer);
+/// the kinematic model's is the observable relative flange pose (T_M1_M2 alone is only as good
+/// as the base prior). Both translation and rotation must be at or below the target.
+bool MeetsTarget(const PredictedUncertainty& u, CalibrationModel model, double target_mm,
+                 double target_deg);
+/// The ratio of the std to its target, the larger of translation and rotation (<= 1: met).
+double TargetRatio(const PredictedUncertainty& u, CalibrationModel model, double target_mm,
+                   double target_deg);
+
+/// "T_M1_M2 0.0812 mm, 0.00731 deg; relative flange pose 0.0104 mm, 0.00122 deg".
+std::string DescribeUncertainty(const PredictedUncertainty& u);
+
+}  // namespace kinecal
