@@ -13,6 +13,7 @@ kinecal_library(study
     src/report.cc
     src/study.cc
     src/shard.cc
+    src/enough_data.cc
   PUBLIC kinecal::base kinecal::sim kinecal::core nlohmann_json::nlohmann_json
   PRIVATE kinecal::base_h5 yaml-cpp Threads::Threads
 )

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "commands.h"
+#include "session_args.h"
 #include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
 #include "kinecal/kinematic_model.h"
@@ -15,45 +16,6 @@
 #include "kinecal/result_json.h"
 
 namespace kinecal::cli {
-namespace {
-
-// One session's logs: two RTDE logs or one merged A_Raw log.
-struct SessionLogs {
-  std::optional<JointLog> log1, log2;
-  std::optional<MergedLog> merged;
-  bool empty() const { return !merged && !log1; }
-};
-
-SessionLogs ReadSession(const std::string& log1, const std::string& log2,
-                        const std::string& merged, const std::string& what) {
-  SessionLogs s;
-  if (!merged.empty()) {
-    s.merged = ReadMergedLog(merged);
-  } else if (!log1.empty() && !log2.empty()) {
-    s.log1 = ReadRtdeLog(log1);
-    s.log2 = ReadRtdeLog(log2);
-  } else if (!log1.empty() || !log2.empty()) {
-    throw InputError(log1.empty() ? log2 : log1, 0, "",
-                     "the " + what + " needs both robots' logs (or one merged log)");
-  }
-  return s;
-}
-
-// Adds --PREFIXlog1, --PREFIXlog2 (both or neither) and --PREFIXlog (instead of them).
-void AddSessionOptions(CLI::App* sub, const std::string& prefix, const std::string& what,
-                       std::string* log1, std::string* log2, std::string* merged) {
-  CLI::Option* o1 =
-      sub->add_option("--" + prefix + "log1", *log1, what + "robot 1's RTDE log (timestamp, actual_q_0..5)");
-  CLI::Option* o2 = sub->add_option("--" + prefix + "log2", *log2, what + "robot 2's RTDE log");
-  CLI::Option* om =
-      sub->add_option("--" + prefix + "log", *merged, what + "merged A_Raw log (t, q1_0..5, q2_0..5)");
-  o1->needs(o2);
-  o2->needs(o1);
-  om->excludes(o1)->excludes(o2);
-}
-
-}  // namespace
-
 RunFn AddCalibrateCommand(CLI::App& app) {
   struct Args {
     std::string robot1, robot2, log1, log2, log, eval_log1, eval_log2, eval_log, config, out;
@@ -71,14 +33,7 @@ RunFn AddCalibrateCommand(CLI::App& app) {
                     &args->eval_log);
   sub->add_option("--config", args->config, "pipeline parameters (YAML; see docs/pipeline.md)");
   AddMethodOption(sub, &args->method);
-  sub->add_option("--model", args->model,
-                  "rigid (the paper: T_M1_M2 and T_E1_E2 over the given kinematics) or kinematic "
-                  "(also both robots' kinematic corrections; docs/kinematic-calibration.md); "
-                  "overrides the config's model.type");
-  sub->add_option("--calibration1", args->calibration1,
-                  "robot 1's UR calibration.conf (overrides the config's robot1.calibration)");
-  sub->add_option("--calibration2", args->calibration2,
-                  "robot 2's UR calibration.conf (overrides the config's robot2.calibration)");
+  AddModelOptions(sub, &args->model, &args->calibration1, &args->calibration2);
   sub->add_option("--write-calibration", args->write_calibration,
                   "kinematic model: write robot1.calibration.conf and robot2.calibration.conf "
                   "(UR's format: the given calibration plus the estimated corrections) and "
@@ -89,13 +44,8 @@ RunFn AddCalibrateCommand(CLI::App& app) {
   return [args]() {
     // Everything is read and checked before anything is computed or written.
     const Method method = MethodFromArg(args->method);
-    PipelineConfig config =
-        args->config.empty() ? PipelineConfig() : LoadPipelineConfig(args->config);
-    if (!args->model.empty() && !ParseCalibrationModel(args->model, &config.model)) {
-      throw InputError("--model", 0, "", "must be rigid or kinematic, got '" + args->model + "'");
-    }
-    if (!args->calibration1.empty()) config.robot1_calibration = args->calibration1;
-    if (!args->calibration2.empty()) config.robot2_calibration = args->calibration2;
+    const PipelineConfig config =
+        ConfigFromArgs(args->config, args->model, args->calibration1, args->calibration2);
     if (!args->write_calibration.empty() && config.model != CalibrationModel::kKinematic) {
       throw InputError("--write-calibration", 0, "",
                        "needs the kinematic model (--model kinematic): the rigid model does not "

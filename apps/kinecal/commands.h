@@ -53,6 +53,7 @@ int JobsFromArg(int jobs);
 RunFn AddSolveCommand(CLI::App& app);
 RunFn AddFkCommand(CLI::App& app);
 RunFn AddCalibrateCommand(CLI::App& app);
+RunFn AddAdviseCommand(CLI::App& app);
 #ifdef KINECAL_HAVE_SIM
 RunFn AddSimulateCommand(CLI::App& app);
 RunFn AddRunCommand(CLI::App& app);
@@ -61,6 +62,7 @@ RunFn AddMergeCommand(CLI::App& app);
 RunFn AddRenderCommand(CLI::App& app);
 RunFn AddDatasetCommand(CLI::App& app);
 RunFn AddDeviationsCommand(CLI::App& app);
+RunFn AddEnoughDataCommand(CLI::App& app);
 #endif
 
 }  // namespace kinecal::cli

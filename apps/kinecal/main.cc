@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   add(AddSolveCommand(app));
   add(AddFkCommand(app));
   add(AddCalibrateCommand(app));
+  add(AddAdviseCommand(app));
 #ifdef KINECAL_HAVE_SIM
   add(AddSimulateCommand(app));
   add(AddRunCommand(app));
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
   add(AddRenderCommand(app));
   add(AddDatasetCommand(app));
   add(AddDeviationsCommand(app));
+  add(AddEnoughDataCommand(app));
 #endif
   // An unknown first word: CLI11 would only say "A subcommand is required".
   if (argc > 1 && argv[1][0] != '-') {

@@ -58,15 +58,15 @@ CandidateChoice ChooseNextPose(const KinematicCalibrationResult& estimate,
                            : 1.0;
   const Eigen::MatrixXd F = DataInformation(estimate, poses, options);
   const Eigen::VectorXd prior = ScoringPrior(estimate, options);
-  std::vector<Eigen::MatrixXd> J_rel = RelativePoseJacobians(estimate, poses);
-  out.before = SummarizeInformation(estimate, F, prior, scale, J_rel, options);
+  PredictionGeometry geometry = MakePredictionGeometry(estimate, poses);
+  out.before = SummarizeInformation(estimate, F, prior, scale, geometry, options);
   double best = std::numeric_limits<double>::infinity();
-  J_rel.emplace_back();
+  geometry.relative.emplace_back();
   for (std::size_t c = 0; c < candidates.size(); ++c) {
     const Eigen::MatrixXd rows = ClosureInformationRows(estimate, candidates[c], options);
-    RelativePoseJacobian(estimate, candidates[c].q1, candidates[c].q2, &J_rel.back());
+    RelativePoseJacobian(estimate, candidates[c].q1, candidates[c].q2, &geometry.relative.back());
     const PredictedUncertainty u = SummarizeInformation(
-        estimate, F + rows.transpose() * rows, prior, scale, J_rel, options);
+        estimate, F + rows.transpose() * rows, prior, scale, geometry, options);
     const double ratio = TargetRatio(u, estimate.model, target.mm, target.deg);
     out.ratios.push_back(ratio);
     if (ratio < best) {
@@ -199,7 +199,9 @@ nlohmann::json ToJson(const PredictedUncertainty& u) {
           {"T_M1_M2_mm", u.T_M1_M2_mm},
           {"T_M1_M2_deg", u.T_M1_M2_deg},
           {"relative_mm", u.relative_mm},
-          {"relative_deg", u.relative_deg}};
+          {"relative_deg", u.relative_deg},
+          {"aligned_mm", u.aligned_mm},
+          {"aligned_deg", u.aligned_deg}};
 }
 
 nlohmann::json ToJson(const NextPoseAdvice& a) {

@@ -95,8 +95,34 @@ std::string TooFewPosesMessage(const StageCounts& n, const PipelineConfig& confi
 constexpr const char* kDegenerateAdvice =
     "; rotate the coupled flanges about more than one axis, by tens of degrees, between poses";
 
-CalibrationReport Calibrate(SessionPoses poses, const RobotModel& r1, const RobotModel& r2,
-                            const PipelineConfig& config, Method method) {
+}  // namespace
+
+SessionPoses ExtractPoses(const JointLog& log1, const JointLog& log2, const RobotModel& r1,
+                          const RobotModel& r2, const PipelineConfig& config) {
+  const MergeResult merged = MergeLogs(log1, log2, config.merge);
+  StageCounts counts;
+  counts.raw_robot1 = static_cast<int>(log1.size());
+  counts.raw_robot2 = static_cast<int>(log2.size());
+  counts.dropped_gap = merged.dropped_gap;
+  counts.dropped_outside = merged.dropped_outside;
+  SessionPoses out = PosesFromMerged(merged.log, r1, r2, config, counts);
+  const JointLog& timeline = config.merge.timeline == MergeTimeline::kRobot1 ? log1 : log2;
+  out.labels.source_index = SourceIndices(out.labels.t, timeline.t);
+  return out;
+}
+
+SessionPoses ExtractPoses(const MergedLog& merged, const RobotModel& r1, const RobotModel& r2,
+                          const PipelineConfig& config) {
+  StageCounts counts;
+  counts.raw_robot1 = counts.raw_robot2 = static_cast<int>(merged.size());
+  SessionPoses out = PosesFromMerged(merged, r1, r2, config, counts);
+  out.labels.source_index.resize(merged.size());
+  for (std::size_t i = 0; i < merged.size(); ++i) out.labels.source_index[i] = static_cast<int>(i);
+  return out;
+}
+
+CalibrationReport CalibrateFromPoses(SessionPoses poses, const RobotModel& r1, const RobotModel& r2,
+                                     const PipelineConfig& config, Method method) {
   CalibrationReport report;
   report.model = config.model;
   report.robot1 = r1;
@@ -124,42 +150,16 @@ CalibrationReport Calibrate(SessionPoses poses, const RobotModel& r1, const Robo
   return report;
 }
 
-}  // namespace
-
-SessionPoses ExtractPoses(const JointLog& log1, const JointLog& log2, const RobotModel& r1,
-                          const RobotModel& r2, const PipelineConfig& config) {
-  const MergeResult merged = MergeLogs(log1, log2, config.merge);
-  StageCounts counts;
-  counts.raw_robot1 = static_cast<int>(log1.size());
-  counts.raw_robot2 = static_cast<int>(log2.size());
-  counts.dropped_gap = merged.dropped_gap;
-  counts.dropped_outside = merged.dropped_outside;
-  SessionPoses out = PosesFromMerged(merged.log, r1, r2, config, counts);
-  const JointLog& timeline = config.merge.timeline == MergeTimeline::kRobot1 ? log1 : log2;
-  out.labels.source_index = SourceIndices(out.labels.t, timeline.t);
-  return out;
-}
-
-SessionPoses ExtractPoses(const MergedLog& merged, const RobotModel& r1, const RobotModel& r2,
-                          const PipelineConfig& config) {
-  StageCounts counts;
-  counts.raw_robot1 = counts.raw_robot2 = static_cast<int>(merged.size());
-  SessionPoses out = PosesFromMerged(merged, r1, r2, config, counts);
-  out.labels.source_index.resize(merged.size());
-  for (std::size_t i = 0; i < merged.size(); ++i) out.labels.source_index[i] = static_cast<int>(i);
-  return out;
-}
-
 CalibrationReport RunCalibration(const JointLog& calib1, const JointLog& calib2,
                                  const RobotModel& r1, const RobotModel& r2,
                                  const PipelineConfig& config, Method method) {
-  return Calibrate(ExtractPoses(calib1, calib2, r1, r2, config), r1, r2, config, method);
+  return CalibrateFromPoses(ExtractPoses(calib1, calib2, r1, r2, config), r1, r2, config, method);
 }
 
 CalibrationReport RunCalibration(const MergedLog& calib, const RobotModel& r1,
                                  const RobotModel& r2, const PipelineConfig& config,
                                  Method method) {
-  return Calibrate(ExtractPoses(calib, r1, r2, config), r1, r2, config, method);
+  return CalibrateFromPoses(ExtractPoses(calib, r1, r2, config), r1, r2, config, method);
 }
 
 Evaluation Evaluate(const JointLog& eval1, const JointLog& eval2, const RobotModel& r1,

@@ -1,5 +1,7 @@
 #include "kinecal/uncertainty.h"
 
+#include "kinecal/se3.h"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -55,8 +57,7 @@ Eigen::MatrixXd DataInformation(const KinematicCalibrationResult& estimate,
 PredictedUncertainty SummarizeInformation(const KinematicCalibrationResult& estimate,
                                           const Eigen::MatrixXd& F_data,
                                           const Eigen::VectorXd& prior_information,
-                                          double variance_scale,
-                                          const std::vector<Eigen::MatrixXd>& relative_jacobians,
+                                          double variance_scale, const PredictionGeometry& geometry,
                                           const KinematicCalibrationOptions& options) {
   PredictedUncertainty u;
   const int n = static_cast<int>(F_data.rows());
@@ -82,12 +83,19 @@ PredictedUncertainty SummarizeInformation(const KinematicCalibrationResult& esti
   }
   const Eigen::MatrixXd cov_obs = variance_scale * s.asDiagonal() * ef.eigenvectors() *
                                   inv.asDiagonal() * ef.eigenvectors().transpose() * s.asDiagonal();
-  for (const Eigen::MatrixXd& J : relative_jacobians) {
+  for (const Eigen::MatrixXd& J : geometry.relative) {
     const Eigen::Matrix<double, 6, 6> c = J * cov_obs * J.transpose();
     u.relative_mm = std::max(u.relative_mm, 1e3 * WorstStd(c.block<3, 3>(0, 0)));
     u.relative_deg = std::max(u.relative_deg, 180.0 / kPi * WorstStd(c.block<3, 3>(3, 3)));
   }
-  u.ok = std::isfinite(u.T_M1_M2_mm) && std::isfinite(u.relative_mm);
+  // Flange-aligned, from the full covariance.
+  for (int k = 0; k + 6 <= geometry.aligned.rows(); k += 6) {
+    const Eigen::MatrixXd J = geometry.aligned.middleRows(k, 6);
+    const Eigen::Matrix<double, 6, 6> c = J * cov * J.transpose();
+    u.aligned_mm = std::max(u.aligned_mm, 1e3 * WorstStd(c.block<3, 3>(0, 0)));
+    u.aligned_deg = std::max(u.aligned_deg, 180.0 / kPi * WorstStd(c.block<3, 3>(3, 3)));
+  }
+  u.ok = std::isfinite(u.T_M1_M2_mm) && std::isfinite(u.relative_mm) && std::isfinite(u.aligned_mm);
   return u;
 }
 
@@ -99,25 +107,43 @@ PredictedUncertainty SummarizeUncertainty(const KinematicCalibrationResult& esti
       options.scale_covariance ? std::max(1.0, estimate.variance_factor) : 1.0;
   return SummarizeInformation(estimate, DataInformation(estimate, poses, options),
                               PriorInformation(estimate, options), scale,
-                              RelativePoseJacobians(estimate, poses), options);
+                              MakePredictionGeometry(estimate, poses), options);
 }
 
-std::vector<Eigen::MatrixXd> RelativePoseJacobians(const KinematicCalibrationResult& estimate,
-                                                   const std::vector<PoseSubset>& poses) {
-  std::vector<Eigen::MatrixXd> out(poses.size());
+PredictionGeometry MakePredictionGeometry(const KinematicCalibrationResult& estimate,
+                                          const std::vector<PoseSubset>& poses) {
+  PredictionGeometry g;
+  g.relative.resize(poses.size());
   for (std::size_t k = 0; k < poses.size(); ++k) {
-    RelativePoseJacobian(estimate, poses[k].q1, poses[k].q2, &out[k]);
+    RelativePoseJacobian(estimate, poses[k].q1, poses[k].q2, &g.relative[k]);
   }
-  return out;
+  if (poses.empty()) return g;
+  const std::vector<JointPair> configurations =
+      UncoupledConfigurations(poses, kAlignedConfigurations, 0.3, 1);
+  const int m = static_cast<int>(configurations.size());
+  const int n = 12 + static_cast<int>(estimate.p1.size() + estimate.p2.size());
+  Eigen::MatrixXd J(6 * m, n), A(6 * m, 12);
+  for (int k = 0; k < m; ++k) {
+    Eigen::MatrixXd Jk;
+    const Pose T = RelativePoseJacobian(estimate, configurations[k].q1, configurations[k].q2, &Jk);
+    J.middleRows(6 * k, 6) = Jk;
+    A.block<6, 6>(6 * k, 0) = -Adjoint(T.inverse());
+    A.block<6, 6>(6 * k, 6).setIdentity();
+  }
+  // Translations and rotations alike in metres and radians, as AlignFlangeOffsets fits them.
+  const Eigen::MatrixXd AtA = A.transpose() * A;
+  const Eigen::MatrixXd fit = A * AtA.ldlt().solve(A.transpose() * J);
+  g.aligned = J - fit;
+  return g;
 }
 
 double TargetRatio(const PredictedUncertainty& u, CalibrationModel model, double target_mm,
                    double target_deg) {
   if (!u.ok) return std::numeric_limits<double>::infinity();
   const bool rigid = model == CalibrationModel::kRigid;
-  const double mm = rigid ? u.T_M1_M2_mm : u.relative_mm;
-  const double deg = rigid ? u.T_M1_M2_deg : u.relative_deg;
-  return std::max(mm / target_mm, deg / target_deg);
+  const double mm = rigid ? u.T_M1_M2_mm : u.aligned_mm;
+  const double deg = rigid ? u.T_M1_M2_deg : u.aligned_deg;
+  return kErrorBoundFactor * std::max(mm / target_mm, deg / target_deg);
 }
 
 bool MeetsTarget(const PredictedUncertainty& u, CalibrationModel model, double target_mm,
@@ -126,9 +152,12 @@ bool MeetsTarget(const PredictedUncertainty& u, CalibrationModel model, double t
 }
 
 std::string DescribeUncertainty(const PredictedUncertainty& u) {
-  char buf[200];
-  std::snprintf(buf, sizeof buf, "T_M1_M2 %.4f mm, %.5f deg; relative flange pose %.4f mm, %.5f deg",
-                u.T_M1_M2_mm, u.T_M1_M2_deg, u.relative_mm, u.relative_deg);
+  char buf[240];
+  std::snprintf(buf, sizeof buf,
+                "T_M1_M2 %.4f mm, %.5f deg; relative flange pose %.4f mm, %.5f deg; aligned "
+                "%.4f mm, %.5f deg",
+                u.T_M1_M2_mm, u.T_M1_M2_deg, u.relative_mm, u.relative_deg, u.aligned_mm,
+                u.aligned_deg);
   return buf;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "kinecal/next_pose.h"
 #include "kinecal/sim/reach.h"
 
 namespace kinecal::sim {
@@ -137,9 +138,10 @@ bool SolvePair(const PlanningCell& cell, const Pose& T_W_E1, const Eigen::Vector
 }
 
 PlanResult PlanSession(const PlanningCell& cell, const OperatorSpec& op, const SessionSpec& session,
-                       const PlannedTarget& home, Rng& rng) {
+                       const PlannedTarget& home, Rng& rng, const PoseAdvisor* advisor) {
   PlanResult result;
   PlannedTarget from = home;
+  std::vector<PoseSubset> planned;  // the advisor's view of the poses so far
   for (int n = 0; n < session.poses; ++n) {
     PlannedTarget to;
     if (!session.targets.empty()) {
@@ -149,17 +151,45 @@ PlanResult PlanSession(const PlanningCell& cell, const OperatorSpec& op, const S
         return result;
       }
     } else {
+      // Valid draws: one for a random operator, advisor->candidates for an advised one.
+      const int wanted = advisor ? advisor->candidates : 1;
+      std::vector<PlannedTarget> valid;
       std::string why = "no draw";
-      for (int draw = 0; draw < kMaxDrawsPerTarget && !why.empty(); ++draw) {
-        why = CheckMove(cell, op, from, DrawTarget(op, home.T_W_E1, rng), &to);
+      for (int draw = 0; draw < kMaxDrawsPerTarget * wanted && static_cast<int>(valid.size()) < wanted;
+           ++draw) {
+        PlannedTarget candidate;
+        why = CheckMove(cell, op, from, DrawTarget(op, home.T_W_E1, rng), &candidate);
+        if (why.empty()) valid.push_back(candidate);
       }
-      if (!why.empty()) {
+      if (valid.empty()) {
         result.message = "target " + std::to_string(n) + ": no valid pose in " +
-                         std::to_string(kMaxDrawsPerTarget) + " draws (last: " + why + ")";
+                         std::to_string(kMaxDrawsPerTarget * wanted) + " draws (last: " + why + ")";
         return result;
+      }
+      to = valid.front();
+      if (advisor && valid.size() > 1) {
+        std::vector<PoseSubset> candidates;
+        for (const PlannedTarget& v : valid) {
+          PoseSubset c;
+          c.q1 = v.q1;
+          c.q2 = v.q2;
+          c.samples = advisor->expected_samples;
+          candidates.push_back(c);
+        }
+        const KinematicCalibrationResult estimate =
+            PredictCalibration(planned, *advisor->models[0], *advisor->models[1], advisor->T_M1_M2,
+                               advisor->T_E1_E2, advisor->model, advisor->options);
+        const CandidateChoice choice =
+            ChooseNextPose(estimate, planned, candidates, advisor->options, advisor->target);
+        if (choice.index >= 0) to = valid[choice.index];
       }
     }
     result.targets.push_back(to);
+    PoseSubset p;
+    p.q1 = to.q1;
+    p.q2 = to.q2;
+    p.samples = advisor ? advisor->expected_samples : 1;
+    planned.push_back(p);
     from = to;
   }
   result.ok = true;

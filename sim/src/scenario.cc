@@ -232,8 +232,17 @@ OperatorSpec ReadOperator(const Reader& r, const YAML::Node& n, const std::strin
   r.CheckKeys(n, path,
               {"home", "calibration", "evaluation", "max_rotation_deg", "min_rotation_deg",
                "max_translation_m", "rotation_axis", "move_s", "hold_s", "dwell_s", "hand",
-               "joint_limit_margin_deg"});
+               "joint_limit_margin_deg", "strategy", "advised_candidates"});
   OperatorSpec o;
+  if (n["strategy"]) {
+    const std::string strategy = r.String(n, "strategy", path, "random");
+    if (strategy == "advised") {
+      o.strategy = GuidingStrategy::kAdvised;
+    } else if (strategy != "random") {
+      r.Fail(n["strategy"], path + ".strategy", "must be random or advised, got '" + strategy + "'");
+    }
+  }
+  o.advised_candidates = r.Integer(n, "advised_candidates", path, o.advised_candidates, 1, 1000);
   o.T_W_E1_home = r.ReadPose(r.Child(n, "home", path, true), path + ".home");
   o.calibration = ReadSession(r, n, "calibration", path, 37);
   o.evaluation = ReadSession(r, n, "evaluation", path, 21);
@@ -586,6 +595,10 @@ std::string ScenarioToYaml(const Scenario& s, const std::array<DhDeltas, 2>& tru
   e << YAML::Key << "hold_s" << YAML::Value << o.hold_s;
   e << YAML::Key << "dwell_s" << YAML::Value << o.dwell_s;
   e << YAML::Key << "joint_limit_margin_deg" << YAML::Value << o.joint_limit_margin_rad * 180.0 / M_PI;
+  if (o.strategy == GuidingStrategy::kAdvised) {
+    e << YAML::Key << "strategy" << YAML::Value << "advised";
+    e << YAML::Key << "advised_candidates" << YAML::Value << o.advised_candidates;
+  }
   e << YAML::Key << "hand" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "stiffness_n_per_m" << YAML::Value << o.stiffness_n_per_m;
   e << YAML::Key << "damping_n_s_per_m" << YAML::Value << o.damping_n_s_per_m;

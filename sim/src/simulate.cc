@@ -1,5 +1,6 @@
 #include "kinecal/sim/simulate.h"
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <cmath>
@@ -331,6 +332,19 @@ PlanResult PlanScenarioSession(const Cell& cell, const Scenario& scenario,
                                 "' (use calibration or evaluation)");
   }
   Rng rng(scenario.seed, "targets/" + session);
+  if (session == "calibration" && scenario.op.strategy == GuidingStrategy::kAdvised) {
+    // The advice sees what the calibration will: nominal models, the designed placement.
+    PoseAdvisor advisor;
+    advisor.models = {&cell.nominal[0], &cell.nominal[1]};
+    advisor.T_M1_M2 = scenario.robots[0].T_W_M.inverse() * scenario.robots[1].T_W_M;
+    advisor.T_E1_E2 = scenario.coupler.T_E1_E2;
+    advisor.model = scenario.method_kinematic ? CalibrationModel::kKinematic : scenario.pipeline.model;
+    advisor.options = scenario.pipeline.kinematic;
+    advisor.candidates = scenario.op.advised_candidates;
+    advisor.expected_samples =
+        std::max(1, static_cast<int>(scenario.op.dwell_s * scenario.robots[0].sampling.rate_hz));
+    return PlanSession(MakePlanningCell(cell, scenario), scenario.op, *spec, cell.home, rng, &advisor);
+  }
   return PlanSession(MakePlanningCell(cell, scenario), scenario.op, *spec, cell.home, rng);
 }
 

@@ -63,6 +63,8 @@ TEST(UncertaintyTest, AgreesWithTheCalibrationsOwnCovariance) {
         << CalibrationModelName(model);
     EXPECT_GT(u.relative_mm, 0);
     EXPECT_GT(u.relative_deg, 0);
+    EXPECT_GT(u.aligned_mm, 0);
+    EXPECT_GT(u.aligned_deg, 0);
     if (model == CalibrationModel::kKinematic) {
       // T_M1_M2 is only as good as the base prior (0.5 mm); the relative pose is far better.
       EXPECT_GT(u.T_M1_M2_mm, 0.1);
@@ -145,16 +147,23 @@ TEST(UncertaintyTest, RotationAboutOneAxisIsNotDetermined) {
 }
 
 TEST(UncertaintyTest, TargetsByModel) {
+  // The target bounds the error: std x kErrorBoundFactor.
+  const double k = kErrorBoundFactor;
   PredictedUncertainty u;
   u.ok = true;
-  u.T_M1_M2_mm = 0.08;
-  u.T_M1_M2_deg = 0.02;
-  u.relative_mm = 0.05;
-  u.relative_deg = 0.005;
+  u.T_M1_M2_mm = 0.08 / k;
+  u.T_M1_M2_deg = 0.02 / k;
+  u.aligned_mm = 0.05 / k;
+  u.aligned_deg = 0.005 / k;
+  u.relative_mm = 1.0;  // not the target of either model
   EXPECT_FALSE(MeetsTarget(u, CalibrationModel::kRigid, 0.1, 0.01));  // rotation 2x over
-  EXPECT_DOUBLE_EQ(TargetRatio(u, CalibrationModel::kRigid, 0.1, 0.01), 2.0);
+  EXPECT_NEAR(TargetRatio(u, CalibrationModel::kRigid, 0.1, 0.01), 2.0, 1e-12);
   EXPECT_TRUE(MeetsTarget(u, CalibrationModel::kKinematic, 0.1, 0.01));
-  EXPECT_DOUBLE_EQ(TargetRatio(u, CalibrationModel::kKinematic, 0.1, 0.01), 0.5);
+  EXPECT_NEAR(TargetRatio(u, CalibrationModel::kKinematic, 0.1, 0.01), 0.5, 1e-12);
+  // A std at the target is not enough: the bound is 2.8 times over.
+  u.T_M1_M2_mm = 0.1;
+  u.T_M1_M2_deg = 0.001;
+  EXPECT_FALSE(MeetsTarget(u, CalibrationModel::kRigid, 0.1, 0.01));
   u.ok = false;
   EXPECT_FALSE(MeetsTarget(u, CalibrationModel::kKinematic, 1e9, 1e9));
 }

@@ -116,5 +116,43 @@ TEST(PlanSession, UnreachableExplicitTargetFailsWithReason) {
   EXPECT_NE(plan.message.find("target 0"), std::string::npos) << plan.message;
 }
 
+
+TEST(PlanSession, AdvisedTargetsDetermineTheCalibrationFasterThanRandomOnes) {
+  // The same cell and the same stream of draws: the advised operator picks, of 24 valid draws,
+  // the one the advice prefers; after 8 targets its predicted T_M1_M2 std is clearly smaller.
+  const Scenario s = testing::ShortScenario("paper_ur10_pair", 8, 1);
+  const Cell cell = BuildCell(s);
+  PoseAdvisor advisor;
+  advisor.models = {&cell.nominal[0], &cell.nominal[1]};
+  advisor.T_M1_M2 = s.robots[0].T_W_M.inverse() * s.robots[1].T_W_M;
+  advisor.T_E1_E2 = s.coupler.T_E1_E2;
+  Rng rng_random(s.seed, "targets/calibration"), rng_advised(s.seed, "targets/calibration");
+  const PlanResult random = PlanSession(MakePlanningCell(cell, s), s.op, s.op.calibration, cell.home, rng_random);
+  const PlanResult advised =
+      PlanSession(MakePlanningCell(cell, s), s.op, s.op.calibration, cell.home, rng_advised, &advisor);
+  ASSERT_TRUE(random.ok && advised.ok) << random.message << advised.message;
+  ASSERT_EQ(advised.targets.size(), 8u);
+  auto predicted_mm = [&](const PlanResult& plan) {
+    std::vector<PoseSubset> poses;
+    for (const PlannedTarget& t : plan.targets) {
+      PoseSubset p;
+      p.q1 = t.q1;
+      p.q2 = t.q2;
+      p.samples = 100;
+      poses.push_back(p);
+    }
+    const KinematicCalibrationResult r = PredictCalibration(
+        poses, cell.nominal[0], cell.nominal[1], advisor.T_M1_M2, advisor.T_E1_E2, CalibrationModel::kRigid);
+    EXPECT_TRUE(r.ok()) << r.message;
+    return SummarizeUncertainty(r, poses).T_M1_M2_mm;
+  };
+  EXPECT_LT(predicted_mm(advised), 0.8 * predicted_mm(random));
+  // Every advised target passed the same checks as a random one.
+  for (const PlannedTarget& t : advised.targets) {
+    EXPECT_TRUE(WithinLimits(cell.truth[0], t.q1, s.op.joint_limit_margin_rad));
+    EXPECT_EQ(cell.sim->Collisions(t.q1, t.q2).contacts, 0);
+  }
+}
+
 }  // namespace
 }  // namespace kinecal::sim

@@ -151,6 +151,8 @@ TEST(Scenario, BadEntriesNameFileLineAndField) {
       {"calibration: 37", "calibrations: 37", "operator.calibrations"},
       {"max_rotation_deg: 35", "max_rotation_deg: 400", "operator.max_rotation_deg"},
       {"file: ../models/couplers/destaco_tp30.yaml", "file: nowhere.yaml", "coupler.file"},
+      {"calibration: 37", "strategy: smart\n  calibration: 37", "operator.strategy"},
+      {"calibration: 37", "advised_candidates: 0\n  calibration: 37", "operator.advised_candidates"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.field);
@@ -166,6 +168,21 @@ TEST(Scenario, BadEntriesNameFileLineAndField) {
   }
   EXPECT_THROW(ParseScenario("name: [unclosed", "bad.yaml", dir), InputError);
   EXPECT_THROW(LoadScenario("/nonexistent/scenario.yaml"), InputError);
+}
+
+// operator.strategy: advised is read, survives re-emission, and the default stays random.
+TEST(Scenario, AdvisedStrategyIsReadAndReEmitted) {
+  const std::string text = ReadFile(testing::ScenarioPath("ideal"));
+  const std::string dir = SourcePath("scenarios");
+  EXPECT_EQ(ParseScenario(text, "ideal.yaml", dir).op.strategy, GuidingStrategy::kRandom);
+  const Scenario a = ParseScenario(
+      Replace(text, "calibration: 37", "strategy: advised\n  advised_candidates: 12\n  calibration: 37"),
+      "advised.yaml", dir);
+  EXPECT_EQ(a.op.strategy, GuidingStrategy::kAdvised);
+  EXPECT_EQ(a.op.advised_candidates, 12);
+  const Scenario again = ParseScenario(ScenarioToYaml(a, {}), "again.yaml", "/");
+  EXPECT_EQ(again.op.strategy, GuidingStrategy::kAdvised);
+  EXPECT_EQ(again.op.advised_candidates, 12);
 }
 
 // The first line of `text` that starts with `prefix` (after its indentation), replaced whole.

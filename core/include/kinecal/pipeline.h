@@ -90,6 +90,11 @@ struct CalibrationReport {
   const Pose& T_E1_E2() const;
 };
 
+/// The calibration from a session's poses (ExtractPoses; the solve and the model's estimate),
+/// e.g. from the first poses of a session. RunCalibration is ExtractPoses then this.
+CalibrationReport CalibrateFromPoses(SessionPoses poses, const RobotModel& r1, const RobotModel& r2,
+                                     const PipelineConfig& config, Method method);
+
 /// Calibrates from one session: T_M1_M2 (base of robot 2 in base of robot 1) and T_E1_E2 (flange
 /// 2 in flange 1). Degenerate data is reported in the result, not thrown.
 CalibrationReport RunCalibration(const JointLog& calib1, const JointLog& calib2,

@@ -11,12 +11,14 @@
 #include <string>
 #include <vector>
 
+#include "kinecal/accuracy.h"
 #include "kinecal/kinematic_calibration.h"
 #include "kinecal/pose_clustering.h"
 
 namespace kinecal {
 
-/// The default target of "enough data" (docs/enough-data.md): 0.1 mm and 0.01 deg.
+/// The default target of "enough data" (docs/enough-data.md): the error bound (see
+/// kErrorBoundFactor) 0.1 mm and 0.01 deg.
 struct UncertaintyTarget {
   double mm = 0.1, deg = 0.01;
 };
@@ -30,6 +32,11 @@ struct PredictedUncertainty {
   /// below 1% of the prior's: the flange offsets, the common scale, ...) removed: what the data
   /// determine. For the rigid model there are none to remove when T_M1_M2 is determined.
   double relative_mm = 0, relative_deg = 0;
+  /// The largest predicted std of the relative flange pose at uncoupled configurations around
+  /// the poses, after removing the two constant flange offsets (what kinecal::MeasureAccuracy's
+  /// aligned figures measure against a truth), from the full covariance: what the prior
+  /// decides counts. The kinematic model's target quantity.
+  double aligned_mm = 0, aligned_deg = 0;
   bool ok = false;  ///< false: the estimate has no covariance (not solved, degenerate)
 };
 
@@ -39,36 +46,53 @@ PredictedUncertainty SummarizeUncertainty(const KinematicCalibrationResult& esti
                                           const std::vector<PoseSubset>& poses,
                                           const KinematicCalibrationOptions& options = {});
 
+/// Where the relative pose is predicted: the Jacobians (RelativePoseJacobian) at the coupled
+/// poses, and, for the flange-aligned figures, the stacked Jacobians at uncoupled
+/// configurations with the two constant flange offsets projected out (the offsets
+/// AlignFlangeOffsets removes: C1^-1 T C2 moves T by [-Ad(T^-1) c1 + c2]).
+struct PredictionGeometry {
+  std::vector<Eigen::MatrixXd> relative;  ///< 6 x n per coupled pose
+  Eigen::MatrixXd aligned;                ///< 6m x n: (I - P_offsets) J over m configurations
+};
+/// The geometry at `poses`, and at kAlignedConfigurations uncoupled configurations around them
+/// (UncoupledConfigurations with spread 0.3 rad, seed 1: the accuracy figures' kind).
+PredictionGeometry MakePredictionGeometry(const KinematicCalibrationResult& estimate,
+                                          const std::vector<PoseSubset>& poses);
+constexpr int kAlignedConfigurations = 30;
+
 /// The same from an information matrix of the data (n x n, the covariance's order) and the
 /// prior's diagonal information: covariance = variance_scale (F_data + diag(prior))^-1; the
-/// relative pose through the Jacobians of RelativePoseJacobians. For "what if this pose were
-/// added" (F_data + rows^T rows) without re-solving.
+/// relative poses through `geometry`. For "what if this pose were added" (F_data + rows^T rows)
+/// without re-solving.
 PredictedUncertainty SummarizeInformation(const KinematicCalibrationResult& estimate,
                                           const Eigen::MatrixXd& F_data,
                                           const Eigen::VectorXd& prior_information,
-                                          double variance_scale,
-                                          const std::vector<Eigen::MatrixXd>& relative_jacobians,
+                                          double variance_scale, const PredictionGeometry& geometry,
                                           const KinematicCalibrationOptions& options = {});
-
-/// RelativePoseJacobian at each pose's joint angles.
-std::vector<Eigen::MatrixXd> RelativePoseJacobians(const KinematicCalibrationResult& estimate,
-                                                   const std::vector<PoseSubset>& poses);
 
 /// The data's information at the estimate over `poses` (sum of ClosureInformationRows^T rows).
 Eigen::MatrixXd DataInformation(const KinematicCalibrationResult& estimate,
                                 const std::vector<PoseSubset>& poses,
                                 const KinematicCalibrationOptions& options = {});
 
+/// The target is a bound on the error, not on the std: met when kErrorBoundFactor x the
+/// worst-direction std is at or below it. sqrt(chi^2_3(0.95)) = 2.7955: an error vector with that
+/// covariance lies within the bound with probability >= 95% (exactly 95% when isotropic), so
+/// that a "met" is right in at least 95% of the cases when the covariance is right.
+constexpr double kErrorBoundFactor = 2.7955;
+
 /// What `enough` means for a model: the rigid model's target is T_M1_M2 (the paper's answer);
-/// the kinematic model's is the observable relative flange pose (T_M1_M2 alone is only as good
-/// as the base prior). Both translation and rotation must be at or below the target.
+/// the kinematic model's is the flange-aligned relative pose at uncoupled configurations
+/// (T_M1_M2 alone is only as good as the base prior). Both translation and rotation bounds must be at or below the target.
 bool MeetsTarget(const PredictedUncertainty& u, CalibrationModel model, double target_mm,
                  double target_deg);
-/// The ratio of the std to its target, the larger of translation and rotation (<= 1: met).
+/// kErrorBoundFactor x the std over the target, the larger of translation and rotation (<= 1:
+/// met; infinity when u is not ok).
 double TargetRatio(const PredictedUncertainty& u, CalibrationModel model, double target_mm,
                    double target_deg);
 
-/// "T_M1_M2 0.0812 mm, 0.00731 deg; relative flange pose 0.0104 mm, 0.00122 deg".
+/// "T_M1_M2 0.0812 mm, 0.00731 deg; relative flange pose 0.0104 mm, 0.00122 deg; aligned
+/// 0.0210 mm, 0.00190 deg".
 std::string DescribeUncertainty(const PredictedUncertainty& u);
 
 }  // namespace kinecal

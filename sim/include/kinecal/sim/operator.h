@@ -7,8 +7,10 @@
 #include <string>
 #include <vector>
 
+#include "kinecal/kinematic_calibration.h"
 #include "kinecal/robot_model.h"
 #include "kinecal/se3.h"
+#include "kinecal/uncertainty.h"
 #include "kinecal/sim/pair_simulator.h"
 #include "kinecal/sim/random.h"
 #include "kinecal/sim/scenario.h"
@@ -78,6 +80,19 @@ struct PlanningCell {
   const PairSimulator* sim;  ///< for collision queries
 };
 
+/// What the advised operator (operator.strategy: advised) scores candidate targets with: the
+/// models and cell as the calibration will see them (nominal kinematics, the designed
+/// placement), not the simulator's truth.
+struct PoseAdvisor {
+  std::array<const RobotModel*, 2> models{nullptr, nullptr};
+  Pose T_M1_M2, T_E1_E2;
+  CalibrationModel model = CalibrationModel::kRigid;
+  KinematicCalibrationOptions options;
+  UncertaintyTarget target;
+  int candidates = 100;        ///< valid draws scored per target
+  int expected_samples = 100;  ///< samples each pose will be averaged over
+};
+
 /// Joint values of both arms with flange 1 at T_W_E1 (and flange 2 at T_W_E1 * T_E1_E2), from
 /// the given seeds. Returns false if either IK fails.
 bool SolvePair(const PlanningCell& cell, const Pose& T_W_E1, const Eigen::VectorXd& seed1,
@@ -86,8 +101,10 @@ bool SolvePair(const PlanningCell& cell, const Pose& T_W_E1, const Eigen::Vector
 /// Checks (IK along the path from `from` with joint continuity, joint limits with margin, no
 /// singular configuration, no collisions at the target) and plans a session's targets: the
 /// explicit ones from the scenario, or generated from `rng` around the home pose. Generated
-/// targets that fail a check are redrawn; explicit ones that fail make the plan fail.
+/// targets that fail a check are redrawn; explicit ones that fail make the plan fail. With an
+/// advisor, each generated target is the advised one of advisor->candidates valid draws
+/// (kinecal::ChooseNextPose given the targets planned so far).
 PlanResult PlanSession(const PlanningCell& cell, const OperatorSpec& op, const SessionSpec& session,
-                       const PlannedTarget& home, Rng& rng);
+                       const PlannedTarget& home, Rng& rng, const PoseAdvisor* advisor = nullptr);
 
 }  // namespace kinecal::sim

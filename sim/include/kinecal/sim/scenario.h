@@ -83,8 +83,18 @@ struct SessionSpec {
   std::vector<Pose> targets;        ///< explicit targets T_W_E1 (if empty: generated)
 };
 
+/// How the operator chooses generated calibration targets.
+enum class GuidingStrategy {
+  kRandom,   ///< drawn around home (the paper's operator)
+  kAdvised,  ///< of `advised_candidates` valid draws, the one kinecal/next_pose.h advises
+};
+
 /// The operator: targets for the coupler and the compliant virtual hand that pulls it there.
 struct OperatorSpec {
+  /// operator.strategy: the calibration session's generated targets (the evaluation session
+  /// stays random: it must not depend on the calibration's weaknesses).
+  GuidingStrategy strategy = GuidingStrategy::kRandom;
+  int advised_candidates = 100;     ///< operator.advised_candidates: valid draws scored per target
   Pose T_W_E1_home;                 ///< coupler (flange 1) pose where both sessions start
   SessionSpec calibration{37, {}};
   SessionSpec evaluation{21, {}};
