@@ -43,3 +43,5 @@ operator:
   dwell_s: 0.8
 pipeline:
   stationary: {min_dwell_s: 0.5}
+  # The noise model the covariance (and the "enough data" notifier) assumes: these encoders'.
+  model: {joint_noise_rad: 2.0e-4}

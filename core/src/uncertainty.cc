@@ -105,10 +105,14 @@ PredictedUncertainty SummarizeUncertainty(const KinematicCalibrationResult& esti
   if (!estimate.ok() || estimate.covariance.rows() == 0) return {};
   const double scale =
       options.scale_covariance ? std::max(1.0, estimate.variance_factor) : 1.0;
-  return SummarizeInformation(estimate, DataInformation(estimate, poses, options),
+  PredictedUncertainty u = SummarizeInformation(estimate, DataInformation(estimate, poses, options),
                               PriorInformation(estimate, options), scale,
                               MakePredictionGeometry(estimate, poses), options);
+  u.variance_factor = estimate.variance_factor;
+  return u;
 }
+
+bool PredictedUncertainty::model_fits() const { return variance_factor <= kMaxVarianceFactor; }
 
 PredictionGeometry MakePredictionGeometry(const KinematicCalibrationResult& estimate,
                                           const std::vector<PoseSubset>& poses) {
@@ -148,7 +152,7 @@ double TargetRatio(const PredictedUncertainty& u, CalibrationModel model, double
 
 bool MeetsTarget(const PredictedUncertainty& u, CalibrationModel model, double target_mm,
                  double target_deg) {
-  return TargetRatio(u, model, target_mm, target_deg) <= 1.0;
+  return u.model_fits() && TargetRatio(u, model, target_mm, target_deg) <= 1.0;
 }
 
 std::string DescribeUncertainty(const PredictedUncertainty& u) {

@@ -93,17 +93,21 @@ EnoughDataRun RunOne(const sim::Scenario& base, const EnoughDataOptions& o, Cali
   const double rate = s.robots[0].sampling.rate_hz;
   for (int k = 1; k <= run.poses; ++k) {
     double ratio = std::numeric_limits<double>::infinity();
+    bool met = false;
     CalibrationReport report;
     if (k >= s.pipeline.solve.min_samples) {
       report = CalibrateFirst(poses, k, r1, r2, s.pipeline, method);
       if (report.ok() && report.estimate) {
         const std::vector<PoseSubset> first(poses.subsets.begin(), poses.subsets.begin() + k);
-        ratio = TargetRatio(SummarizeUncertainty(*report.estimate, first, s.pipeline.kinematic),
-                            model, o.target.mm, o.target.deg);
+        const PredictedUncertainty u =
+            SummarizeUncertainty(*report.estimate, first, s.pipeline.kinematic);
+        ratio = TargetRatio(u, model, o.target.mm, o.target.deg);
+        met = MeetsTarget(u, model, o.target.mm, o.target.deg);
+        if (k == run.poses) run.variance_factor = u.variance_factor;
       }
     }
     run.ratio.push_back(ratio);
-    const bool stop = run.poses_needed < 0 && ratio <= 1.0;
+    const bool stop = run.poses_needed < 0 && met;
     const bool paper = k == o.paper_poses && std::isfinite(ratio);
     if (!stop && !paper) continue;
     const std::vector<PoseSubset> first(poses.subsets.begin(), poses.subsets.begin() + k);
@@ -212,6 +216,7 @@ nlohmann::json ToJson(const EnoughDataReport& r) {
                          {"true_mm", run.true_mm},
                          {"true_deg", run.true_deg},
                          {"covered", run.covered},
+                         {"variance_factor", run.variance_factor},
                          {"ratio", ratios}});
   }
   return j;

@@ -146,6 +146,34 @@ TEST(UncertaintyTest, RotationAboutOneAxisIsNotDetermined) {
   EXPECT_FALSE(SummarizeUncertainty(p, poses).ok);
 }
 
+TEST(UncertaintyTest, AModelThatDoesNotFitMeetsNoTarget) {
+  // Arms with millimetre kinematic deviations calibrated with the rigid model over the nominal
+  // kinematics: the residuals are far beyond the encoder noise, and however small the predicted
+  // std, the error (millimetres of bias) is not bounded by it.
+  const Cell cell;
+  std::mt19937_64 rng(8);
+  const RobotModel true1 = cell.r.WithDhDeltas(testing::DrawUrDeviations(5e-4, 2e-3, rng));
+  const RobotModel true2 = cell.r.WithDhDeltas(testing::DrawUrDeviations(5e-4, 2e-3, rng));
+  const Pose Y = true1.Fk(cell.q1h).inverse() * cell.X * true2.Fk(cell.q2h);
+  std::vector<PoseSubset> poses =
+      testing::CoupledSubsets(true1, true2, cell.X, Y, cell.q1h, cell.q2h, 30, 0.4, 2e-6, rng);
+  for (PoseSubset& p : poses) p.samples = 100;
+  const KinematicCalibrationResult r =
+      CalibrateKinematics(poses, cell.r, cell.r, cell.Start(poses), CalibrationModel::kRigid);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const PredictedUncertainty u = SummarizeUncertainty(r, poses);
+  ASSERT_TRUE(u.ok);
+  EXPECT_GT(u.variance_factor, 100 * kMaxVarianceFactor);
+  EXPECT_FALSE(u.model_fits());
+  EXPECT_FALSE(MeetsTarget(u, CalibrationModel::kRigid, 1e3, 1e3));
+  EXPECT_LT(TargetRatio(u, CalibrationModel::kRigid, 1e3, 1e3), 1.0);  // the bound alone would say met
+  // The kinematic model fits the same data.
+  const KinematicCalibrationResult k =
+      CalibrateKinematics(poses, cell.r, cell.r, cell.Start(poses), CalibrationModel::kKinematic);
+  ASSERT_TRUE(k.ok()) << k.message;
+  EXPECT_TRUE(SummarizeUncertainty(k, poses).model_fits()) << k.variance_factor;
+}
+
 TEST(UncertaintyTest, TargetsByModel) {
   // The target bounds the error: std x kErrorBoundFactor.
   const double k = kErrorBoundFactor;

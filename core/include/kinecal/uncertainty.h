@@ -38,7 +38,17 @@ struct PredictedUncertainty {
   /// decides counts. The kinematic model's target quantity.
   double aligned_mm = 0, aligned_deg = 0;
   bool ok = false;  ///< false: the estimate has no covariance (not solved, degenerate)
+  /// The estimate's a-posteriori variance factor (chi^2 / dof of the whitened residuals; 1 for a
+  /// prediction). Above kMaxVarianceFactor the residuals are more than twice what the noise
+  /// model says: the model does not fit (e.g. the rigid model on arms with kinematic
+  /// deviations, whose error does not average out), and the std above is not a bound on the
+  /// error, so no target counts as met.
+  double variance_factor = 1;
+  bool model_fits() const;
 };
+
+/// See PredictedUncertainty::variance_factor.
+constexpr double kMaxVarianceFactor = 4.0;
 
 /// From the estimate's covariance (T_M1_M2) and its information at the estimate (the relative
 /// pose), over `poses` (the relative pose is evaluated at their joint angles).
@@ -81,7 +91,8 @@ Eigen::MatrixXd DataInformation(const KinematicCalibrationResult& estimate,
 /// that a "met" is right in at least 95% of the cases when the covariance is right.
 constexpr double kErrorBoundFactor = 2.7955;
 
-/// What `enough` means for a model: the rigid model's target is T_M1_M2 (the paper's answer);
+/// What `enough` means for a model (and never when !u.model_fits()): the rigid model's target
+/// is T_M1_M2 (the paper's answer);
 /// the kinematic model's is the flange-aligned relative pose at uncoupled configurations
 /// (T_M1_M2 alone is only as good as the base prior). Both translation and rotation bounds must be at or below the target.
 bool MeetsTarget(const PredictedUncertainty& u, CalibrationModel model, double target_mm,

@@ -32,7 +32,8 @@ struct EnoughDataRun {
   std::uint64_t seed = 0;
   std::string status = "ok";  ///< "ok", or what failed (simulation, pipeline)
   int poses = 0;              ///< poses the pipeline found
-  /// First pose count at which the target was met (-1: not within the session).
+  /// First pose count at which the target was met (MeetsTarget: the bound within the target
+  /// and the model fitting its residuals; -1: not within the session).
   int poses_needed = -1;
   double session_s = 0;  ///< time from the session start to the end of that pose's dwell
   double bound_ratio = 0;  ///< TargetRatio when it was met
@@ -43,6 +44,7 @@ struct EnoughDataRun {
   /// At the paper's pose count (when reached): TargetRatio and true error.
   double paper_ratio = 0, paper_true_mm = 0, paper_true_deg = 0;
   std::vector<double> ratio;  ///< TargetRatio after 1, 2, ... poses (inf until solvable)
+  double variance_factor = 0;  ///< of the calibration from all poses (> kMaxVarianceFactor: misfit)
 };
 
 struct EnoughDataStrategySummary {
