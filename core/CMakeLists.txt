@@ -16,6 +16,8 @@ kinecal_library(core
     src/evaluation.cc
     src/pipeline_config.cc
     src/pipeline.cc
+    src/live_pipeline.cc
+    src/log_tail.cc
     src/text.cc
     src/process.cc
     src/yaml_keys.cc

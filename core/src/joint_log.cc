@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -85,6 +86,10 @@ void ForEachLineOfFile(const std::string& path, OnLine&& on_line) {
   }
 }
 
+}  // namespace
+
+namespace detail {
+
 // Parses a header-led table line by line, passing the `wanted` columns of each data row to a
 // sink (wanted[0] is the time column, which must increase strictly). All errors name source,
 // line and column.
@@ -136,6 +141,8 @@ class TableParser {
     sink(row_.data());
   }
 
+  bool has_header() const { return !header_.empty(); }
+
   // Checks that the table had a header and at least one data row.
   void Finish() const {
     if (header_.empty()) throw InputError(source_, 0, "", "empty log: no header row");
@@ -176,6 +183,12 @@ class TableParser {
   std::size_t rows_ = 0;
   double previous_time_ = 0.0;
 };
+
+}  // namespace detail
+
+namespace {
+
+using detail::TableParser;
 
 std::vector<std::string> RtdeColumns() {
   std::vector<std::string> wanted{kRtdeTime};
@@ -239,6 +252,20 @@ Log LogFrom(const std::string& source, std::vector<std::string> columns, std::si
 }
 
 }  // namespace
+
+RtdeLineParser::RtdeLineParser(const std::string& source_name)
+    : parser_(std::make_unique<TableParser>(source_name, RtdeColumns())) {}
+RtdeLineParser::~RtdeLineParser() = default;
+RtdeLineParser::RtdeLineParser(RtdeLineParser&&) noexcept = default;
+RtdeLineParser& RtdeLineParser::operator=(RtdeLineParser&&) noexcept = default;
+
+void RtdeLineParser::Line(std::string_view line, JointLog* rows) {
+  parser_->Line(line, [&](const double* row) { AppendRow(row, rows); });
+}
+
+void RtdeLineParser::Finish() const { parser_->Finish(); }
+
+bool RtdeLineParser::has_header() const { return parser_->has_header(); }
 
 JointLog ParseRtdeLog(std::string_view text, const std::string& source_name) {
   return LogFrom<JointLog>(source_name, RtdeColumns(), text.size(),

@@ -6,67 +6,12 @@
 #include <utility>
 
 #include "kinecal/input_error.h"
+#include "kinecal/live_pipeline.h"
 #include "kinecal/log_merge.h"
 #include "kinecal/result_json.h"
-#include "kinecal/stationary_filter.h"
 
 namespace kinecal {
 namespace {
-
-void CheckJoints(const RobotModel& robot) {
-  if (robot.dof() != kLogJoints) {
-    throw InputError(robot.source(), 0, "joint",
-                     "robot '" + robot.name() + "' has " + std::to_string(robot.dof()) +
-                         " moving joints between '" + robot.root_link() + "' and '" +
-                         robot.tip_link() + "'; joint logs have " + std::to_string(kLogJoints));
-  }
-}
-
-// Filter, cluster and FK on a merged session; counts.raw_* and the merge counts are set by the
-// caller.
-SessionPoses PosesFromMerged(const MergedLog& merged, const RobotModel& r1, const RobotModel& r2,
-                             const PipelineConfig& config, StageCounts counts) {
-  CheckJoints(r1);
-  CheckJoints(r2);
-  StationaryOptions stationary = config.stationary;
-  stationary.max_gap_s = config.merge.max_gap_s;
-  const StationaryResult dwells = FindDwells(merged, stationary);
-  const ClusterResult clusters = ClusterPoses(merged, dwells.dwells, config.clustering);
-
-  SessionPoses out;
-  out.counts = counts;
-  out.counts.merged = static_cast<int>(merged.size());
-  out.counts.stationary = dwells.stationary_samples;
-  out.counts.dwells = static_cast<int>(dwells.dwells.size());
-  out.counts.short_dwells = dwells.short_dwells;
-  out.counts.dwell_samples = dwells.dwell_samples;
-  out.counts.subsets = clusters.found;
-  out.counts.small_subsets = clusters.dropped_small;
-  out.counts.used = static_cast<int>(clusters.subsets.size());
-  out.subsets = clusters.subsets;
-  out.pairs.reserve(out.subsets.size());
-  for (const PoseSubset& s : out.subsets) out.pairs.push_back({r1.Fk(s.q1), r2.Fk(s.q2)});
-  SampleLabels& labels = out.labels;
-  labels.t = merged.t;
-  labels.stationary.assign(merged.size(), 0);
-  for (const Dwell& d : dwells.dwells) {
-    for (std::size_t i = d.begin; i < d.end; ++i) labels.stationary[i] = 1;
-  }
-  labels.pose = clusters.sample_subset;
-  return out;
-}
-
-// The index in `source` (strictly increasing) of each time of `merged`, a subsequence of it.
-std::vector<int> SourceIndices(const std::vector<double>& merged, const std::vector<double>& source) {
-  std::vector<int> index;
-  index.reserve(merged.size());
-  std::size_t j = 0;
-  for (const double t : merged) {
-    while (j < source.size() && source[j] < t) ++j;
-    index.push_back(j < source.size() && source[j] == t ? static_cast<int>(j) : -1);
-  }
-  return index;
-}
 
 // What to do when too few poses remain, from where the data were lost.
 std::string TooFewPosesMessage(const StageCounts& n, const PipelineConfig& config) {
@@ -95,8 +40,20 @@ std::string TooFewPosesMessage(const StageCounts& n, const PipelineConfig& confi
 constexpr const char* kDegenerateAdvice =
     "; rotate the coupled flanges about more than one axis, by tens of degrees, between poses";
 
-CalibrationReport Calibrate(SessionPoses poses, const RobotModel& r1, const RobotModel& r2,
-                            const PipelineConfig& config, Method method) {
+}  // namespace
+
+void CheckPipelineJoints(const RobotModel& robot) {
+  if (robot.dof() != kLogJoints) {
+    throw InputError(robot.source(), 0, "joint",
+                     "robot '" + robot.name() + "' has " + std::to_string(robot.dof()) +
+                         " moving joints between '" + robot.root_link() + "' and '" +
+                         robot.tip_link() + "'; joint logs have " + std::to_string(kLogJoints));
+  }
+}
+
+CalibrationReport CalibrateFromPoses(SessionPoses poses, const RobotModel& r1,
+                                     const RobotModel& r2, const PipelineConfig& config,
+                                     Method method) {
   CalibrationReport report;
   report.model = config.model;
   report.robot1 = r1;
@@ -124,42 +81,35 @@ CalibrationReport Calibrate(SessionPoses poses, const RobotModel& r1, const Robo
   return report;
 }
 
-}  // namespace
-
 SessionPoses ExtractPoses(const JointLog& log1, const JointLog& log2, const RobotModel& r1,
                           const RobotModel& r2, const PipelineConfig& config) {
-  const MergeResult merged = MergeLogs(log1, log2, config.merge);
-  StageCounts counts;
-  counts.raw_robot1 = static_cast<int>(log1.size());
-  counts.raw_robot2 = static_cast<int>(log2.size());
-  counts.dropped_gap = merged.dropped_gap;
-  counts.dropped_outside = merged.dropped_outside;
-  SessionPoses out = PosesFromMerged(merged.log, r1, r2, config, counts);
+  CheckPipelineJoints(r1);
+  CheckPipelineJoints(r2);
+  PoseExtractor extractor(config);
+  extractor.Advance(log1, log2, true);
   const JointLog& timeline = config.merge.timeline == MergeTimeline::kRobot1 ? log1 : log2;
-  out.labels.source_index = SourceIndices(out.labels.t, timeline.t);
-  return out;
+  return extractor.PosesWithLabels(r1, r2, extractor.merged(), &timeline);
 }
 
 SessionPoses ExtractPoses(const MergedLog& merged, const RobotModel& r1, const RobotModel& r2,
                           const PipelineConfig& config) {
-  StageCounts counts;
-  counts.raw_robot1 = counts.raw_robot2 = static_cast<int>(merged.size());
-  SessionPoses out = PosesFromMerged(merged, r1, r2, config, counts);
-  out.labels.source_index.resize(merged.size());
-  for (std::size_t i = 0; i < merged.size(); ++i) out.labels.source_index[i] = static_cast<int>(i);
-  return out;
+  CheckPipelineJoints(r1);
+  CheckPipelineJoints(r2);
+  PoseExtractor extractor(config);
+  extractor.Advance(merged, true);
+  return extractor.PosesWithLabels(r1, r2, merged, nullptr);
 }
 
 CalibrationReport RunCalibration(const JointLog& calib1, const JointLog& calib2,
                                  const RobotModel& r1, const RobotModel& r2,
                                  const PipelineConfig& config, Method method) {
-  return Calibrate(ExtractPoses(calib1, calib2, r1, r2, config), r1, r2, config, method);
+  return CalibrateFromPoses(ExtractPoses(calib1, calib2, r1, r2, config), r1, r2, config, method);
 }
 
 CalibrationReport RunCalibration(const MergedLog& calib, const RobotModel& r1,
                                  const RobotModel& r2, const PipelineConfig& config,
                                  Method method) {
-  return Calibrate(ExtractPoses(calib, r1, r2, config), r1, r2, config, method);
+  return CalibrateFromPoses(ExtractPoses(calib, r1, r2, config), r1, r2, config, method);
 }
 
 Evaluation Evaluate(const JointLog& eval1, const JointLog& eval2, const RobotModel& r1,

@@ -38,29 +38,43 @@ Vector12d Stack(const MergedLog& log, std::size_t i) {
 
 }  // namespace
 
-ClusterResult ClusterPoses(const MergedLog& log, const std::vector<Dwell>& dwells,
-                           const ClusterOptions& options) {
-  // 1. Within each dwell, a new subset starts whenever a sample leaves the current one's radius.
+// The subsets so far and the pieces (visits) they were built from.
+struct PoseClusterer::State {
+  ClusterOptions options;
+  std::vector<Accumulator> subsets;
+  struct Piece {
+    std::size_t begin, end;  // its samples: [begin, end) of the merged log
+    int subset;              // index into `subsets`
+  };
+  std::vector<Piece> pieces;
+};
+
+PoseClusterer::PoseClusterer(const ClusterOptions& options) : state_(std::make_unique<State>()) {
+  state_->options = options;
+}
+PoseClusterer::~PoseClusterer() = default;
+PoseClusterer::PoseClusterer(PoseClusterer&&) noexcept = default;
+PoseClusterer& PoseClusterer::operator=(PoseClusterer&&) noexcept = default;
+
+void PoseClusterer::AddDwell(const MergedLog& log, const Dwell& dwell) {
+  const ClusterOptions& options = state_->options;
+  // 1. Within the dwell, a new piece starts whenever a sample leaves the current one's radius.
   std::vector<Accumulator> pieces;
-  for (const Dwell& dwell : dwells) {
-    for (std::size_t i = dwell.begin; i < dwell.end; ++i) {
-      const Vector12d q = Stack(log, i);
-      if (i == dwell.begin || (q - pieces.back().Mean()).norm() > options.radius_rad) {
-        Accumulator piece;
-        piece.origin = q;
-        piece.t_first = log.t[i];
-        piece.begin = i;
-        pieces.push_back(piece);
-      }
-      pieces.back().Add(q);
-      pieces.back().end = i + 1;
+  for (std::size_t i = dwell.begin; i < dwell.end; ++i) {
+    const Vector12d q = Stack(log, i);
+    if (i == dwell.begin || (q - pieces.back().Mean()).norm() > options.radius_rad) {
+      Accumulator piece;
+      piece.origin = q;
+      piece.t_first = log.t[i];
+      piece.begin = i;
+      pieces.push_back(piece);
     }
+    pieces.back().Add(q);
+    pieces.back().end = i + 1;
   }
   // 2. Returns to an earlier pose: merge each piece into the nearest earlier subset within the
   // radius, if any.
-  std::vector<Accumulator> subsets;
-  std::vector<int> subset_of_piece;
-  subset_of_piece.reserve(pieces.size());
+  std::vector<Accumulator>& subsets = state_->subsets;
   for (const Accumulator& piece : pieces) {
     int nearest = -1;
     double nearest_distance = options.radius_rad;
@@ -75,20 +89,24 @@ ClusterResult ClusterPoses(const MergedLog& log, const std::vector<Dwell>& dwell
       }
     }
     if (nearest < 0) {
-      subset_of_piece.push_back(static_cast<int>(subsets.size()));
+      nearest = static_cast<int>(subsets.size());
       subsets.push_back(piece);
     } else {
-      subset_of_piece.push_back(nearest);
       subsets[nearest].Absorb(piece);
     }
+    state_->pieces.push_back({piece.begin, piece.end, nearest});
   }
+}
+
+ClusterResult PoseClusterer::Result(std::size_t samples) const {
+  const std::vector<Accumulator>& subsets = state_->subsets;
   // 3. Drop small subsets and average the rest.
   ClusterResult result;
   result.found = static_cast<int>(subsets.size());
   std::vector<int> kept_index(subsets.size(), -1);
   for (std::size_t k = 0; k < subsets.size(); ++k) {
     const Accumulator& s = subsets[k];
-    if (s.samples < options.min_samples) {
+    if (s.samples < state_->options.min_samples) {
       ++result.dropped_small;
       continue;
     }
@@ -103,12 +121,20 @@ ClusterResult ClusterPoses(const MergedLog& log, const std::vector<Dwell>& dwell
     result.subsets.push_back(pose);
   }
   // 4. Which kept subset every sample went into.
-  result.sample_subset.assign(log.size(), -1);
-  for (std::size_t p = 0; p < pieces.size(); ++p) {
-    const int subset = kept_index[subset_of_piece[p]];
-    for (std::size_t i = pieces[p].begin; i < pieces[p].end; ++i) result.sample_subset[i] = subset;
+  if (samples == 0) return result;
+  result.sample_subset.assign(samples, -1);
+  for (const State::Piece& p : state_->pieces) {
+    const int subset = kept_index[p.subset];
+    for (std::size_t i = p.begin; i < p.end; ++i) result.sample_subset[i] = subset;
   }
   return result;
+}
+
+ClusterResult ClusterPoses(const MergedLog& log, const std::vector<Dwell>& dwells,
+                           const ClusterOptions& options) {
+  PoseClusterer clusterer(options);
+  for (const Dwell& dwell : dwells) clusterer.AddDwell(log, dwell);
+  return clusterer.Result(log.size());
 }
 
 }  // namespace kinecal

@@ -17,28 +17,28 @@ using Vector12d = Eigen::Matrix<double, kJoints12, 1>;
 // front and leave at the back; when the anchor falls further behind, the sums are recomputed
 // from the window's first sample, which also drops the round-off of the subtractions. That
 // happens once per window length, so each sample is added and removed O(1) times on average:
-// O(n) for a whole log, whatever the window length (it was O(n x window)).
+// O(n) for a whole log, whatever the window length (it was O(n x window)). The log is passed to
+// every call: it may grow between calls (JointSpeedEstimator).
 class WindowSums {
  public:
-  explicit WindowSums(const MergedLog& log) : log_(log) {}
-
   // Makes the window [lo, hi), anchored at lo.
-  void Reset(std::size_t lo, std::size_t hi) {
+  void Reset(const MergedLog& log, std::size_t lo, std::size_t hi) {
     anchor_ = lo;
     count_ = 0;
     s_t_ = s_tt_ = 0.0;
     s_q_.setZero();
     s_tq_.setZero();
-    for (std::size_t j = lo; j < hi; ++j) Add(j, 1.0);
+    for (std::size_t j = lo; j < hi; ++j) Add(log, j, 1.0);
   }
   // Moves the window from [lo, hi) to [new_lo, new_hi) (new_lo >= lo, new_hi >= hi).
-  void Slide(std::size_t lo, std::size_t hi, std::size_t new_lo, std::size_t new_hi) {
+  void Slide(const MergedLog& log, std::size_t lo, std::size_t hi, std::size_t new_lo,
+             std::size_t new_hi) {
     if (new_lo >= hi || new_lo - anchor_ > new_hi - new_lo) {
-      Reset(new_lo, new_hi);
+      Reset(log, new_lo, new_hi);
       return;
     }
-    for (std::size_t j = hi; j < new_hi; ++j) Add(j, 1.0);
-    for (std::size_t j = lo; j < new_lo; ++j) Add(j, -1.0);
+    for (std::size_t j = hi; j < new_hi; ++j) Add(log, j, 1.0);
+    for (std::size_t j = lo; j < new_lo; ++j) Add(log, j, -1.0);
   }
 
   // Least-squares slope of each joint angle against time, sum(dt dq) / sum(dt^2) with dt, dq
@@ -51,10 +51,10 @@ class WindowSums {
   }
 
  private:
-  void Add(std::size_t j, double sign) {
-    const double dt = log_.t[j] - log_.t[anchor_];
+  void Add(const MergedLog& log, std::size_t j, double sign) {
+    const double dt = log.t[j] - log.t[anchor_];
     Vector12d dq;
-    dq << log_.q1[j] - log_.q1[anchor_], log_.q2[j] - log_.q2[anchor_];
+    dq << log.q1[j] - log.q1[anchor_], log.q2[j] - log.q2[anchor_];
     count_ += sign > 0 ? 1 : -1;
     s_t_ += sign * dt;
     s_tt_ += sign * dt * dt;
@@ -62,7 +62,6 @@ class WindowSums {
     s_tq_ += (sign * dt) * dq;
   }
 
-  const MergedLog& log_;
   std::size_t anchor_ = 0;
   long count_ = 0;
   double s_t_ = 0.0, s_tt_ = 0.0;
@@ -71,18 +70,39 @@ class WindowSums {
 
 }  // namespace
 
-std::vector<double> EstimateJointSpeed(const MergedLog& log, double window_s, double max_gap_s) {
+// The loop over samples i of EstimateJointSpeed, with its state kept between calls.
+struct JointSpeedEstimator::State {
+  double half = 0.0, max_gap_s = 0.0;
+  std::size_t i = 0;          // the next sample whose speed is computed
+  std::size_t seg_begin = 0;  // the samples [seg_begin, i] have no gap longer than max_gap_s
+  std::size_t lo = 0, hi = 0;  // window [lo, hi) of the previous sample, within its segment
+  WindowSums sums;
+};
+
+JointSpeedEstimator::JointSpeedEstimator(double window_s, double max_gap_s)
+    : state_(std::make_unique<State>()) {
+  state_->half = 0.5 * window_s;
+  state_->max_gap_s = max_gap_s;
+}
+JointSpeedEstimator::~JointSpeedEstimator() = default;
+JointSpeedEstimator::JointSpeedEstimator(JointSpeedEstimator&&) noexcept = default;
+JointSpeedEstimator& JointSpeedEstimator::operator=(JointSpeedEstimator&&) noexcept = default;
+
+std::size_t JointSpeedEstimator::done() const { return state_->i; }
+
+void JointSpeedEstimator::Advance(const MergedLog& log, bool complete, std::vector<double>* speed) {
+  State& s = *state_;
   const std::size_t n = log.size();
-  const double half = 0.5 * window_s;
-  std::vector<double> speed(n, std::numeric_limits<double>::infinity());
-  // The samples of segment [seg_begin, seg_end) have no gap longer than max_gap_s between them.
-  std::size_t seg_begin = 0;
-  std::size_t lo = 0, hi = 0;  // window [lo, hi) of sample i, within its segment
-  WindowSums sums(log);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t old_lo = lo, old_hi = hi;
+  const double half = s.half, max_gap_s = s.max_gap_s;
+  // Sample i's window ends at the first sample more than `half` after it (or at a gap): when
+  // the log already holds such a sample, later samples cannot change the window.
+  for (; s.i < n && (complete || log.t[n - 1] - log.t[s.i] > half); ++s.i) {
+    const std::size_t i = s.i;
+    const std::size_t old_lo = s.lo, old_hi = s.hi;
+    std::size_t& lo = s.lo;
+    std::size_t& hi = s.hi;
     if (i > 0 && log.t[i] - log.t[i - 1] > max_gap_s) {
-      seg_begin = i;
+      s.seg_begin = i;
       lo = hi = i;
     }
     if (hi < i) hi = i;
@@ -91,45 +111,61 @@ std::vector<double> EstimateJointSpeed(const MergedLog& log, double window_s, do
            (hi == i || log.t[hi] - log.t[hi - 1] <= max_gap_s)) {
       ++hi;
     }
-    if (lo < seg_begin) lo = seg_begin;
-    if (seg_begin == i || old_hi <= lo) {
-      sums.Reset(lo, hi);
+    if (lo < s.seg_begin) lo = s.seg_begin;
+    if (s.seg_begin == i || old_hi <= lo) {
+      s.sums.Reset(log, lo, hi);
     } else {
-      sums.Slide(old_lo, old_hi, lo, hi);
+      s.sums.Slide(log, old_lo, old_hi, lo, hi);
     }
-    if (hi - lo < kMinRegressionSamples) continue;
-    speed[i] = sums.Speed();
+    speed->push_back(hi - lo < kMinRegressionSamples ? std::numeric_limits<double>::infinity()
+                                                     : s.sums.Speed());
   }
+}
+
+std::vector<double> EstimateJointSpeed(const MergedLog& log, double window_s, double max_gap_s) {
+  std::vector<double> speed;
+  speed.reserve(log.size());
+  JointSpeedEstimator(window_s, max_gap_s).Advance(log, true, &speed);
   return speed;
+}
+
+DwellFinder::DwellFinder(const StationaryOptions& options)
+    : options_(options), speed_(options.velocity_window_s, options.max_gap_s) {}
+
+void DwellFinder::Close(const MergedLog& log, std::size_t end, StationaryResult* result) {
+  in_run_ = false;
+  result->stationary_samples += static_cast<int>(end - run_begin_);
+  const double duration = log.t[end - 1] - log.t[run_begin_];
+  if (!options_.enabled || duration >= options_.min_dwell_s) {
+    result->dwells.push_back({run_begin_, end});
+    result->dwell_samples += static_cast<int>(end - run_begin_);
+  } else {
+    ++result->short_dwells;
+  }
+}
+
+void DwellFinder::Advance(const MergedLog& log, bool complete, StationaryResult* result) {
+  // Without the filter every sample is stationary as soon as it is merged.
+  std::size_t final_end = log.size();
+  if (options_.enabled) {
+    speed_.Advance(log, complete, &speeds_);
+    final_end = speeds_.size();
+  }
+  for (; next_ < final_end; ++next_) {
+    const std::size_t i = next_;
+    const bool still = !options_.enabled || speeds_[i] < options_.max_speed_rad_s;
+    if (in_run_ && !(still && log.t[i] - log.t[i - 1] <= options_.max_gap_s)) Close(log, i, result);
+    if (still && !in_run_) {
+      in_run_ = true;
+      run_begin_ = i;
+    }
+  }
+  if (complete && in_run_) Close(log, next_, result);
 }
 
 StationaryResult FindDwells(const MergedLog& log, const StationaryOptions& options) {
   StationaryResult result;
-  const std::size_t n = log.size();
-  std::vector<bool> still(n, true);
-  if (options.enabled) {
-    const std::vector<double> speed =
-        EstimateJointSpeed(log, options.velocity_window_s, options.max_gap_s);
-    for (std::size_t i = 0; i < n; ++i) still[i] = speed[i] < options.max_speed_rad_s;
-  }
-  std::size_t i = 0;
-  while (i < n) {
-    if (!still[i]) {
-      ++i;
-      continue;
-    }
-    std::size_t end = i + 1;
-    while (end < n && still[end] && log.t[end] - log.t[end - 1] <= options.max_gap_s) ++end;
-    result.stationary_samples += static_cast<int>(end - i);
-    const double duration = log.t[end - 1] - log.t[i];
-    if (!options.enabled || duration >= options.min_dwell_s) {
-      result.dwells.push_back({i, end});
-      result.dwell_samples += static_cast<int>(end - i);
-    } else {
-      ++result.short_dwells;
-    }
-    i = end;
-  }
+  DwellFinder(options).Advance(log, true, &result);
   return result;
 }
 

@@ -132,5 +132,38 @@ TEST(PoseClusteringTest, SamplesOutsideTheDwellsAreUnlabelled) {
   for (std::size_t i = b.dwells[1].begin; i < b.dwells[1].end; ++i) EXPECT_EQ(r.sample_subset[i], 0);
 }
 
+// Dwells given one at a time, with the result looked at in between: the subsets so far, and at
+// the end exactly ClusterPoses's result.
+TEST(PoseClusteringTest, DwellsAddedOneAtATimeGiveTheBatchSubsets) {
+  Builder b;
+  b.AddDwell(kA, kB, 100);
+  b.AddDwell(kB, kA, 5);
+  b.AddDwell(kA, kB, 50);  // a return
+  b.AddDwell(kB, kB, 40);
+  b.AddDwell(kB, kA, 8);  // a return to the small one: now large enough
+  ClusterOptions options;
+  options.min_samples = 10;
+  const ClusterResult batch = ClusterPoses(b.log, b.dwells, options);
+  PoseClusterer clusterer(options);
+  const int kept_after[] = {1, 1, 1, 2, 3};
+  for (std::size_t d = 0; d < b.dwells.size(); ++d) {
+    clusterer.AddDwell(b.log, b.dwells[d]);
+    const ClusterResult so_far = clusterer.Result(0);
+    EXPECT_EQ(static_cast<int>(so_far.subsets.size()), kept_after[d]) << "after dwell " << d;
+    EXPECT_TRUE(so_far.sample_subset.empty());
+  }
+  const ClusterResult live = clusterer.Result(b.log.size());
+  ASSERT_EQ(live.subsets.size(), batch.subsets.size());
+  for (std::size_t k = 0; k < batch.subsets.size(); ++k) {
+    EXPECT_TRUE(live.subsets[k].q1 == batch.subsets[k].q1);
+    EXPECT_TRUE(live.subsets[k].q2 == batch.subsets[k].q2);
+    EXPECT_EQ(live.subsets[k].samples, batch.subsets[k].samples);
+    EXPECT_EQ(live.subsets[k].visits, batch.subsets[k].visits);
+  }
+  EXPECT_EQ(live.sample_subset, batch.sample_subset);
+  EXPECT_EQ(live.found, batch.found);
+  EXPECT_EQ(live.dropped_small, batch.dropped_small);
+}
+
 }  // namespace
 }  // namespace kinecal

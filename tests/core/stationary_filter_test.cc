@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -153,10 +154,15 @@ double Profile(double t) {
   return 0.5 * smooth(t - 1.0) + 0.5 * smooth(t - 2.5);
 }
 
+StationaryOptions MinDwell(double seconds) {
+  StationaryOptions options;
+  options.min_dwell_s = seconds;
+  return options;
+}
+
 TEST(StationaryFilterTest, FindsDwellsAndDropsShortOnes) {
   const MergedLog log = Log(5.0, Profile, 2e-5);
-  StationaryOptions options;
-  options.min_dwell_s = 0.8;
+  const StationaryOptions options = MinDwell(0.8);
   const StationaryResult r = FindDwells(log, options);
   ASSERT_EQ(r.dwells.size(), 2u);
   EXPECT_EQ(r.short_dwells, 1);
@@ -188,6 +194,69 @@ TEST(StationaryFilterTest, DisabledKeepsEverySample) {
   const StationaryResult r = FindDwells(log, options);
   ASSERT_EQ(r.dwells.size(), 1u);
   EXPECT_EQ(r.dwell_samples, static_cast<int>(log.size()));
+}
+
+// The first n samples of a log (what a live recording holds so far).
+MergedLog Prefix(const MergedLog& log, std::size_t n) {
+  MergedLog p;
+  p.t.assign(log.t.begin(), log.t.begin() + n);
+  p.q1.assign(log.q1.begin(), log.q1.begin() + n);
+  p.q2.assign(log.q2.begin(), log.q2.begin() + n);
+  return p;
+}
+
+// A log growing in steps of 1 .. 60 samples: the estimator gives each sample its speed once the
+// log extends half a window past it, and the speeds are bit-equal to the whole log's.
+TEST(StationaryFilterTest, SpeedsOfAGrowingLogAreFinalHalfAWindowOnAndEqualTheBatch) {
+  MergedLog log = Log(5.0, Profile, 1e-4);
+  for (std::size_t i = log.size() / 3; i < log.size(); ++i) log.t[i] += 0.2;  // and a gap
+  const double window = 0.2;
+  const std::vector<double> batch = EstimateJointSpeed(log, window, 0.05);
+  std::mt19937_64 rng(kSeed);
+  std::uniform_int_distribution<std::size_t> step(1, 60);
+  JointSpeedEstimator estimator(window, 0.05);
+  std::vector<double> speed;
+  for (std::size_t n = 0; n < log.size();) {
+    n = std::min(log.size(), n + step(rng));
+    const MergedLog so_far = Prefix(log, n);
+    estimator.Advance(so_far, false, &speed);
+    ASSERT_EQ(speed.size(), estimator.done());
+    // Every sample more than half a window before the last one is done; none after it.
+    for (std::size_t i = 0; i < n; ++i) {
+      EXPECT_EQ(i < speed.size(), so_far.t[n - 1] - so_far.t[i] > 0.5 * window) << i << " of " << n;
+    }
+  }
+  estimator.Advance(log, true, &speed);
+  ASSERT_EQ(speed.size(), batch.size());
+  for (std::size_t i = 0; i < batch.size(); ++i) ASSERT_EQ(speed[i], batch[i]) << "sample " << i;
+}
+
+TEST(StationaryFilterTest, DwellsOfAGrowingLogCloseWhenMotionFollowsAndEqualTheBatch) {
+  const MergedLog log = Log(5.0, Profile, 2e-5);
+  const StationaryOptions options = MinDwell(0.8);
+  const StationaryResult batch = FindDwells(log, options);
+  ASSERT_EQ(batch.dwells.size(), 2u);
+  DwellFinder finder(options);
+  StationaryResult live;
+  std::size_t n = 0;
+  // Up to 1.3 s the first dwell (0 ... ~1 s) has ended in motion whose speed is final.
+  for (; log.t[n] < 1.3; n += 7) finder.Advance(Prefix(log, n), false, &live);
+  ASSERT_EQ(live.dwells.size(), 1u);
+  EXPECT_EQ(live.dwells[0].begin, batch.dwells[0].begin);
+  EXPECT_EQ(live.dwells[0].end, batch.dwells[0].end);
+  // The last dwell runs to the end of the log: only the end of input closes it.
+  finder.Advance(log, false, &live);
+  EXPECT_EQ(live.dwells.size(), 1u);
+  EXPECT_EQ(live.short_dwells, batch.short_dwells);
+  finder.Advance(log, true, &live);
+  ASSERT_EQ(live.dwells.size(), batch.dwells.size());
+  for (std::size_t k = 0; k < batch.dwells.size(); ++k) {
+    EXPECT_EQ(live.dwells[k].begin, batch.dwells[k].begin);
+    EXPECT_EQ(live.dwells[k].end, batch.dwells[k].end);
+  }
+  EXPECT_EQ(live.stationary_samples, batch.stationary_samples);
+  EXPECT_EQ(live.dwell_samples, batch.dwell_samples);
+  EXPECT_EQ(finder.done(), log.size());
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -45,6 +46,31 @@ JointLog ParseRtdeLog(std::string_view text, const std::string& source_name);
 /// Reads and parses an RTDE-recorder log file (see ParseRtdeLog); also throws InputError if the
 /// file cannot be read.
 JointLog ReadRtdeLog(const std::string& path);
+
+namespace detail {
+class TableParser;
+}
+
+/// The line-by-line parser behind ParseRtdeLog, for a reader that gets a log in pieces
+/// (RtdeLogTail): lines are given in order, whole (without the '\n'), and are numbered from 1
+/// as ParseRtdeLog numbers them, with the same errors.
+class RtdeLineParser {
+ public:
+  explicit RtdeLineParser(const std::string& source_name);
+  ~RtdeLineParser();
+  RtdeLineParser(RtdeLineParser&&) noexcept;
+  RtdeLineParser& operator=(RtdeLineParser&&) noexcept;
+
+  /// The next line: the header (checked for the columns), a comment or blank line (skipped), or
+  /// a data row, appended to *rows. Throws InputError(source, line, column, what).
+  void Line(std::string_view line, JointLog* rows);
+  /// At the end of the log: throws InputError for a log without a header or data rows.
+  void Finish() const;
+  bool has_header() const;
+
+ private:
+  std::unique_ptr<detail::TableParser> parser_;
+};
 
 /// Parses a merged A_Raw log (columns t, q1_0..5, q2_0..5) held in memory. Errors as in
 /// ParseRtdeLog.

@@ -57,7 +57,11 @@ struct SessionPoses {
   std::vector<PosePair> pairs;
 };
 
-/// Runs merge, filter, clustering and forward kinematics on one session. Throws InputError if a
+/// Throws InputError (naming the URDF) unless `robot` has kLogJoints moving joints.
+void CheckPipelineJoints(const RobotModel& robot);
+
+/// Runs merge, filter, clustering and forward kinematics on one session (the loops of
+/// live_pipeline.h, once over the whole logs). Throws InputError if a
 /// robot model does not have kLogJoints joints (naming the URDF).
 SessionPoses ExtractPoses(const JointLog& log1, const JointLog& log2, const RobotModel& r1,
                           const RobotModel& r2, const PipelineConfig& config);
@@ -98,6 +102,13 @@ CalibrationReport RunCalibration(const JointLog& calib1, const JointLog& calib2,
 CalibrationReport RunCalibration(const MergedLog& calib, const RobotModel& r1,
                                  const RobotModel& r2, const PipelineConfig& config,
                                  Method method);
+
+/// The solve (and the model's estimate) on the poses of a session: what RunCalibration does
+/// after ExtractPoses, for poses that come from elsewhere (LivePipeline::Poses while following a
+/// recording). Too few poses or degenerate motion are reported in the result, not thrown.
+CalibrationReport CalibrateFromPoses(SessionPoses poses, const RobotModel& r1,
+                                     const RobotModel& r2, const PipelineConfig& config,
+                                     Method method);
 
 /// The evaluation of a calibration on a held-out session.
 struct Evaluation {

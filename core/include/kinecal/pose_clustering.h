@@ -2,6 +2,8 @@
 // (the paper's subsets of A_Filt, §3.1) and averaging each.
 #pragma once
 
+#include <cstddef>
+#include <memory>
 #include <vector>
 
 #include "kinecal/joint_log.h"
@@ -39,6 +41,28 @@ struct ClusterResult {
   /// Per merged sample (log.size() entries): the index into `subsets` of the subset the sample
   /// was averaged into; -1 for samples outside the dwells or in a dropped subset.
   std::vector<int> sample_subset;
+};
+
+/// ClusterPoses as a loop over dwells that arrive in time order (a live recording): each dwell's
+/// samples are grouped and merged into the subsets so far as ClusterPoses does, which is one
+/// AddDwell per dwell and then Result. The work per dwell is bounded by its samples times the
+/// subsets so far.
+class PoseClusterer {
+ public:
+  explicit PoseClusterer(const ClusterOptions& options);
+  ~PoseClusterer();
+  PoseClusterer(PoseClusterer&&) noexcept;
+  PoseClusterer& operator=(PoseClusterer&&) noexcept;
+
+  /// Adds a dwell of `log` (after every dwell added before).
+  void AddDwell(const MergedLog& log, const Dwell& dwell);
+  /// The subsets so far as ClusterPoses gives them. sample_subset has `samples` entries (the
+  /// merged log's length; 0: none, which costs nothing per sample).
+  ClusterResult Result(std::size_t samples) const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
 };
 
 /// Groups the samples of the dwells into subsets and averages each (mean of joint angles).

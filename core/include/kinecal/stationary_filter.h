@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 #include "kinecal/joint_log.h"
@@ -43,11 +44,60 @@ struct StationaryResult {
   int short_dwells = 0;
 };
 
+/// EstimateJointSpeed as a loop over a merged log that grows at its end (a live recording): each
+/// Advance computes the speeds that the samples so far determine. EstimateJointSpeed is one
+/// Advance over the whole log, so a log fed in pieces gets the very same numbers.
+class JointSpeedEstimator {
+ public:
+  JointSpeedEstimator(double window_s, double max_gap_s);
+  ~JointSpeedEstimator();
+  JointSpeedEstimator(JointSpeedEstimator&&) noexcept;
+  JointSpeedEstimator& operator=(JointSpeedEstimator&&) noexcept;
+
+  /// Appends to *speed (which holds the speeds of the samples before done()) the speed of each
+  /// following sample of `log` that is final: the log extends more than window_s / 2 past it
+  /// (so its window can gain no sample); with `complete` (no sample will follow) every sample.
+  /// `log` is the same log at every call, only grown at its end. The work is bounded by the new
+  /// samples plus a window.
+  void Advance(const MergedLog& log, bool complete, std::vector<double>* speed);
+  /// Samples whose speed is final.
+  std::size_t done() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
 /// The joint speed ||(theta1_dot, theta2_dot)||_2 [rad/s] at every merged sample, each joint's
 /// velocity being the slope of a least-squares line through the samples within
 /// +-window_s / 2 (not crossing a gap longer than max_gap_s). Samples whose window holds fewer
 /// than three samples get +infinity (never stationary).
 std::vector<double> EstimateJointSpeed(const MergedLog& log, double window_s, double max_gap_s);
+
+/// FindDwells as a loop over a merged log that grows at its end: a run of stationary samples is
+/// closed (kept as a dwell or counted as short) once a sample with a final speed that is not
+/// stationary, or a gap, follows it. FindDwells is one Advance over the whole log.
+class DwellFinder {
+ public:
+  explicit DwellFinder(const StationaryOptions& options);
+
+  /// Classifies the samples of `log` whose speed became final and appends the runs they close
+  /// to *result (dwells and counts); with `complete` also the run at the end of the log. `log`
+  /// is the same log at every call, only grown at its end.
+  void Advance(const MergedLog& log, bool complete, StationaryResult* result);
+  /// Samples classified so far (every one before is final).
+  std::size_t done() const { return next_; }
+
+ private:
+  void Close(const MergedLog& log, std::size_t end, StationaryResult* result);
+
+  StationaryOptions options_;
+  JointSpeedEstimator speed_;
+  std::vector<double> speeds_;  // of samples [0, speeds_.size())
+  std::size_t next_ = 0;        // the first sample not yet classified
+  bool in_run_ = false;         // samples [run_begin_, next_) are a stationary run still open
+  std::size_t run_begin_ = 0;
+};
 
 /// Finds the dwells (Eq. 13 plus the minimum dwell time).
 StationaryResult FindDwells(const MergedLog& log, const StationaryOptions& options);

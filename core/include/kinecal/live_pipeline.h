@@ -1,0 +1,100 @@
+// The pipeline's stages 1-4 (merge, stationary filter, subsets, averages) on logs that grow while
+// they are read: a live recording (`kinecal calibrate --follow`). Each stage is a loop that keeps
+// its state between calls and handles only what new samples made final, so that the cost of a
+// new piece of log is bounded by the piece (plus a velocity window), never the whole log. The
+// batch ExtractPoses runs the very same loops once over the whole logs: a log fed in pieces gives
+// bit-identical poses, counts and labels by construction.
+//
+// What is final when: a timeline sample's merge once the other robot's log extends past it; a
+// sample's speed once the merged log extends velocity_window_s / 2 past it; a dwell once a final
+// non-stationary sample (or a gap) follows it; a subset's samples once its dwell is final (a later
+// return may still add to it).
+#pragma once
+
+#include <cstddef>
+
+#include "kinecal/joint_log.h"
+#include "kinecal/log_merge.h"
+#include "kinecal/pipeline.h"
+#include "kinecal/pipeline_config.h"
+#include "kinecal/pose_clustering.h"
+#include "kinecal/robot_model.h"
+#include "kinecal/stationary_filter.h"
+
+namespace kinecal {
+
+/// Stages 1-4 over logs held by the caller, which only grow between calls. The one code path of
+/// ExtractPoses and LivePipeline.
+class PoseExtractor {
+ public:
+  explicit PoseExtractor(const PipelineConfig& config);
+
+  /// Two controllers' logs: merges what became final, then filters and groups it.
+  void Advance(const JointLog& log1, const JointLog& log2, bool complete);
+  /// One merged A_Raw log (no merge stage; the same log at every call).
+  void Advance(const MergedLog& merged, bool complete);
+
+  /// The poses so far (counts, averaged subsets and their forward kinematics; no labels): O(the
+  /// subsets), whatever the length of the logs.
+  SessionPoses Poses(const RobotModel& r1, const RobotModel& r2) const;
+  /// The same with every sample's labels (O(the samples)). `merged` is the log last given to
+  /// Advance(MergedLog) or merged(); `timeline` the timeline robot's log, or nullptr for an A_Raw
+  /// log (then the label's source index is the merged index).
+  SessionPoses PosesWithLabels(const RobotModel& r1, const RobotModel& r2, const MergedLog& merged,
+                               const JointLog* timeline) const;
+  /// The merged log so far (two-log form).
+  const MergedLog& merged() const { return merge_.log; }
+  /// Merged samples whose stationary label is final.
+  std::size_t classified() const { return dwells_.done(); }
+
+ private:
+  void Group(const MergedLog& merged, bool complete);
+
+  PipelineConfig config_;
+  LogMerger merger_;
+  MergeResult merge_;
+  DwellFinder dwells_;
+  StationaryResult stationary_;
+  std::size_t grouped_ = 0;  // dwells of stationary_ given to the clusterer
+  PoseClusterer clusterer_;
+  int raw1_ = 0, raw2_ = 0;
+  std::size_t merged_size_ = 0;
+};
+
+/// The pipeline on two RTDE logs fed in pieces as they are recorded. Rows are appended in time
+/// order per robot (as RtdeLogTail returns them); Poses() is then the state so far and Finish(),
+/// at the end of input, equals ExtractPoses on the complete logs.
+class LivePipeline {
+ public:
+  /// Throws InputError if a robot model does not have kLogJoints joints (as ExtractPoses).
+  LivePipeline(const RobotModel& r1, const RobotModel& r2, const PipelineConfig& config);
+
+  /// Appends rows of robot 1 / robot 2 (timestamps increasing, after the rows appended before;
+  /// std::invalid_argument otherwise) and processes what they made final.
+  void Append1(const JointLog& rows);
+  void Append2(const JointLog& rows);
+  void Append1(double t, const Vector6d& q);
+  void Append2(double t, const Vector6d& q);
+
+  /// The poses so far: counts, averaged subsets and their FK (no labels). O(the subsets).
+  SessionPoses Poses() const { return extractor_.Poses(r1_, r2_); }
+  /// Ends the input: the samples that waited for more data are decided as at the end of a log.
+  /// Returns ExtractPoses(log1, log2, r1, r2, config) of all rows appended, labels included.
+  /// Nothing may be appended afterwards.
+  SessionPoses Finish();
+  bool finished() const { return finished_; }
+
+  const JointLog& log1() const { return log1_; }
+  const JointLog& log2() const { return log2_; }
+
+ private:
+  void Add(double t, const Vector6d& q, int robot);
+
+  RobotModel r1_, r2_;
+  PipelineConfig config_;
+  JointLog log1_, log2_;
+  PoseExtractor extractor_;
+  bool finished_ = false;
+};
+
+}  // namespace kinecal

@@ -1,0 +1,142 @@
+#include "kinecal/live_pipeline.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace kinecal {
+namespace {
+
+StationaryOptions StationaryOf(const PipelineConfig& config) {
+  StationaryOptions stationary = config.stationary;
+  stationary.max_gap_s = config.merge.max_gap_s;
+  return stationary;
+}
+
+// The index in `source` (strictly increasing) of each time of `merged`, a subsequence of it.
+std::vector<int> SourceIndices(const std::vector<double>& merged, const std::vector<double>& source) {
+  std::vector<int> index;
+  index.reserve(merged.size());
+  std::size_t j = 0;
+  for (const double t : merged) {
+    while (j < source.size() && source[j] < t) ++j;
+    index.push_back(j < source.size() && source[j] == t ? static_cast<int>(j) : -1);
+  }
+  return index;
+}
+
+}  // namespace
+
+PoseExtractor::PoseExtractor(const PipelineConfig& config)
+    : config_(config),
+      merger_(config.merge),
+      dwells_(StationaryOf(config)),
+      clusterer_(config.clustering) {}
+
+void PoseExtractor::Advance(const JointLog& log1, const JointLog& log2, bool complete) {
+  raw1_ = static_cast<int>(log1.size());
+  raw2_ = static_cast<int>(log2.size());
+  merger_.Advance(log1, log2, complete, &merge_);
+  Group(merge_.log, complete);
+}
+
+void PoseExtractor::Advance(const MergedLog& merged, bool complete) {
+  raw1_ = raw2_ = static_cast<int>(merged.size());
+  Group(merged, complete);
+}
+
+void PoseExtractor::Group(const MergedLog& merged, bool complete) {
+  merged_size_ = merged.size();
+  dwells_.Advance(merged, complete, &stationary_);
+  for (; grouped_ < stationary_.dwells.size(); ++grouped_) {
+    clusterer_.AddDwell(merged, stationary_.dwells[grouped_]);
+  }
+}
+
+SessionPoses PoseExtractor::Poses(const RobotModel& r1, const RobotModel& r2) const {
+  const ClusterResult clusters = clusterer_.Result(0);
+  SessionPoses out;
+  StageCounts& n = out.counts;
+  n.raw_robot1 = raw1_;
+  n.raw_robot2 = raw2_;
+  n.dropped_gap = merge_.dropped_gap;
+  n.dropped_outside = merge_.dropped_outside;
+  n.merged = static_cast<int>(merged_size_);
+  n.stationary = stationary_.stationary_samples;
+  n.dwells = static_cast<int>(stationary_.dwells.size());
+  n.short_dwells = stationary_.short_dwells;
+  n.dwell_samples = stationary_.dwell_samples;
+  n.subsets = clusters.found;
+  n.small_subsets = clusters.dropped_small;
+  n.used = static_cast<int>(clusters.subsets.size());
+  out.subsets = clusters.subsets;
+  out.pairs.reserve(out.subsets.size());
+  for (const PoseSubset& s : out.subsets) out.pairs.push_back({r1.Fk(s.q1), r2.Fk(s.q2)});
+  return out;
+}
+
+SessionPoses PoseExtractor::PosesWithLabels(const RobotModel& r1, const RobotModel& r2,
+                                            const MergedLog& merged,
+                                            const JointLog* timeline) const {
+  SessionPoses out = Poses(r1, r2);
+  SampleLabels& labels = out.labels;
+  labels.t = merged.t;
+  labels.stationary.assign(merged.size(), 0);
+  for (const Dwell& d : stationary_.dwells) {
+    for (std::size_t i = d.begin; i < d.end; ++i) labels.stationary[i] = 1;
+  }
+  labels.pose = clusterer_.Result(merged.size()).sample_subset;
+  if (timeline != nullptr) {
+    labels.source_index = SourceIndices(labels.t, timeline->t);
+  } else {
+    labels.source_index.resize(merged.size());
+    for (std::size_t i = 0; i < merged.size(); ++i) labels.source_index[i] = static_cast<int>(i);
+  }
+  return out;
+}
+
+LivePipeline::LivePipeline(const RobotModel& r1, const RobotModel& r2, const PipelineConfig& config)
+    : r1_(r1), r2_(r2), config_(config), extractor_(config) {
+  CheckPipelineJoints(r1_);
+  CheckPipelineJoints(r2_);
+}
+
+void LivePipeline::Add(double t, const Vector6d& q, int robot) {
+  if (finished_) throw std::logic_error("LivePipeline: rows appended after Finish()");
+  JointLog& log = robot == 1 ? log1_ : log2_;
+  if (log.size() > 0 && !(t > log.t.back())) {
+    throw std::invalid_argument("LivePipeline: robot " + std::to_string(robot) + "'s time " +
+                                std::to_string(t) + " is not after its previous row's " +
+                                std::to_string(log.t.back()));
+  }
+  log.t.push_back(t);
+  log.q.push_back(q);
+}
+
+void LivePipeline::Append1(const JointLog& rows) {
+  for (std::size_t i = 0; i < rows.size(); ++i) Add(rows.t[i], rows.q[i], 1);
+  extractor_.Advance(log1_, log2_, false);
+}
+
+void LivePipeline::Append2(const JointLog& rows) {
+  for (std::size_t i = 0; i < rows.size(); ++i) Add(rows.t[i], rows.q[i], 2);
+  extractor_.Advance(log1_, log2_, false);
+}
+
+void LivePipeline::Append1(double t, const Vector6d& q) {
+  Add(t, q, 1);
+  extractor_.Advance(log1_, log2_, false);
+}
+
+void LivePipeline::Append2(double t, const Vector6d& q) {
+  Add(t, q, 2);
+  extractor_.Advance(log1_, log2_, false);
+}
+
+SessionPoses LivePipeline::Finish() {
+  if (!finished_) extractor_.Advance(log1_, log2_, true);
+  finished_ = true;
+  const JointLog& timeline = config_.merge.timeline == MergeTimeline::kRobot1 ? log1_ : log2_;
+  return extractor_.PosesWithLabels(r1_, r2_, extractor_.merged(), &timeline);
+}
+
+}  // namespace kinecal
