@@ -1,4 +1,4 @@
-set(KINECAL_CLI_SOURCES main.cc common.cc cmd_solve.cc cmd_fk.cc cmd_calibrate.cc)
+set(KINECAL_CLI_SOURCES main.cc common.cc cmd_solve.cc cmd_fk.cc cmd_calibrate.cc calibrate_follow.cc)
 if(KINECAL_BUILD_SIM)
   list(APPEND KINECAL_CLI_SOURCES cmd_simulate.cc cmd_run.cc cmd_render.cc render_args.cc
        cmd_montecarlo.cc cmd_dataset.cc cmd_deviations.cc scenario_check.cc)

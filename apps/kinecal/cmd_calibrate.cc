@@ -2,17 +2,21 @@
 //   [--eval-log1 F --eval-log2 F | --eval-log MERGED] [--config FILE] [--method NAME]
 //   [--model rigid|kinematic] [--calibration1 F] [--calibration2 F] [--write-calibration DIR]
 //   [--out result.json]
+// kinecal calibrate --robot1 URDF --robot2 URDF --log1 F --log2 F --follow [--target-mm X]
+//   [--target-deg Y] [--poll-s S] [--idle-s S] [--out result.json]   (calibrate_follow.cc)
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
 
+#include "calibrate_follow.h"
 #include "commands.h"
 #include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
 #include "kinecal/kinematic_model.h"
 #include "kinecal/pipeline.h"
 #include "kinecal/result_json.h"
+#include "kinecal/uncertainty.h"
 
 namespace kinecal::cli {
 namespace {
@@ -58,6 +62,8 @@ RunFn AddCalibrateCommand(CLI::App& app) {
   struct Args {
     std::string robot1, robot2, log1, log2, log, eval_log1, eval_log2, eval_log, config, out;
     std::string method, model, calibration1, calibration2, write_calibration;
+    bool follow = false;
+    FollowOptions live;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
@@ -85,8 +91,28 @@ RunFn AddCalibrateCommand(CLI::App& app) {
                   "robot1.urdf, robot2.urdf (the URDFs with the corrected joint origins) into this "
                   "existing directory");
   sub->add_option("--out", args->out, "write the result as JSON to this file");
+  // Following a recording (calibrate_follow.cc; docs/pipeline.md).
+  sub->add_flag("--follow", args->follow,
+                "read --log1/--log2 as the recorder appends to them, print the predicted std "
+                "after every new pose, and stop when the target is met (exit 0), the logs stop "
+                "growing (--idle-s) or at Ctrl-C (exit 130), writing --out then");
+  args->live.target_mm = UncertaintyTarget().mm;
+  args->live.target_deg = UncertaintyTarget().deg;
+  CLI::Option* follow_options[] = {
+      sub->add_option("--target-mm", args->live.target_mm,
+                      "--follow: enough when the predicted std (rigid: of T_M1_M2; kinematic: "
+                      "of the relative flange pose) is at most this [mm]")
+          ->capture_default_str(),
+      sub->add_option("--target-deg", args->live.target_deg, "--follow: and at most this [deg]")
+          ->capture_default_str(),
+      sub->add_option("--poll-s", args->live.poll_s, "--follow: time between reads of the logs [s]")
+          ->capture_default_str(),
+      sub->add_option("--idle-s", args->live.idle_s,
+                      "--follow: the logs end when neither grew for this long [s] (0: never)")
+          ->capture_default_str(),
+  };
 
-  return [args]() {
+  return [args, follow_options]() {
     // Everything is read and checked before anything is computed or written.
     const Method method = MethodFromArg(args->method);
     PipelineConfig config =
@@ -105,8 +131,33 @@ RunFn AddCalibrateCommand(CLI::App& app) {
       throw InputError("--write-calibration", 0, "",
                        "not an existing directory: '" + args->write_calibration + "'");
     }
+    for (const CLI::Option* o : follow_options) {
+      if (!args->follow && o->count() > 0) {
+        throw InputError(o->get_name(), 0, "", "only with --follow");
+      }
+    }
+    if (args->follow) {
+      auto refuse = [](const std::string& why) { throw InputError("--follow", 0, "", why); };
+      if (!args->log.empty()) refuse("reads two RTDE logs (--log1, --log2), not a merged --log");
+      if (!args->eval_log1.empty() || !args->eval_log.empty()) {
+        refuse("has no evaluation session: run calibrate with --eval-log1/--eval-log2 on the "
+               "finished logs");
+      }
+      if (!args->write_calibration.empty()) {
+        refuse("does not write calibrations: run calibrate with --write-calibration on the "
+               "finished logs");
+      }
+      if (args->log1.empty()) refuse("needs the logs being recorded: --log1 F --log2 F");
+      CheckFollowOptions(args->live);
+    }
     const RobotModel r1 = LoadRobot(args->robot1, config.robot1_calibration);
     const RobotModel r2 = LoadRobot(args->robot2, config.robot2_calibration);
+    if (args->follow) {
+      args->live.log1 = args->log1;
+      args->live.log2 = args->log2;
+      args->live.out = args->out;
+      return RunCalibrateFollow(args->live, r1, r2, config, method);
+    }
     const SessionLogs calib = ReadSession(args->log1, args->log2, args->log, "calibration session");
     if (calib.empty()) {
       throw InputError("--log1", 0, "", "give the calibration session: --log1 F --log2 F, or --log F");

@@ -42,7 +42,8 @@ void RtdeLogTail::ReadNew(JointLog* rows) {
   if (renamed || static_cast<std::uint64_t>(opened.st_size) < offset_) {
     throw InputError(path_, 0, "", kNotAppendOnly);
   }
-  std::vector<char> buffer(kReadBytes);
+  std::vector<char>& buffer = buffer_;
+  buffer.resize(kReadBytes);
   while (true) {
     const ssize_t n = ::pread(fd_, buffer.data(), buffer.size(), static_cast<off_t>(offset_));
     if (n < 0) {

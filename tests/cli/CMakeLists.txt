@@ -4,6 +4,8 @@ target_compile_definitions(cli_solve_test PRIVATE KINECAL_VERSION="${PROJECT_VER
 add_dependencies(cli_solve_test kinecal)
 kinecal_test(cli_calibrate_test cli_calibrate_test.cc LIBS kinecal_synthetic)
 add_dependencies(cli_calibrate_test kinecal)
+kinecal_test(cli_calibrate_follow_test cli_calibrate_follow_test.cc LIBS kinecal_synthetic)
+add_dependencies(cli_calibrate_follow_test kinecal)
 if(KINECAL_BUILD_SIM)
   foreach(name cli_simulate_test cli_run_test cli_deviations_test)
     kinecal_test(${name} ${name}.cc LABELS sim)

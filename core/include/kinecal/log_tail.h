@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "kinecal/joint_log.h"
 
@@ -43,6 +44,7 @@ class RtdeLogTail {
   int fd_ = -1;
   std::uint64_t offset_ = 0;
   std::string partial_;  // the bytes after the last newline read
+  std::vector<char> buffer_;
   RtdeLineParser parser_;
   std::size_t rows_ = 0;
 };

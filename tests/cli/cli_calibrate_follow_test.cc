@@ -1,0 +1,322 @@
+// End-to-end tests of `kinecal calibrate --follow`: a writer appends a session's two RTDE logs
+// at an accelerated 125 Hz pace while kinecal follows them.
+#include <gtest/gtest.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cli_testing.h"
+#include "kinecal/pipeline_config.h"
+#include "kinecal_testing.h"
+#include "synthetic_cell.h"
+#include "synthetic_session.h"
+
+namespace kinecal {
+namespace {
+
+constexpr std::uint64_t kSeed = 1601;
+// The writer appends this many rows' worth of bytes per robot every kWriterPeriod: 25 rows per
+// 10 ms is 20 times the recorder's 125 Hz.
+constexpr std::size_t kRowsPerWrite = 25;
+constexpr std::chrono::milliseconds kWriterPeriod{10};
+
+std::string Ur10Urdf() { return testing::SourcePath("models/ur10/ur10.urdf"); }
+std::string Robots() { return " --robot1 " + Ur10Urdf() + " --robot2 " + Ur10Urdf(); }
+
+struct Texts {
+  std::string log1, log2;
+};
+
+const Texts& SessionTexts() {
+  static const Texts texts = [] {
+    const RobotModel ur10 = RobotModel::FromUrdfFile(Ur10Urdf());
+    testing::SessionSpec spec;
+    spec.seed = kSeed;
+    const testing::SyntheticSession s =
+        testing::MakeSession(ur10, ur10, {testing::TrueT_M1_M2(), testing::TrueT_E1_E2()}, spec);
+    return Texts{testing::ToRtdeText(s.log1), testing::ToRtdeText(s.log2, true)};
+  }();
+  return texts;
+}
+
+void WriteWhole(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+nlohmann::json ReadJson(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+// Appends both texts to their (existing, empty) files in pieces that end anywhere in a line,
+// at the pace above, until done or `stop_at` bytes of log 1 were written (then it stops).
+class Writer {
+ public:
+  Writer(const std::string& path1, const std::string& path2, std::size_t stop_at = 0)
+      : thread_([=] { Run(path1, path2, stop_at); }) {}
+  ~Writer() { Join(); }
+  void Join() {
+    if (thread_.joinable()) thread_.join();
+  }
+  bool done() const { return done_.load(); }
+
+ private:
+  void Run(const std::string& path1, const std::string& path2, std::size_t stop_at) {
+    const Texts& t = SessionTexts();
+    std::ofstream out1(path1, std::ios::app | std::ios::binary);
+    std::ofstream out2(path2, std::ios::app | std::ios::binary);
+    const std::size_t row = t.log1.size() / std::count(t.log1.begin(), t.log1.end(), '\n');
+    // A piece that is not a whole number of rows: the last line of most writes is partial.
+    const std::size_t piece = kRowsPerWrite * row + row / 3;
+    std::size_t at1 = 0, at2 = 0;
+    while ((at1 < t.log1.size() || at2 < t.log2.size()) && (stop_at == 0 || at1 < stop_at)) {
+      const std::size_t n1 = std::min(piece, t.log1.size() - at1);
+      out1.write(t.log1.data() + at1, static_cast<std::streamsize>(n1)).flush();
+      at1 += n1;
+      const std::size_t n2 = std::min(piece, t.log2.size() - at2);
+      out2.write(t.log2.data() + at2, static_cast<std::streamsize>(n2)).flush();
+      at2 += n2;
+      std::this_thread::sleep_for(kWriterPeriod);
+    }
+    done_.store(true);
+  }
+
+  std::atomic<bool> done_{false};
+  std::thread thread_;
+};
+
+// Two empty log files for a writer; returns " --log1 A --log2 B".
+std::string EmptyLogs(const std::string& stem, std::string* path1, std::string* path2) {
+  *path1 = testing::Tmp(stem + "_robot1.txt");
+  *path2 = testing::Tmp(stem + "_robot2.csv");
+  WriteWhole(*path1, "");
+  WriteWhole(*path2, "");
+  return " --log1 " + *path1 + " --log2 " + *path2;
+}
+
+// kinecal started with fork/exec (so that the test can signal it), its output read as it comes.
+class Child {
+ public:
+  explicit Child(const std::string& args) {
+    int fds[2];
+    EXPECT_EQ(::pipe(fds), 0);
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::dup2(fds[1], STDOUT_FILENO);
+      ::dup2(fds[1], STDERR_FILENO);
+      ::close(fds[0]);
+      ::close(fds[1]);
+      const std::string cmd = "exec " + std::string(KINECAL_CLI) + " " + args;
+      ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    ::close(fds[1]);
+    fd_ = fds[0];
+  }
+  ~Child() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+
+  // Reads output until it contains `text` or `timeout` passes; returns whether it does.
+  bool ReadUntil(const std::string& text, std::chrono::seconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (output_.find(text) == std::string::npos) {
+      if (std::chrono::steady_clock::now() > end || !ReadSome(100)) return false;
+    }
+    return true;
+  }
+  // Reads to the end and returns the exit code (-1: not a normal exit).
+  int Wait() {
+    while (ReadSome(1000)) {
+    }
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  void Signal(int sig) { ::kill(pid_, sig); }
+  const std::string& output() const { return output_; }
+
+ private:
+  // False at the end of the output.
+  bool ReadSome(int timeout_ms) {
+    pollfd p{fd_, POLLIN, 0};
+    if (::poll(&p, 1, timeout_ms) <= 0) return true;  // nothing yet
+    char buf[4096];
+    const ssize_t n = ::read(fd_, buf, sizeof buf);
+    if (n <= 0) return false;
+    output_.append(buf, static_cast<std::size_t>(n));
+    return true;
+  }
+
+  pid_t pid_ = -1;
+  int fd_ = -1;
+  std::string output_;
+};
+
+// The predicted std [mm], [deg] of T_M1_M2 on every line "poses N: std T_M1_M2 X mm, Y deg; ...".
+std::vector<std::pair<double, double>> PrintedStds(const std::string& output) {
+  std::vector<std::pair<double, double>> stds;
+  const std::regex line(R"(poses \d+: std T_M1_M2 ([0-9.e+-]+) mm, ([0-9.e+-]+) deg)");
+  for (auto it = std::sregex_iterator(output.begin(), output.end(), line);
+       it != std::sregex_iterator(); ++it) {
+    stds.emplace_back(std::stod((*it)[1]), std::stod((*it)[2]));
+  }
+  return stds;
+}
+
+// The batch result on the complete files, and the followed result of the same files written
+// while kinecal reads them, with a target never met: the end of input is the idle time, exit 3,
+// and result.json is the batch's.
+TEST(CliCalibrateFollowTest, FollowingTheGrowingLogsToTheirEndGivesTheBatchResult) {
+  const Texts& t = SessionTexts();
+  WriteWhole(testing::Tmp("follow_whole1.txt"), t.log1);
+  WriteWhole(testing::Tmp("follow_whole2.csv"), t.log2);
+  const std::string batch_out = testing::Tmp("follow_batch.json");
+  const testing::RunResult batch = testing::RunCli(
+      "calibrate" + Robots() + " --log1 " + testing::Tmp("follow_whole1.txt") + " --log2 " +
+      testing::Tmp("follow_whole2.csv") + " --out " + batch_out);
+  ASSERT_EQ(batch.exit_code, 0) << batch.output;
+
+  std::string path1, path2;
+  const std::string logs = EmptyLogs("follow_end", &path1, &path2);
+  const std::string out = testing::Tmp("follow_end.json");
+  std::remove(out.c_str());
+  Writer writer(path1, path2);
+  const testing::RunResult r =
+      testing::RunCli("calibrate" + Robots() + logs +
+                      " --follow --target-mm 1e-9 --target-deg 1e-9 --poll-s 0.05 --idle-s 1 --out " + out);
+  writer.Join();
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("the logs ended before the target was met"), std::string::npos) << r.output;
+  // A line per new pose while the logs grew, with the predicted std.
+  const nlohmann::json b = ReadJson(batch_out);
+  const std::vector<std::pair<double, double>> stds = PrintedStds(r.output);
+  EXPECT_GE(stds.size(), 3u) << r.output;
+  EXPECT_NE(r.output.find("not yet"), std::string::npos) << r.output;
+  ASSERT_TRUE(testing::Exists(out)) << r.output;
+  const nlohmann::json f = ReadJson(out);
+  EXPECT_EQ(f, b) << "followed:\n" << f.dump(1) << "\nbatch:\n" << b.dump(1);
+  EXPECT_EQ(f["T_M1_M2"], b["T_M1_M2"]);
+  EXPECT_EQ(f["pipeline"]["used"], b["pipeline"]["used"]);
+}
+
+// A target that the first poses do not meet and later ones do: "not yet" lines, then "target
+// met", the result written, exit 0 before the logs end.
+TEST(CliCalibrateFollowTest, ATargetMetOnTheWayExitsZeroWithTheResultSoFar) {
+  // The stds the poses give, from a run to the end with a target never met.
+  std::string path1, path2;
+  std::string logs = EmptyLogs("follow_probe", &path1, &path2);
+  std::vector<std::pair<double, double>> stds;
+  {
+    Writer writer(path1, path2);
+    const testing::RunResult probe = testing::RunCli(
+        "calibrate" + Robots() + logs + " --follow --target-mm 1e-9 --target-deg 1e-9 --poll-s 0.05 --idle-s 1");
+    ASSERT_EQ(probe.exit_code, 3) << probe.output;
+    stds = PrintedStds(probe.output);
+  }
+  ASSERT_GE(stds.size(), 3u);
+  double deg = 0;
+  for (const auto& s : stds) deg = std::max(deg, s.second);
+  // Between the first and the best translation std: not met at first, met before the end.
+  double best_mm = stds.front().first;
+  for (const auto& s : stds) best_mm = std::min(best_mm, s.first);
+  ASSERT_GT(stds.front().first, best_mm) << "more poses did not make T_M1_M2 better determined";
+  const double target_mm = 0.5 * (stds.front().first + best_mm);
+
+  logs = EmptyLogs("follow_met", &path1, &path2);
+  const std::string out = testing::Tmp("follow_met.json");
+  std::remove(out.c_str());
+  Writer writer(path1, path2);
+  const testing::RunResult r = testing::RunCli(
+      "calibrate" + Robots() + logs + " --follow --poll-s 0.05 --target-mm " +
+      std::to_string(target_mm) + " --target-deg " + std::to_string(2 * deg) + " --out " + out);
+  writer.Join();
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("target met with"), std::string::npos) << r.output;
+  const std::vector<std::pair<double, double>> seen = PrintedStds(r.output);
+  ASSERT_GE(seen.size(), 2u) << r.output;
+  EXPECT_GT(seen.front().first, target_mm);
+  EXPECT_LE(seen.back().first, target_mm);
+  EXPECT_NE(r.output.find(": not yet"), std::string::npos) << r.output;
+  ASSERT_TRUE(testing::Exists(out)) << r.output;
+  const nlohmann::json j = ReadJson(out);
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_LT(j["pipeline"]["raw_robot1"].get<int>(),
+            std::count(SessionTexts().log1.begin(), SessionTexts().log1.end(), '\n') - 1)
+      << "it stopped before the end of the log";
+}
+
+// Ctrl-C: the result so far is written, exit 130.
+TEST(CliCalibrateFollowTest, SigintWritesTheResultSoFarAndExits130) {
+  std::string path1, path2;
+  const std::string logs = EmptyLogs("follow_sigint", &path1, &path2);
+  const std::string out = testing::Tmp("follow_sigint.json");
+  std::remove(out.c_str());
+  // The writer stops half way: the recording goes on, nothing ends the follow but Ctrl-C.
+  Writer writer(path1, path2, SessionTexts().log1.size() / 2);
+  Child child("calibrate" + Robots() + logs +
+              " --follow --target-mm 1e-9 --target-deg 1e-9 --poll-s 0.05 --out " + out);
+  // Once a line with a predicted std is out (at least solve.min_poses poses).
+  ASSERT_TRUE(child.ReadUntil("relative flange pose", std::chrono::seconds(60))) << child.output();
+  writer.Join();
+  EXPECT_FALSE(testing::Exists(out));
+  child.Signal(SIGINT);
+  EXPECT_EQ(child.Wait(), 130) << child.output();
+  EXPECT_NE(child.output().find("interrupted: poses "), std::string::npos) << child.output();
+  ASSERT_TRUE(testing::Exists(out)) << child.output();
+  const nlohmann::json j = ReadJson(out);
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_GE(j["pipeline"]["used"].get<int>(), kDefaultMinPoses);
+}
+
+TEST(CliCalibrateFollowTest, FollowOptionsAreCheckedAndConflictsAreExitTwo) {
+  std::string path1, path2;
+  const std::string logs = EmptyLogs("follow_bad", &path1, &path2);
+  const struct {
+    std::string args, expected;
+  } cases[] = {
+      {logs + " --follow --poll-s 0", "--poll-s: must be a number > 0"},
+      {logs + " --follow --idle-s -1", "--idle-s: must be a number >= 0"},
+      {logs + " --follow --target-mm -0.1", "--target-mm: must be a number > 0"},
+      {logs + " --target-mm 0.1", "--target-mm: only with --follow"},
+      {" --log " + path1 + " --follow", "--follow: reads two RTDE logs"},
+      {logs + " --eval-log1 " + path1 + " --eval-log2 " + path2 + " --follow",
+       "--follow: has no evaluation session"},
+      {" --follow", "--follow: needs the logs being recorded"},
+      {" --log1 " + testing::Tmp("follow_absent.txt") + " --log2 " + path2 + " --follow",
+       "follow_absent.txt: cannot open"},
+  };
+  for (const auto& c : cases) {
+    const testing::RunResult r = testing::RunCli("calibrate" + Robots() + c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.args << "\n" << r.output;
+  }
+  // A log that goes bad while followed: its line, exit 2, no result.
+  const std::string out = testing::Tmp("follow_bad.json");
+  std::remove(out.c_str());
+  const std::string& log1 = SessionTexts().log1;
+  const std::string head1 = log1.substr(0, log1.find('\n', 2000) + 1);
+  const std::string& log2 = SessionTexts().log2;
+  WriteWhole(path1, head1 + "1e9 0 0 x\n");
+  WriteWhole(path2, log2.substr(0, log2.find('\n', 2000) + 1));
+  const testing::RunResult r = testing::RunCli("calibrate" + Robots() + logs +
+                                               " --follow --idle-s 0.2 --poll-s 0.05 --out " + out);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  const long bad_line = std::count(head1.begin(), head1.end(), '\n') + 1;
+  EXPECT_NE(r.output.find(path1 + ":" + std::to_string(bad_line) + ": field 'target_q_3': short row"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(testing::Exists(out));
+}
+
+}  // namespace
+}  // namespace kinecal
