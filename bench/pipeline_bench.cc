@@ -6,15 +6,23 @@
 // samples_per_s stays flat while the cost grows linearly with the samples.
 //
 //   taskset -c 0 build/bench/pipeline_bench --benchmark_repetitions=3
+// Following a recording: one pose appended to a live pipeline holding 30 minutes, beside the
+// batch pipeline on those 30 minutes:
+//   taskset -c 0 build/bench/pipeline_bench --benchmark_filter='Live|30Minutes'
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "kinecal/atomic_file.h"
+#include "kinecal/live_pipeline.h"
 #include "kinecal/pipeline.h"
 #include "synthetic_cell.h"
 #include "synthetic_session.h"
@@ -102,6 +110,114 @@ void BM_ParseBothLogs(benchmark::State& state) {
   }
   ReportSampleRate(state, static_cast<double>(samples));
 }
+
+// --- Following a live recording (kinecal calibrate --follow) ---
+// A 30-minute 125 Hz session (225 000 samples per robot) is held by a LivePipeline; one
+// iteration appends the next pose's worth of both logs (a 2 s dwell and a 1 s move: 375 rows
+// per robot) and asks for the poses, as the follow loop does after every poll. Beside it, the
+// batch ExtractPoses of the same 30-minute logs (in memory, no parsing): what re-running the
+// pipeline from scratch after every pose would cost instead.
+constexpr double kLiveSessionSeconds = 1800.0;
+// Poses after the first 30 minutes that iterations append before the pipeline is rebuilt.
+constexpr double kLiveExtraSeconds = 600.0;
+
+const kt::SyntheticSession& LiveSession() {
+  static const kt::SyntheticSession session = [] {
+    kt::SessionSpec spec;
+    spec.noise_rad = 1e-4;
+    spec.seed = kSeed;
+    spec.distinct_poses =
+        static_cast<int>((kLiveSessionSeconds + kLiveExtraSeconds + spec.move_s) /
+                         (spec.dwell_s + spec.move_s)) -
+        spec.returns;
+    return kt::MakeSession(Ur10(), Ur10(), {kt::TrueT_M1_M2(), kt::TrueT_E1_E2()}, spec);
+  }();
+  return session;
+}
+
+// Rows [begin, end) of a log.
+JointLog Rows(const JointLog& log, std::size_t begin, std::size_t end) {
+  JointLog rows;
+  rows.t.assign(log.t.begin() + begin, log.t.begin() + end);
+  rows.q.assign(log.q.begin() + begin, log.q.begin() + end);
+  return rows;
+}
+
+// The first row of `log` at or after time t.
+std::size_t RowAt(const JointLog& log, double t) {
+  return static_cast<std::size_t>(std::lower_bound(log.t.begin(), log.t.end(), t) - log.t.begin());
+}
+
+// The session's first `seconds`.
+JointLog Head(const JointLog& log, double seconds = kLiveSessionSeconds) {
+  return Rows(log, 0, RowAt(log, seconds));
+}
+
+// Args: 1: and Poses() (counts, averages, FK of new poses) after it, as the follow loop; 0: the
+// appends alone. Then the minutes the pipeline holds (30; 5 shows that the cost does not grow
+// with what is held).
+void BM_LiveAppendOnePose(benchmark::State& state) {
+  const bool with_poses = state.range(0) != 0;
+  const double held_s = 60.0 * static_cast<double>(state.range(1));
+  const kt::SyntheticSession& s = LiveSession();
+  const kt::SessionSpec spec;
+  const double pose_s = spec.dwell_s + spec.move_s;
+  const PipelineConfig config;
+  // Each pose's rows, after the first 30 minutes.
+  std::vector<std::pair<JointLog, JointLog>> poses;
+  for (double t = held_s; t + pose_s <= held_s + kLiveExtraSeconds; t += pose_s) {
+    poses.emplace_back(Rows(s.log1, RowAt(s.log1, t), RowAt(s.log1, t + pose_s)),
+                       Rows(s.log2, RowAt(s.log2, t), RowAt(s.log2, t + pose_s)));
+  }
+  const JointLog head1 = Head(s.log1, held_s), head2 = Head(s.log2, held_s);
+  auto fresh = [&] {
+    auto live = std::make_unique<LivePipeline>(Ur10(), Ur10(), config);
+    live->Append1(head1);
+    live->Append2(head2);
+    return live;
+  };
+  std::unique_ptr<LivePipeline> live = fresh();
+  const int held = live->Poses().counts.used;
+  std::size_t next = 0;
+  std::size_t rows = 0;
+  for (auto _ : state) {
+    if (next == poses.size()) {  // every later pose appended: start again from held_s
+      state.PauseTiming();
+      live = fresh();
+      next = 0;
+      state.ResumeTiming();
+    }
+    live->Append1(poses[next].first);
+    live->Append2(poses[next].second);
+    if (with_poses) {
+      const SessionPoses p = live->Poses();
+      benchmark::DoNotOptimize(p.pairs.data());
+    }
+    rows += poses[next].first.size() + poses[next].second.size();
+    ++next;
+  }
+  state.counters["held_samples1"] = static_cast<double>(head1.size());
+  state.counters["held_poses"] = held;
+  state.counters["rows_per_pose"] =
+      static_cast<double>(rows) / static_cast<double>(state.iterations());
+}
+
+void BM_BatchExtractPoses30Minutes(benchmark::State& state) {
+  const kt::SyntheticSession& s = LiveSession();
+  const JointLog head1 = Head(s.log1), head2 = Head(s.log2);
+  const PipelineConfig config;
+  int used = 0;
+  for (auto _ : state) {
+    const SessionPoses p = ExtractPoses(head1, head2, Ur10(), Ur10(), config);
+    used = p.counts.used;
+    benchmark::DoNotOptimize(p.pairs.data());
+  }
+  state.counters["samples1"] = static_cast<double>(head1.size());
+  state.counters["poses"] = used;
+}
+
+BENCHMARK(BM_LiveAppendOnePose)->Args({1, 30})->Args({0, 30})->Args({1, 5})->Args({0, 5})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BatchExtractPoses30Minutes)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_CAPTURE(BM_Pipeline, refined, Method::kRefined)
     ->Arg(125)->Arg(500)->Arg(2000)->Unit(benchmark::kMillisecond);

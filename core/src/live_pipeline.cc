@@ -26,11 +26,17 @@ std::vector<int> SourceIndices(const std::vector<double>& merged, const std::vec
 
 }  // namespace
 
-PoseExtractor::PoseExtractor(const PipelineConfig& config)
-    : config_(config),
+PoseExtractor::PoseExtractor(const RobotModel& r1, const RobotModel& r2,
+                             const PipelineConfig& config)
+    : r1_(r1),
+      r2_(r2),
+      config_(config),
       merger_(config.merge),
       dwells_(StationaryOf(config)),
-      clusterer_(config.clustering) {}
+      clusterer_(config.clustering) {
+  CheckPipelineJoints(r1_);
+  CheckPipelineJoints(r2_);
+}
 
 void PoseExtractor::Advance(const JointLog& log1, const JointLog& log2, bool complete) {
   raw1_ = static_cast<int>(log1.size());
@@ -52,7 +58,7 @@ void PoseExtractor::Group(const MergedLog& merged, bool complete) {
   }
 }
 
-SessionPoses PoseExtractor::Poses(const RobotModel& r1, const RobotModel& r2) const {
+SessionPoses PoseExtractor::Poses() const {
   const ClusterResult clusters = clusterer_.Result(0);
   SessionPoses out;
   StageCounts& n = out.counts;
@@ -69,15 +75,24 @@ SessionPoses PoseExtractor::Poses(const RobotModel& r1, const RobotModel& r2) co
   n.small_subsets = clusters.dropped_small;
   n.used = static_cast<int>(clusters.subsets.size());
   out.subsets = clusters.subsets;
-  out.pairs.reserve(out.subsets.size());
-  for (const PoseSubset& s : out.subsets) out.pairs.push_back({r1.Fk(s.q1), r2.Fk(s.q2)});
+  // FK only of the subsets that are new or changed since the last call (a new dwell adds one or
+  // extends an earlier one): the same numbers, without recomputing hundreds of unchanged poses.
+  const std::size_t cached = fk_subsets_.size();
+  fk_subsets_.resize(out.subsets.size());
+  fk_pairs_.resize(out.subsets.size());
+  for (std::size_t k = 0; k < out.subsets.size(); ++k) {
+    const PoseSubset& s = out.subsets[k];
+    if (k < cached && fk_subsets_[k].q1 == s.q1 && fk_subsets_[k].q2 == s.q2) continue;
+    fk_subsets_[k] = s;
+    fk_pairs_[k] = {r1_.Fk(s.q1), r2_.Fk(s.q2)};
+  }
+  out.pairs = fk_pairs_;
   return out;
 }
 
-SessionPoses PoseExtractor::PosesWithLabels(const RobotModel& r1, const RobotModel& r2,
-                                            const MergedLog& merged,
+SessionPoses PoseExtractor::PosesWithLabels(const MergedLog& merged,
                                             const JointLog* timeline) const {
-  SessionPoses out = Poses(r1, r2);
+  SessionPoses out = Poses();
   SampleLabels& labels = out.labels;
   labels.t = merged.t;
   labels.stationary.assign(merged.size(), 0);
@@ -95,10 +110,7 @@ SessionPoses PoseExtractor::PosesWithLabels(const RobotModel& r1, const RobotMod
 }
 
 LivePipeline::LivePipeline(const RobotModel& r1, const RobotModel& r2, const PipelineConfig& config)
-    : r1_(r1), r2_(r2), config_(config), extractor_(config) {
-  CheckPipelineJoints(r1_);
-  CheckPipelineJoints(r2_);
-}
+    : config_(config), extractor_(r1, r2, config) {}
 
 void LivePipeline::Add(double t, const Vector6d& q, int robot) {
   if (finished_) throw std::logic_error("LivePipeline: rows appended after Finish()");
@@ -136,7 +148,7 @@ SessionPoses LivePipeline::Finish() {
   if (!finished_) extractor_.Advance(log1_, log2_, true);
   finished_ = true;
   const JointLog& timeline = config_.merge.timeline == MergeTimeline::kRobot1 ? log1_ : log2_;
-  return extractor_.PosesWithLabels(r1_, r2_, extractor_.merged(), &timeline);
+  return extractor_.PosesWithLabels(extractor_.merged(), &timeline);
 }
 
 }  // namespace kinecal

@@ -83,21 +83,17 @@ CalibrationReport CalibrateFromPoses(SessionPoses poses, const RobotModel& r1,
 
 SessionPoses ExtractPoses(const JointLog& log1, const JointLog& log2, const RobotModel& r1,
                           const RobotModel& r2, const PipelineConfig& config) {
-  CheckPipelineJoints(r1);
-  CheckPipelineJoints(r2);
-  PoseExtractor extractor(config);
+  PoseExtractor extractor(r1, r2, config);
   extractor.Advance(log1, log2, true);
   const JointLog& timeline = config.merge.timeline == MergeTimeline::kRobot1 ? log1 : log2;
-  return extractor.PosesWithLabels(r1, r2, extractor.merged(), &timeline);
+  return extractor.PosesWithLabels(extractor.merged(), &timeline);
 }
 
 SessionPoses ExtractPoses(const MergedLog& merged, const RobotModel& r1, const RobotModel& r2,
                           const PipelineConfig& config) {
-  CheckPipelineJoints(r1);
-  CheckPipelineJoints(r2);
-  PoseExtractor extractor(config);
+  PoseExtractor extractor(r1, r2, config);
   extractor.Advance(merged, true);
-  return extractor.PosesWithLabels(r1, r2, merged, nullptr);
+  return extractor.PosesWithLabels(merged, nullptr);
 }
 
 CalibrationReport RunCalibration(const JointLog& calib1, const JointLog& calib2,

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstddef>
+#include <vector>
 
 #include "kinecal/joint_log.h"
 #include "kinecal/log_merge.h"
@@ -27,7 +28,8 @@ namespace kinecal {
 /// ExtractPoses and LivePipeline.
 class PoseExtractor {
  public:
-  explicit PoseExtractor(const PipelineConfig& config);
+  /// Throws InputError if a robot model does not have kLogJoints joints (CheckPipelineJoints).
+  PoseExtractor(const RobotModel& r1, const RobotModel& r2, const PipelineConfig& config);
 
   /// Two controllers' logs: merges what became final, then filters and groups it.
   void Advance(const JointLog& log1, const JointLog& log2, bool complete);
@@ -35,13 +37,13 @@ class PoseExtractor {
   void Advance(const MergedLog& merged, bool complete);
 
   /// The poses so far (counts, averaged subsets and their forward kinematics; no labels): O(the
-  /// subsets), whatever the length of the logs.
-  SessionPoses Poses(const RobotModel& r1, const RobotModel& r2) const;
+  /// subsets), whatever the length of the logs; FK only for the subsets new or changed since the
+  /// previous call.
+  SessionPoses Poses() const;
   /// The same with every sample's labels (O(the samples)). `merged` is the log last given to
   /// Advance(MergedLog) or merged(); `timeline` the timeline robot's log, or nullptr for an A_Raw
   /// log (then the label's source index is the merged index).
-  SessionPoses PosesWithLabels(const RobotModel& r1, const RobotModel& r2, const MergedLog& merged,
-                               const JointLog* timeline) const;
+  SessionPoses PosesWithLabels(const MergedLog& merged, const JointLog* timeline) const;
   /// The merged log so far (two-log form).
   const MergedLog& merged() const { return merge_.log; }
   /// Merged samples whose stationary label is final.
@@ -50,6 +52,7 @@ class PoseExtractor {
  private:
   void Group(const MergedLog& merged, bool complete);
 
+  RobotModel r1_, r2_;
   PipelineConfig config_;
   LogMerger merger_;
   MergeResult merge_;
@@ -59,6 +62,9 @@ class PoseExtractor {
   PoseClusterer clusterer_;
   int raw1_ = 0, raw2_ = 0;
   std::size_t merged_size_ = 0;
+  // The subsets of the last Poses() call and their FK: a cache, so Poses() stays const.
+  mutable std::vector<PoseSubset> fk_subsets_;
+  mutable std::vector<PosePair> fk_pairs_;
 };
 
 /// The pipeline on two RTDE logs fed in pieces as they are recorded. Rows are appended in time
@@ -77,7 +83,7 @@ class LivePipeline {
   void Append2(double t, const Vector6d& q);
 
   /// The poses so far: counts, averaged subsets and their FK (no labels). O(the subsets).
-  SessionPoses Poses() const { return extractor_.Poses(r1_, r2_); }
+  SessionPoses Poses() const { return extractor_.Poses(); }
   /// Ends the input: the samples that waited for more data are decided as at the end of a log.
   /// Returns ExtractPoses(log1, log2, r1, r2, config) of all rows appended, labels included.
   /// Nothing may be appended afterwards.
@@ -90,7 +96,6 @@ class LivePipeline {
  private:
   void Add(double t, const Vector6d& q, int robot);
 
-  RobotModel r1_, r2_;
   PipelineConfig config_;
   JointLog log1_, log2_;
   PoseExtractor extractor_;
