@@ -8,7 +8,7 @@
 //   taskset -c 0 build/bench/pipeline_bench --benchmark_repetitions=3
 // Following a recording: one pose appended to a live pipeline holding 30 minutes, beside the
 // batch pipeline on those 30 minutes:
-//   taskset -c 0 build/bench/pipeline_bench --benchmark_filter='Live|30Minutes'
+//   taskset -c 0 build/bench/pipeline_bench --benchmark_filter='Live|30Minutes|Follow'
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -24,6 +24,7 @@
 #include "kinecal/atomic_file.h"
 #include "kinecal/live_pipeline.h"
 #include "kinecal/pipeline.h"
+#include "kinecal/uncertainty.h"
 #include "synthetic_cell.h"
 #include "synthetic_session.h"
 
@@ -216,8 +217,30 @@ void BM_BatchExtractPoses30Minutes(benchmark::State& state) {
   state.counters["poses"] = used;
 }
 
+// What the follow loop does after a new pose besides the pipeline: the solve (refined), the rigid
+// model's refit and the predicted uncertainty, on every pose of the 30 minutes (598).
+void BM_FollowSolveOnAllPoses(benchmark::State& state) {
+  const kt::SyntheticSession& s = LiveSession();
+  const PipelineConfig config;
+  const SessionPoses poses = ExtractPoses(Head(s.log1), Head(s.log2), Ur10(), Ur10(), config);
+  PredictedUncertainty u;
+  for (auto _ : state) {
+    const CalibrationReport report =
+        CalibrateFromPoses(poses, Ur10(), Ur10(), config, Method::kRefined);
+    if (!report.ok() || !report.estimate) {
+      state.SkipWithError(report.message().c_str());
+      return;
+    }
+    u = SummarizeUncertainty(*report.estimate, report.subsets, config.kinematic);
+    benchmark::DoNotOptimize(u);
+  }
+  state.counters["poses"] = poses.counts.used;
+  state.counters["std_mm"] = u.T_M1_M2_mm;
+}
+
 BENCHMARK(BM_LiveAppendOnePose)->Args({1, 30})->Args({0, 30})->Args({1, 5})->Args({0, 5})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BatchExtractPoses30Minutes)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FollowSolveOnAllPoses)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_CAPTURE(BM_Pipeline, refined, Method::kRefined)
     ->Arg(125)->Arg(500)->Arg(2000)->Unit(benchmark::kMillisecond);

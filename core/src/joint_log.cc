@@ -141,8 +141,6 @@ class TableParser {
     sink(row_.data());
   }
 
-  bool has_header() const { return !header_.empty(); }
-
   // Checks that the table had a header and at least one data row.
   void Finish() const {
     if (header_.empty()) throw InputError(source_, 0, "", "empty log: no header row");
@@ -264,8 +262,6 @@ void RtdeLineParser::Line(std::string_view line, JointLog* rows) {
 }
 
 void RtdeLineParser::Finish() const { parser_->Finish(); }
-
-bool RtdeLineParser::has_header() const { return parser_->has_header(); }
 
 JointLog ParseRtdeLog(std::string_view text, const std::string& source_name) {
   return LogFrom<JointLog>(source_name, RtdeColumns(), text.size(),

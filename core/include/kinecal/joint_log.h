@@ -66,7 +66,6 @@ class RtdeLineParser {
   void Line(std::string_view line, JointLog* rows);
   /// At the end of the log: throws InputError for a log without a header or data rows.
   void Finish() const;
-  bool has_header() const;
 
  private:
   std::unique_ptr<detail::TableParser> parser_;

@@ -46,8 +46,6 @@ class PoseExtractor {
   SessionPoses PosesWithLabels(const MergedLog& merged, const JointLog* timeline) const;
   /// The merged log so far (two-log form).
   const MergedLog& merged() const { return merge_.log; }
-  /// Merged samples whose stationary label is final.
-  std::size_t classified() const { return dwells_.done(); }
 
  private:
   void Group(const MergedLog& merged, bool complete);
