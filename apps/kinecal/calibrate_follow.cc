@@ -73,8 +73,8 @@ State Calibrate(SessionPoses poses, const RobotModel& r1, const RobotModel& r2,
   return s;
 }
 
-// "poses 12: std T_M1_M2 0.0812 mm, 0.00731 deg; relative flange pose 0.0104 mm, 0.00122 deg:
-// not yet"
+// "poses 12: std T_M1_M2 0.0812 mm, 0.00731 deg; relative flange pose 0.0104 mm, 0.00122 deg;
+// aligned 0.0210 mm, 0.00190 deg: not yet"
 std::string Line(const State& s) {
   const std::string poses = "poses " + std::to_string(s.report.counts.used) + ": ";
   if (!s.uncertainty.ok) {

@@ -18,6 +18,7 @@
 
 #include "cli_testing.h"
 #include "kinecal/pipeline_config.h"
+#include "kinecal/uncertainty.h"
 #include "kinecal_testing.h"
 #include "synthetic_cell.h"
 #include "synthetic_session.h"
@@ -230,7 +231,8 @@ TEST(CliCalibrateFollowTest, ATargetMetOnTheWayExitsZeroWithTheResultSoFar) {
   double best_mm = stds.front().first;
   for (const auto& s : stds) best_mm = std::min(best_mm, s.first);
   ASSERT_GT(stds.front().first, best_mm) << "more poses did not make T_M1_M2 better determined";
-  const double target_mm = 0.5 * (stds.front().first + best_mm);
+  // The target bounds the error: kErrorBoundFactor times the std must be within it.
+  const double target_mm = kErrorBoundFactor * 0.5 * (stds.front().first + best_mm);
 
   logs = EmptyLogs("follow_met", &path1, &path2);
   const std::string out = testing::Tmp("follow_met.json");
@@ -238,14 +240,15 @@ TEST(CliCalibrateFollowTest, ATargetMetOnTheWayExitsZeroWithTheResultSoFar) {
   Writer writer(path1, path2);
   const testing::RunResult r = testing::RunCli(
       "calibrate" + Robots() + logs + " --follow --poll-s 0.05 --target-mm " +
-      std::to_string(target_mm) + " --target-deg " + std::to_string(2 * deg) + " --out " + out);
+      std::to_string(target_mm) + " --target-deg " + std::to_string(2 * kErrorBoundFactor * deg) +
+      " --out " + out);
   writer.Join();
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("target met with"), std::string::npos) << r.output;
   const std::vector<std::pair<double, double>> seen = PrintedStds(r.output);
   ASSERT_GE(seen.size(), 2u) << r.output;
-  EXPECT_GT(seen.front().first, target_mm);
-  EXPECT_LE(seen.back().first, target_mm);
+  EXPECT_GT(kErrorBoundFactor * seen.front().first, target_mm);
+  EXPECT_LE(kErrorBoundFactor * seen.back().first, target_mm);
   EXPECT_NE(r.output.find(": not yet"), std::string::npos) << r.output;
   ASSERT_TRUE(testing::Exists(out)) << r.output;
   const nlohmann::json j = ReadJson(out);

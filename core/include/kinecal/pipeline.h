@@ -94,6 +94,12 @@ struct CalibrationReport {
   const Pose& T_E1_E2() const;
 };
 
+/// The calibration from a session's poses (ExtractPoses; the solve and the model's estimate),
+/// e.g. from the first poses of a session or LivePipeline::Poses while following a recording.
+/// RunCalibration is ExtractPoses then this.
+CalibrationReport CalibrateFromPoses(SessionPoses poses, const RobotModel& r1, const RobotModel& r2,
+                                     const PipelineConfig& config, Method method);
+
 /// Calibrates from one session: T_M1_M2 (base of robot 2 in base of robot 1) and T_E1_E2 (flange
 /// 2 in flange 1). Degenerate data is reported in the result, not thrown.
 CalibrationReport RunCalibration(const JointLog& calib1, const JointLog& calib2,
@@ -102,13 +108,6 @@ CalibrationReport RunCalibration(const JointLog& calib1, const JointLog& calib2,
 CalibrationReport RunCalibration(const MergedLog& calib, const RobotModel& r1,
                                  const RobotModel& r2, const PipelineConfig& config,
                                  Method method);
-
-/// The solve (and the model's estimate) on the poses of a session: what RunCalibration does
-/// after ExtractPoses, for poses that come from elsewhere (LivePipeline::Poses while following a
-/// recording). Too few poses or degenerate motion are reported in the result, not thrown.
-CalibrationReport CalibrateFromPoses(SessionPoses poses, const RobotModel& r1,
-                                     const RobotModel& r2, const PipelineConfig& config,
-                                     Method method);
 
 /// The evaluation of a calibration on a held-out session.
 struct Evaluation {
