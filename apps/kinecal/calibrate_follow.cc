@@ -7,6 +7,7 @@
 #include <iostream>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include "commands.h"
 #include "kinecal/atomic_file.h"
@@ -117,10 +118,11 @@ int RunCalibrateFollow(const FollowOptions& options, const RobotModel& r1, const
     live.Append1(tail1.Poll());
     live.Append2(tail2.Poll());
     if (tail1.bytes() + tail2.bytes() != bytes) grew = Clock::now();
-    const int used = live.Poses().counts.used;
+    SessionPoses poses = live.Poses();
+    const int used = poses.counts.used;
     if (used > reported) {
       reported = used;
-      const State s = Calibrate(live.Poses(), r1, r2, config, method, options);
+      const State s = Calibrate(std::move(poses), r1, r2, config, method, options);
       std::cout << Line(s) << std::endl;
       if (s.met) {
         std::cout << "target met with " << used << " poses\n";

@@ -174,40 +174,56 @@ std::vector<std::pair<double, double>> PrintedStds(const std::string& output) {
   return stds;
 }
 
+// `j` without its wall times (the kinematic model's summary has one), which no two runs share.
+nlohmann::json WithoutWallTimes(nlohmann::json j) {
+  if (j.is_object()) {
+    j.erase("wall_time_s");
+    for (auto& [key, value] : j.items()) value = WithoutWallTimes(value);
+  } else if (j.is_array()) {
+    for (auto& value : j) value = WithoutWallTimes(value);
+  }
+  return j;
+}
+
 // The batch result on the complete files, and the followed result of the same files written
 // while kinecal reads them, with a target never met: the end of input is the idle time, exit 3,
-// and result.json is the batch's.
+// and result.json is the batch's (apart from wall times), for both models.
 TEST(CliCalibrateFollowTest, FollowingTheGrowingLogsToTheirEndGivesTheBatchResult) {
   const Texts& t = SessionTexts();
   WriteWhole(testing::Tmp("follow_whole1.txt"), t.log1);
   WriteWhole(testing::Tmp("follow_whole2.csv"), t.log2);
-  const std::string batch_out = testing::Tmp("follow_batch.json");
-  const testing::RunResult batch = testing::RunCli(
-      "calibrate" + Robots() + " --log1 " + testing::Tmp("follow_whole1.txt") + " --log2 " +
-      testing::Tmp("follow_whole2.csv") + " --out " + batch_out);
-  ASSERT_EQ(batch.exit_code, 0) << batch.output;
+  for (const std::string model : {"rigid", "kinematic"}) {
+    SCOPED_TRACE(model);
+    const std::string batch_out = testing::Tmp("follow_batch_" + model + ".json");
+    const testing::RunResult batch = testing::RunCli(
+        "calibrate" + Robots() + " --model " + model + " --log1 " +
+        testing::Tmp("follow_whole1.txt") + " --log2 " + testing::Tmp("follow_whole2.csv") +
+        " --out " + batch_out);
+    ASSERT_EQ(batch.exit_code, 0) << batch.output;
 
-  std::string path1, path2;
-  const std::string logs = EmptyLogs("follow_end", &path1, &path2);
-  const std::string out = testing::Tmp("follow_end.json");
-  std::remove(out.c_str());
-  Writer writer(path1, path2);
-  const testing::RunResult r =
-      testing::RunCli("calibrate" + Robots() + logs +
-                      " --follow --target-mm 1e-9 --target-deg 1e-9 --poll-s 0.05 --idle-s 1 --out " + out);
-  writer.Join();
-  EXPECT_EQ(r.exit_code, 3) << r.output;
-  EXPECT_NE(r.output.find("the logs ended before the target was met"), std::string::npos) << r.output;
-  // A line per new pose while the logs grew, with the predicted std.
-  const nlohmann::json b = ReadJson(batch_out);
-  const std::vector<std::pair<double, double>> stds = PrintedStds(r.output);
-  EXPECT_GE(stds.size(), 3u) << r.output;
-  EXPECT_NE(r.output.find("not yet"), std::string::npos) << r.output;
-  ASSERT_TRUE(testing::Exists(out)) << r.output;
-  const nlohmann::json f = ReadJson(out);
-  EXPECT_EQ(f, b) << "followed:\n" << f.dump(1) << "\nbatch:\n" << b.dump(1);
-  EXPECT_EQ(f["T_M1_M2"], b["T_M1_M2"]);
-  EXPECT_EQ(f["pipeline"]["used"], b["pipeline"]["used"]);
+    std::string path1, path2;
+    const std::string logs = EmptyLogs("follow_end_" + model, &path1, &path2);
+    const std::string out = testing::Tmp("follow_end_" + model + ".json");
+    std::remove(out.c_str());
+    Writer writer(path1, path2);
+    const testing::RunResult r = testing::RunCli(
+        "calibrate" + Robots() + logs + " --model " + model +
+        " --follow --target-mm 1e-9 --target-deg 1e-9 --poll-s 0.05 --idle-s 1 --out " + out);
+    writer.Join();
+    EXPECT_EQ(r.exit_code, 3) << r.output;
+    EXPECT_NE(r.output.find("the logs ended before the target was met"), std::string::npos)
+        << r.output;
+    // A line per new pose while the logs grew, with the predicted std.
+    EXPECT_GE(PrintedStds(r.output).size(), 3u) << r.output;
+    EXPECT_NE(r.output.find("not yet"), std::string::npos) << r.output;
+    ASSERT_TRUE(testing::Exists(out)) << r.output;
+    const nlohmann::json b = ReadJson(batch_out);
+    const nlohmann::json f = ReadJson(out);
+    EXPECT_EQ(f["model"], model);
+    EXPECT_EQ(f["T_M1_M2"], b["T_M1_M2"]);
+    EXPECT_EQ(WithoutWallTimes(f), WithoutWallTimes(b))
+        << "followed:\n" << f.dump(1) << "\nbatch:\n" << b.dump(1);
+  }
 }
 
 // A target that the first poses do not meet and later ones do: "not yet" lines, then "target
