@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -84,6 +85,10 @@ void ForEachLineOfFile(const std::string& path, OnLine&& on_line) {
     std::memmove(buffer.data(), buffer.data() + last_newline + 1, kept);
   }
 }
+
+}  // namespace
+
+namespace detail {
 
 // Parses a header-led table line by line, passing the `wanted` columns of each data row to a
 // sink (wanted[0] is the time column, which must increase strictly). All errors name source,
@@ -177,6 +182,12 @@ class TableParser {
   double previous_time_ = 0.0;
 };
 
+}  // namespace detail
+
+namespace {
+
+using detail::TableParser;
+
 std::vector<std::string> RtdeColumns() {
   std::vector<std::string> wanted{kRtdeTime};
   for (const auto& name : JointColumns(kRtdeJointPrefix)) wanted.push_back(name);
@@ -239,6 +250,18 @@ Log LogFrom(const std::string& source, std::vector<std::string> columns, std::si
 }
 
 }  // namespace
+
+RtdeLineParser::RtdeLineParser(const std::string& source_name)
+    : parser_(std::make_unique<TableParser>(source_name, RtdeColumns())) {}
+RtdeLineParser::~RtdeLineParser() = default;
+RtdeLineParser::RtdeLineParser(RtdeLineParser&&) noexcept = default;
+RtdeLineParser& RtdeLineParser::operator=(RtdeLineParser&&) noexcept = default;
+
+void RtdeLineParser::Line(std::string_view line, JointLog* rows) {
+  parser_->Line(line, [&](const double* row) { AppendRow(row, rows); });
+}
+
+void RtdeLineParser::Finish() const { parser_->Finish(); }
 
 JointLog ParseRtdeLog(std::string_view text, const std::string& source_name) {
   return LogFrom<JointLog>(source_name, RtdeColumns(), text.size(),

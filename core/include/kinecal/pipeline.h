@@ -57,7 +57,11 @@ struct SessionPoses {
   std::vector<PosePair> pairs;
 };
 
-/// Runs merge, filter, clustering and forward kinematics on one session. Throws InputError if a
+/// Throws InputError (naming the URDF) unless `robot` has kLogJoints moving joints.
+void CheckPipelineJoints(const RobotModel& robot);
+
+/// Runs merge, filter, clustering and forward kinematics on one session (the loops of
+/// live_pipeline.h, once over the whole logs). Throws InputError if a
 /// robot model does not have kLogJoints joints (naming the URDF).
 SessionPoses ExtractPoses(const JointLog& log1, const JointLog& log2, const RobotModel& r1,
                           const RobotModel& r2, const PipelineConfig& config);
@@ -91,7 +95,8 @@ struct CalibrationReport {
 };
 
 /// The calibration from a session's poses (ExtractPoses; the solve and the model's estimate),
-/// e.g. from the first poses of a session. RunCalibration is ExtractPoses then this.
+/// e.g. from the first poses of a session or LivePipeline::Poses while following a recording.
+/// RunCalibration is ExtractPoses then this.
 CalibrationReport CalibrateFromPoses(SessionPoses poses, const RobotModel& r1, const RobotModel& r2,
                                      const PipelineConfig& config, Method method);
 
