@@ -30,7 +30,6 @@ PoseExtractor::PoseExtractor(const RobotModel& r1, const RobotModel& r2,
                              const PipelineConfig& config)
     : r1_(r1),
       r2_(r2),
-      config_(config),
       merger_(config.merge),
       dwells_(StationaryOf(config)),
       clusterer_(config.clustering) {

@@ -51,7 +51,6 @@ class PoseExtractor {
   void Group(const MergedLog& merged, bool complete);
 
   RobotModel r1_, r2_;
-  PipelineConfig config_;
   LogMerger merger_;
   MergeResult merge_;
   DwellFinder dwells_;
