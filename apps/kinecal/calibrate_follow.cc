@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <iostream>
 #include <string>
 #include <thread>
@@ -81,8 +82,17 @@ std::string Line(const State& s) {
   if (!s.uncertainty.ok) {
     return poses + "no predicted std yet (" + StatusName(s.report.status()) + "): not yet";
   }
-  return poses + "std " + DescribeUncertainty(s.uncertainty) + ": " +
-         (s.met ? "target met" : "not yet");
+  std::string line = poses + "std " + DescribeUncertainty(s.uncertainty) + ": " +
+                     (s.met ? "target met" : "not yet");
+  if (!s.uncertainty.model_fits()) {
+    // Then no std bounds the error and no target is met, however many poses follow.
+    char why[160];
+    std::snprintf(why, sizeof why,
+                  " (the model does not fit: variance factor %.3g > %g; try --model kinematic)",
+                  s.uncertainty.variance_factor, kMaxVarianceFactor);
+    line += why;
+  }
+  return line;
 }
 
 void WriteResult(const FollowOptions& options, const State& s) {

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <regex>
 #include <string>
 #include <thread>
@@ -295,6 +296,31 @@ TEST(CliCalibrateFollowTest, SigintWritesTheResultSoFarAndExits130) {
   const nlohmann::json j = ReadJson(out);
   EXPECT_EQ(j["status"], "ok");
   EXPECT_GE(j["pipeline"]["used"].get<int>(), kDefaultMinPoses);
+}
+
+// The rigid model on arms whose kinematics deviate: its residuals are far above the noise, so no
+// std bounds the error and the line says why the target is never met.
+TEST(CliCalibrateFollowTest, AModelThatDoesNotFitNeverMeetsTheTargetAndSaysSo) {
+  const RobotModel ur10 = RobotModel::FromUrdfFile(Ur10Urdf());
+  std::mt19937_64 rng(kSeed);
+  const RobotModel arm1 = ur10.WithDhDeltas(testing::DrawUrDeviations(0.4e-3, 0.8e-3, rng));
+  const RobotModel arm2 = ur10.WithDhDeltas(testing::DrawUrDeviations(0.4e-3, 0.8e-3, rng));
+  testing::SessionSpec spec;
+  spec.seed = kSeed;
+  const testing::SyntheticSession s =
+      testing::MakeSession(arm1, arm2, {testing::TrueT_M1_M2(), testing::TrueT_E1_E2()}, spec);
+  const std::string path1 = testing::Tmp("follow_deviated1.txt");
+  const std::string path2 = testing::Tmp("follow_deviated2.txt");
+  WriteWhole(path1, testing::ToRtdeText(s.log1));
+  WriteWhole(path2, testing::ToRtdeText(s.log2));
+  // A target that the std alone would meet: 1 m, 10 deg.
+  const testing::RunResult r =
+      testing::RunCli("calibrate" + Robots() + " --log1 " + path1 + " --log2 " + path2 +
+                      " --follow --target-mm 1000 --target-deg 10 --poll-s 0.05 --idle-s 0.2");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("not yet (the model does not fit: variance factor"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("target met"), std::string::npos) << r.output;
 }
 
 TEST(CliCalibrateFollowTest, FollowOptionsAreCheckedAndConflictsAreExitTwo) {
