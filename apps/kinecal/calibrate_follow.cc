@@ -4,7 +4,6 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
-#include <cstdio>
 #include <iostream>
 #include <string>
 #include <thread>
@@ -15,6 +14,7 @@
 #include "kinecal/input_error.h"
 #include "kinecal/live_pipeline.h"
 #include "kinecal/log_tail.h"
+#include "kinecal/next_pose.h"
 #include "kinecal/uncertainty.h"
 
 namespace kinecal::cli {
@@ -84,15 +84,9 @@ std::string Line(const State& s) {
   }
   std::string line = poses + "std " + DescribeUncertainty(s.uncertainty) + ": " +
                      (s.met ? "target met" : "not yet");
-  if (!s.uncertainty.model_fits()) {
-    // Then no std bounds the error and no target is met, however many poses follow.
-    char why[160];
-    std::snprintf(why, sizeof why,
-                  " (the model does not fit: variance factor %.3g > %g; try --model kinematic)",
-                  s.uncertainty.variance_factor, kMaxVarianceFactor);
-    line += why;
-  }
-  return line;
+  // When the model does not fit, no std bounds the error and no target is met, however many
+  // poses follow.
+  return line + MisfitNote(s.uncertainty);
 }
 
 void WriteResult(const FollowOptions& options, const State& s) {
@@ -134,6 +128,14 @@ int RunCalibrateFollow(const FollowOptions& options, const RobotModel& r1, const
       reported = used;
       const State s = Calibrate(std::move(poses), r1, r2, config, method, options);
       std::cout << Line(s) << std::endl;
+      if (options.advise && !s.met && s.report.ok() && s.report.estimate) {
+        NextPoseOptions next;
+        next.target = {options.target_mm, options.target_deg};
+        next.expected_samples = MedianSamples(s.report.subsets);
+        const NextPoseAdvice advice =
+            AdviseNextPose(*s.report.estimate, s.report.subsets, config.kinematic, next);
+        std::cout << "  next: " << (advice.ok ? advice.instruction : advice.message) << std::endl;
+      }
       if (s.met) {
         std::cout << "target met with " << used << " poses\n";
         WriteResult(options, s);

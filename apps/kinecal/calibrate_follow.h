@@ -18,6 +18,7 @@ struct FollowOptions {
   double target_mm = 0, target_deg = 0;
   double poll_s = 0.2;  ///< time between two reads of the logs [s]
   double idle_s = 0;    ///< neither log grew for this long: the end of input [s]; 0: never
+  bool advise = false;  ///< after each new pose short of the target: the next pose's advice
 };
 
 /// Throws InputError for a poll time, idle time or target that is not a positive number (idle

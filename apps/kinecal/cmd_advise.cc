@@ -85,10 +85,7 @@ RunFn AddAdviseCommand(CLI::App& app) {
     options.candidates = args->candidates;
     options.seed = args->seed;
     options.target = {args->target_mm, args->target_deg};
-    std::vector<int> samples;
-    for (const PoseSubset& s : report.subsets) samples.push_back(s.samples);
-    std::nth_element(samples.begin(), samples.begin() + samples.size() / 2, samples.end());
-    options.expected_samples = samples[samples.size() / 2];
+    options.expected_samples = MedianSamples(report.subsets);
     const NextPoseAdvice advice =
         AdviseNextPose(*report.estimate, report.subsets, config.kinematic, options);
     nlohmann::json j = ToJson(advice);
@@ -99,10 +96,12 @@ RunFn AddAdviseCommand(CLI::App& app) {
     j["before"] = ToJson(now);
     const bool met = MeetsTarget(now, report.model, args->target_mm, args->target_deg);
     j["target_met"] = met;
+    j["model_fits"] = now.model_fits();
+    j["variance_factor"] = now.variance_factor;
     std::cout << report.subsets.size() << " poses (" << CalibrationModelName(report.model)
               << " model); predicted std: " << DescribeUncertainty(now) << "; target "
               << args->target_mm << " mm / " << args->target_deg << " deg: "
-              << (met ? "met" : "not yet") << "\n";
+              << (met ? "met" : "not yet") << MisfitNote(now) << "\n";
     int code = kExitOk;
     if (!advice.ok) {
       std::cerr << "kinecal advise: " << advice.message << "\n";

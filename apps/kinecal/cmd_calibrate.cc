@@ -3,7 +3,8 @@
 //   [--model rigid|kinematic] [--calibration1 F] [--calibration2 F] [--write-calibration DIR]
 //   [--out result.json]
 // kinecal calibrate --robot1 URDF --robot2 URDF --log1 F --log2 F --follow [--target-mm X]
-//   [--target-deg Y] [--poll-s S] [--idle-s S] [--out result.json]   (calibrate_follow.cc)
+//   [--target-deg Y] [--poll-s S] [--idle-s S] [--advise] [--out result.json]
+//   (calibrate_follow.cc)
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -66,6 +67,9 @@ RunFn AddCalibrateCommand(CLI::App& app) {
       sub->add_option("--idle-s", args->live.idle_s,
                       "--follow: the logs end when neither grew for this long [s] (0: never)")
           ->capture_default_str(),
+      sub->add_flag("--advise", args->live.advise,
+                    "--follow: after each new pose while the target is not met, also say which "
+                    "pose to visit next (as kinecal advise)"),
   };
 
   return [args, follow_options]() {

@@ -47,6 +47,14 @@ std::string RoundDegrees(double deg) {
 
 }  // namespace
 
+int MedianSamples(const std::vector<PoseSubset>& poses) {
+  if (poses.empty()) return 1;
+  std::vector<int> samples;
+  for (const PoseSubset& s : poses) samples.push_back(s.samples);
+  std::nth_element(samples.begin(), samples.begin() + samples.size() / 2, samples.end());
+  return std::max(1, samples[samples.size() / 2]);
+}
+
 CandidateChoice ChooseNextPose(const KinematicCalibrationResult& estimate,
                                const std::vector<PoseSubset>& poses,
                                const std::vector<PoseSubset>& candidates,

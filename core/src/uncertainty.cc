@@ -155,6 +155,15 @@ bool MeetsTarget(const PredictedUncertainty& u, CalibrationModel model, double t
   return u.model_fits() && TargetRatio(u, model, target_mm, target_deg) <= 1.0;
 }
 
+std::string MisfitNote(const PredictedUncertainty& u) {
+  if (u.model_fits()) return "";
+  char why[160];
+  std::snprintf(why, sizeof why,
+                " (the model does not fit: variance factor %.3g > %g; try --model kinematic)",
+                u.variance_factor, kMaxVarianceFactor);
+  return why;
+}
+
 std::string DescribeUncertainty(const PredictedUncertainty& u) {
   char buf[240];
   std::snprintf(buf, sizeof buf,

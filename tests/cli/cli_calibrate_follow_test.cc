@@ -275,6 +275,29 @@ TEST(CliCalibrateFollowTest, ATargetMetOnTheWayExitsZeroWithTheResultSoFar) {
       << "it stopped before the end of the log";
 }
 
+// --advise: after every new pose short of the target, the advice for the next one.
+TEST(CliCalibrateFollowTest, AdviseSaysWhereToGoAfterEveryPose) {
+  std::string path1, path2;
+  const std::string logs = EmptyLogs("follow_advise", &path1, &path2);
+  Writer writer(path1, path2);
+  const testing::RunResult r = testing::RunCli(
+      "calibrate" + Robots() + logs +
+      " --follow --advise --target-mm 1e-9 --target-deg 1e-9 --poll-s 0.05 --idle-s 1");
+  writer.Join();
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  const std::size_t lines = PrintedStds(r.output).size();
+  ASSERT_GE(lines, 3u) << r.output;
+  std::size_t advice = 0;
+  const std::regex next(R"(\n  next: (rotate the coupler|move|stay))");
+  for (auto it = std::sregex_iterator(r.output.begin(), r.output.end(), next);
+       it != std::sregex_iterator(); ++it) {
+    ++advice;
+  }
+  // One per line while the logs grew (the last line, at the end of input, gets none).
+  EXPECT_GE(advice, lines - 1) << r.output;
+  EXPECT_EQ(testing::RunCli("calibrate" + Robots() + logs + " --advise").exit_code, 2);
+}
+
 // Ctrl-C: the result so far is written, exit 130.
 TEST(CliCalibrateFollowTest, SigintWritesTheResultSoFarAndExits130) {
   std::string path1, path2;

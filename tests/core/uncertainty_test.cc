@@ -165,6 +165,7 @@ TEST(UncertaintyTest, AModelThatDoesNotFitMeetsNoTarget) {
   ASSERT_TRUE(u.ok);
   EXPECT_GT(u.variance_factor, 100 * kMaxVarianceFactor);
   EXPECT_FALSE(u.model_fits());
+  EXPECT_NE(MisfitNote(u).find("the model does not fit: variance factor"), std::string::npos);
   EXPECT_FALSE(MeetsTarget(u, CalibrationModel::kRigid, 1e3, 1e3));
   EXPECT_LT(TargetRatio(u, CalibrationModel::kRigid, 1e3, 1e3), 1.0);  // the bound alone would say met
   // The kinematic model fits the same data.
@@ -172,6 +173,7 @@ TEST(UncertaintyTest, AModelThatDoesNotFitMeetsNoTarget) {
       CalibrateKinematics(poses, cell.r, cell.r, cell.Start(poses), CalibrationModel::kKinematic);
   ASSERT_TRUE(k.ok()) << k.message;
   EXPECT_TRUE(SummarizeUncertainty(k, poses).model_fits()) << k.variance_factor;
+  EXPECT_EQ(MisfitNote(SummarizeUncertainty(k, poses)), "");
 }
 
 TEST(UncertaintyTest, TargetsByModel) {

@@ -69,6 +69,10 @@ struct NextPoseAdvice {
   std::string instruction;  ///< in an operator's words (DescribeMove)
 };
 
+/// The median of the poses' sample counts (what a next pose will likely be averaged over); 1
+/// for no poses.
+int MedianSamples(const std::vector<PoseSubset>& poses);
+
 /// For estimate.model's target. Draws candidates around the visited poses, keeps the reachable ones (both arms' IK through
 /// estimate's models and coupler, limits, singularity, step, options.feasible) and chooses one.
 /// Collisions are only checked by options.feasible (core has no collision geometry).

@@ -102,6 +102,10 @@ bool MeetsTarget(const PredictedUncertainty& u, CalibrationModel model, double t
 double TargetRatio(const PredictedUncertainty& u, CalibrationModel model, double target_mm,
                    double target_deg);
 
+/// "" when u.model_fits(); else " (the model does not fit: variance factor 3.1e+04 > 4; try
+/// --model kinematic)", the reason no target will be met.
+std::string MisfitNote(const PredictedUncertainty& u);
+
 /// "T_M1_M2 0.0812 mm, 0.00731 deg; relative flange pose 0.0104 mm, 0.00122 deg; aligned
 /// 0.0210 mm, 0.00190 deg".
 std::string DescribeUncertainty(const PredictedUncertainty& u);
