@@ -1,5 +1,6 @@
 // The kinematic self-calibration against the rigid `refined` solve on the same poses (issue 15:
-// 37 poses in <= 50 ms, 1 000 poses in <= 2 s). Run:
+// 37 poses in <= 50 ms, 1 000 poses in <= 2 s), and the predicted uncertainty and next-pose
+// advice on top of a calibration (issue 16). Run:
 //   build/bench/kinematic_bench --benchmark_repetitions=3
 // Poses: two UR-10s with DH deviations of 0.5 mm / 1 mrad, coupled through the truth's inverse
 // kinematics, encoder noise 2e-5 rad.
@@ -9,6 +10,7 @@
 #include <random>
 
 #include "kinecal/kinematic_calibration.h"
+#include "kinecal/next_pose.h"
 #include "kinecal/robot_model.h"
 #include "synthetic_cell.h"
 
@@ -67,6 +69,33 @@ void BM_Kinematic(benchmark::State& state) {
   }
 }
 
+// What `kinecal advise` / `calibrate --follow --advise` add after a calibration: the predicted
+// uncertainty, and the advice over 100 candidates (arg 0: rigid model, 1: kinematic), on 37 poses.
+KinematicCalibrationResult Estimate(const Data& d, CalibrationModel model) {
+  return CalibrateKinematics(d.poses, d.nominal, d.nominal, Solve(d.pairs, Method::kRefined), model);
+}
+CalibrationModel ModelOf(const benchmark::State& state) {
+  return state.range(0) == 0 ? CalibrationModel::kRigid : CalibrationModel::kKinematic;
+}
+void BM_SummarizeUncertainty(benchmark::State& state) {
+  const Data& d = Poses(37);
+  const KinematicCalibrationResult r = Estimate(d, ModelOf(state));
+  for (auto _ : state) benchmark::DoNotOptimize(SummarizeUncertainty(r, d.poses));
+}
+void BM_AdviseNextPose(benchmark::State& state) {
+  const Data& d = Poses(37);
+  const KinematicCalibrationResult r = Estimate(d, ModelOf(state));
+  NextPoseOptions o;
+  o.candidates = 100;
+  for (auto _ : state) {
+    const NextPoseAdvice a = AdviseNextPose(r, d.poses, {}, o);
+    if (!a.ok) state.SkipWithError(a.message.c_str());
+    benchmark::DoNotOptimize(a);
+  }
+}
+
+BENCHMARK(BM_SummarizeUncertainty)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AdviseNextPose)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Refined)->Arg(37)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RigidWithCovariance)->Arg(37)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Kinematic)->Arg(37)->Arg(1000)->Unit(benchmark::kMillisecond);
