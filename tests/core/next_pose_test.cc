@@ -12,10 +12,6 @@
 namespace kinecal {
 namespace {
 
-using testing::SourcePath;
-
-RobotModel Ur10() { return RobotModel::FromUrdfFile(SourcePath("models/ur10/ur10.urdf")); }
-
 Pose RotX(double deg) {
   return Pose(Eigen::AngleAxisd(deg * M_PI / 180, Eigen::Vector3d::UnitX()).toRotationMatrix(),
               Eigen::Vector3d::Zero());
@@ -44,29 +40,20 @@ TEST(DescribeMoveTest, NamesRotationAboutTheCouplerAndTranslationInCellDirection
   EXPECT_NE(DescribeMove(from, from, X).find("stay where you are"), std::string::npos);
 }
 
-struct Cell {
-  RobotModel r = Ur10();
-  Pose X{Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
-         Eigen::Vector3d(1.4, 0.1, 0)};
-  Vector6d q1h, q2h;
-  Pose Y;
-  Cell() {
-    q1h << 0.2, -1.2, 1.6, -1.9, -1.5, 0.3;
-    q2h << -0.1, -1.9, 1.7, -1.2, -1.6, -0.4;
-    Y = r.Fk(q1h).inverse() * X * r.Fk(q2h);
-  }
-  PoseSubset Coupled(const Vector6d& q1) const {
-    PoseSubset s;
-    s.q1 = q1;
-    s.q2 = SolveIk(r, X.inverse() * r.Fk(q1) * Y, q2h, 500).q;
-    s.samples = 100;
-    return s;
-  }
-  KinematicCalibrationResult Predict(const std::vector<PoseSubset>& poses,
-                                     CalibrationModel model = CalibrationModel::kRigid) const {
-    return PredictCalibration(poses, r, r, X, Y, model);
-  }
-};
+using Cell = testing::Ur10Cell;
+
+KinematicCalibrationResult Predict(const Cell& cell, const std::vector<PoseSubset>& poses) {
+  return PredictCalibration(poses, cell.r, cell.r, cell.X, cell.Y, CalibrationModel::kRigid);
+}
+
+// An advised pose as the next visited one (averaged over 100 samples).
+PoseSubset Visited(const NextPoseAdvice& a) {
+  PoseSubset s;
+  s.q1 = a.q1;
+  s.q2 = a.q2;
+  s.samples = 100;
+  return s;
+}
 
 TEST(ChooseNextPoseTest, PrefersTheRotationAxisNotYetSeen) {
   const Cell cell;
@@ -82,7 +69,7 @@ TEST(ChooseNextPoseTest, PrefersTheRotationAxisNotYetSeen) {
   other[3] += 0.3;  // wrist 1: another axis
   const std::vector<PoseSubset> candidates = {cell.Coupled(same), cell.Coupled(other)};
   const CandidateChoice c =
-      ChooseNextPose(cell.Predict(poses), poses, candidates, {}, UncertaintyTarget{});
+      ChooseNextPose(Predict(cell, poses), poses, candidates, {}, UncertaintyTarget{});
   EXPECT_EQ(c.index, 1);
   ASSERT_EQ(c.ratios.size(), 2u);
   EXPECT_LT(c.ratios[1], 0.01 * c.ratios[0]);
@@ -91,12 +78,10 @@ TEST(ChooseNextPoseTest, PrefersTheRotationAxisNotYetSeen) {
 TEST(AdviseNextPoseTest, AdvisedPoseClosesTheChainWithinLimitsAndHelps) {
   const Cell cell;
   std::mt19937_64 rng(2);
-  std::vector<PoseSubset> poses = testing::CoupledSubsets(cell.r, cell.r, cell.X, cell.Y, cell.q1h,
-                                                          cell.q2h, 4, 0.3, 0, rng);
-  for (PoseSubset& s : poses) s.samples = 100;
+  const std::vector<PoseSubset> poses = cell.Poses(4, 0.3, 0, rng);
   NextPoseOptions o;
   o.candidates = 80;
-  const KinematicCalibrationResult estimate = cell.Predict(poses);
+  const KinematicCalibrationResult estimate = Predict(cell, poses);
   const NextPoseAdvice a = AdviseNextPose(estimate, poses, {}, o);
   ASSERT_TRUE(a.ok) << a.message;
   EXPECT_GT(a.candidates_feasible, 10);
@@ -121,37 +106,27 @@ TEST(AdviseNextPoseTest, FollowingTheAdviceBeatsRandomPoses) {
   // the same way: the advised session's T_M1_M2 std is clearly smaller.
   const Cell cell;
   std::mt19937_64 rng(4);
-  std::vector<PoseSubset> start = testing::CoupledSubsets(cell.r, cell.r, cell.X, cell.Y, cell.q1h,
-                                                          cell.q2h, 3, 0.15, 0, rng);
-  for (PoseSubset& s : start) s.samples = 100;
+  const std::vector<PoseSubset> start = cell.Poses(3, 0.15, 0, rng);
   std::vector<PoseSubset> advised = start, random = start;
   NextPoseOptions o;
   o.candidates = 40;
   for (int k = 0; k < 10; ++k) {
     o.seed = 100 + k;
-    const NextPoseAdvice a = AdviseNextPose(cell.Predict(advised), advised, {}, o);
+    const NextPoseAdvice a = AdviseNextPose(Predict(cell, advised), advised, {}, o);
     ASSERT_TRUE(a.ok) << a.message;
-    PoseSubset next;
-    next.q1 = a.q1;
-    next.q2 = a.q2;
-    next.samples = 100;
-    advised.push_back(next);
+    advised.push_back(Visited(a));
     // Random: the first feasible candidate of the same kind of draw (the advice with one draw).
     NextPoseOptions one = o;
     one.candidates = 1;
     NextPoseAdvice r;
     for (std::uint64_t s = 0; !r.ok; ++s) {
       one.seed = 1000 + 50 * k + s;
-      r = AdviseNextPose(cell.Predict(random), random, {}, one);
+      r = AdviseNextPose(Predict(cell, random), random, {}, one);
     }
-    PoseSubset rnd;
-    rnd.q1 = r.q1;
-    rnd.q2 = r.q2;
-    rnd.samples = 100;
-    random.push_back(rnd);
+    random.push_back(Visited(r));
   }
-  const PredictedUncertainty ua = SummarizeUncertainty(cell.Predict(advised), advised);
-  const PredictedUncertainty ur = SummarizeUncertainty(cell.Predict(random), random);
+  const PredictedUncertainty ua = SummarizeUncertainty(Predict(cell, advised), advised);
+  const PredictedUncertainty ur = SummarizeUncertainty(Predict(cell, random), random);
   ASSERT_TRUE(ua.ok && ur.ok);
   EXPECT_LT(ua.T_M1_M2_mm, 0.8 * ur.T_M1_M2_mm) << "advised " << ua.T_M1_M2_mm << " random " << ur.T_M1_M2_mm;
   EXPECT_LT(TargetRatio(ua, CalibrationModel::kRigid, 0.1, 0.01),
@@ -160,14 +135,14 @@ TEST(AdviseNextPoseTest, FollowingTheAdviceBeatsRandomPoses) {
 
 TEST(AdviseNextPoseTest, SaysWhyWhenThereIsNoAdvice) {
   const Cell cell;
-  const NextPoseAdvice none = AdviseNextPose(cell.Predict({}), {}, {}, {});
+  const NextPoseAdvice none = AdviseNextPose(Predict(cell, {}), {}, {}, {});
   EXPECT_FALSE(none.ok);
   EXPECT_NE(none.message.find("no poses yet"), std::string::npos);
   std::vector<PoseSubset> poses = {cell.Coupled(cell.q1h)};
   NextPoseOptions stuck;
   stuck.candidates = 20;
   stuck.max_joint_step_rad = 1e-9;  // no candidate can be reached
-  const NextPoseAdvice a = AdviseNextPose(cell.Predict(poses), poses, {}, stuck);
+  const NextPoseAdvice a = AdviseNextPose(Predict(cell, poses), poses, {}, stuck);
   EXPECT_FALSE(a.ok);
   EXPECT_NE(a.message.find("none of 20 candidate poses"), std::string::npos) << a.message;
   EXPECT_EQ(ToJson(a)["candidates"]["drawn"], 20);

@@ -13,37 +13,11 @@
 namespace kinecal {
 namespace {
 
-using testing::SourcePath;
-
-RobotModel Ur10() { return RobotModel::FromUrdfFile(SourcePath("models/ur10/ur10.urdf")); }
-
 double WorstStdMm(const Eigen::Matrix3d& c) {
   return 1e3 * std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(c).eigenvalues().maxCoeff());
 }
 
-struct Cell {
-  RobotModel r = Ur10();
-  Pose X{Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
-         Eigen::Vector3d(1.4, 0.1, 0)};
-  Vector6d q1h, q2h;
-  Pose Y;
-  Cell() {
-    q1h << 0.2, -1.2, 1.6, -1.9, -1.5, 0.3;
-    q2h << -0.1, -1.9, 1.7, -1.2, -1.6, -0.4;
-    Y = r.Fk(q1h).inverse() * X * r.Fk(q2h);
-  }
-  std::vector<PoseSubset> Poses(int n, double spread, double noise, std::mt19937_64& rng,
-                                int samples = 100) const {
-    std::vector<PoseSubset> p = testing::CoupledSubsets(r, r, X, Y, q1h, q2h, n, spread, noise, rng);
-    for (PoseSubset& s : p) s.samples = samples;
-    return p;
-  }
-  SolveResult Start(const std::vector<PoseSubset>& poses) const {
-    std::vector<PosePair> pairs;
-    for (const auto& s : poses) pairs.push_back({r.Fk(s.q1), r.Fk(s.q2)});
-    return Solve(pairs, Method::kRefined);
-  }
-};
+using Cell = testing::Ur10Cell;
 
 TEST(UncertaintyTest, AgreesWithTheCalibrationsOwnCovariance) {
   const Cell cell;

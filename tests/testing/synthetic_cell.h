@@ -3,6 +3,7 @@
 // noise pushed through forward kinematics.
 #pragma once
 
+#include <Eigen/Geometry>
 #include <random>
 #include <vector>
 
@@ -127,5 +128,41 @@ inline std::vector<PoseSubset> CoupledSubsets(const RobotModel& robot1, const Ro
   }
   return out;
 }
+
+/// Two nominal UR-10s facing each other 1.4 m apart (robot 2 turned by pi about z, 0.1 m to the
+/// side), coupled at a home pair of joint angles: the cell of the uncertainty and next-pose tests.
+struct Ur10Cell {
+  RobotModel r = RobotModel::FromUrdfFile(SourcePath("models/ur10/ur10.urdf"));
+  Pose X{Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
+         Eigen::Vector3d(1.4, 0.1, 0)};
+  Vector6d q1h, q2h;
+  Pose Y;
+  Ur10Cell() {
+    q1h << 0.2, -1.2, 1.6, -1.9, -1.5, 0.3;
+    q2h << -0.1, -1.9, 1.7, -1.2, -1.6, -0.4;
+    Y = r.Fk(q1h).inverse() * X * r.Fk(q2h);
+  }
+  /// CoupledSubsets around home, each pose averaged over `samples` samples.
+  std::vector<PoseSubset> Poses(int n, double spread, double noise, std::mt19937_64& rng,
+                                int samples = 100) const {
+    std::vector<PoseSubset> p = CoupledSubsets(r, r, X, Y, q1h, q2h, n, spread, noise, rng);
+    for (PoseSubset& s : p) s.samples = samples;
+    return p;
+  }
+  /// The coupled pose with robot 1 at q1 (robot 2 from IK), averaged over 100 samples.
+  PoseSubset Coupled(const Vector6d& q1) const {
+    PoseSubset s;
+    s.q1 = q1;
+    s.q2 = SolveIk(r, X.inverse() * r.Fk(q1) * Y, q2h, 500).q;
+    s.samples = 100;
+    return s;
+  }
+  /// The rigid `refined` solve on the poses (a start for CalibrateKinematics).
+  SolveResult Start(const std::vector<PoseSubset>& poses) const {
+    std::vector<PosePair> pairs;
+    for (const auto& s : poses) pairs.push_back({r.Fk(s.q1), r.Fk(s.q2)});
+    return Solve(pairs, Method::kRefined);
+  }
+};
 
 }  // namespace kinecal::testing
