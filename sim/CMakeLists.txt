@@ -18,7 +18,6 @@ kinecal_library(sim
   SOURCES
     src/scenario.cc
     src/scene.cc
-    src/reach.cc
     src/pair_simulator.cc
     src/gravity_controller.cc
     src/operator.cc

@@ -1,6 +1,5 @@
 #include "kinecal/next_pose.h"
 
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -24,18 +23,6 @@ Eigen::VectorXd ScoringPrior(const KinematicCalibrationResult& r, const Kinemati
     prior[i] += kWeakPrior / (sigma * sigma);
   }
   return prior;
-}
-
-double MinSingular(const RobotModel& m, const Eigen::VectorXd& q) {
-  return Eigen::JacobiSVD<Eigen::MatrixXd>(m.Jacobian(q)).singularValues().minCoeff();
-}
-
-bool WithinLimits(const RobotModel& m, const Eigen::VectorXd& q, double margin) {
-  for (int i = 0; i < m.dof(); ++i) {
-    const JointInfo& j = m.joints()[i];
-    if (q[i] < j.lower + margin || q[i] > j.upper - margin) return false;
-  }
-  return true;
 }
 
 // "12" or "25": to the nearest degree below 10, to 5 degrees above.
@@ -126,8 +113,8 @@ NextPoseAdvice AdviseNextPose(const KinematicCalibrationResult& estimate,
         !WithinLimits(r2, ik2.q, options.joint_limit_margin_rad)) {
       continue;
     }
-    if (MinSingular(r1, ik1.q) < options.min_singular_value ||
-        MinSingular(r2, ik2.q) < options.min_singular_value) {
+    if (MinSingularValue(r1, ik1.q) < options.min_singular_value ||
+        MinSingularValue(r2, ik2.q) < options.min_singular_value) {
       continue;
     }
     if (options.feasible && !options.feasible(ik1.q, ik2.q)) continue;

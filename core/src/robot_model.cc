@@ -1,5 +1,6 @@
 #include "kinecal/robot_model.h"
 
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -381,6 +382,18 @@ Eigen::MatrixXd RobotModel::Jacobian(const Eigen::VectorXd& q) const {
     }
   }
   return J;
+}
+
+bool WithinLimits(const RobotModel& model, const Eigen::VectorXd& q, double margin_rad) {
+  for (int i = 0; i < model.dof(); ++i) {
+    const JointInfo& j = model.joints()[i];
+    if (q[i] < j.lower + margin_rad || q[i] > j.upper - margin_rad) return false;
+  }
+  return true;
+}
+
+double MinSingularValue(const RobotModel& model, const Eigen::VectorXd& q) {
+  return Eigen::JacobiSVD<Eigen::MatrixXd>(model.Jacobian(q)).singularValues().minCoeff();
 }
 
 IkResult SolveIk(const RobotModel& model, const Pose& T_root_tip, const Eigen::VectorXd& q_seed,

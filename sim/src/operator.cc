@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "kinecal/next_pose.h"
-#include "kinecal/sim/reach.h"
 
 namespace kinecal::sim {
 namespace {

@@ -8,7 +8,6 @@
 #include <stdexcept>
 
 #include "kinecal/input_error.h"
-#include "kinecal/sim/reach.h"
 #include "kinecal/sim/scene.h"
 
 namespace kinecal::sim {

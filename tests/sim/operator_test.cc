@@ -4,7 +4,6 @@
 
 #include <Eigen/SVD>
 
-#include "kinecal/sim/reach.h"
 #include "kinecal/sim/simulate.h"
 #include "sim_testing.h"
 

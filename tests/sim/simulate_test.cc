@@ -6,7 +6,6 @@
 #include <utility>
 #include <vector>
 
-#include "kinecal/sim/reach.h"
 #include "kinecal/sim/outputs.h"
 #include "sim_testing.h"
 

@@ -105,6 +105,13 @@ struct FkDifference {
 FkDifference CompareFk(const RobotModel& a, const RobotModel& b,
                        const std::vector<Eigen::VectorXd>& configurations);
 
+/// Whether every q_i lies within [lower_i + margin, upper_i - margin] [rad].
+bool WithinLimits(const RobotModel& model, const Eigen::VectorXd& q, double margin_rad);
+
+/// Smallest singular value of the geometric Jacobian at q (0 at a singular configuration; mixed
+/// units, m per rad for the position rows and 1 for the rotation rows).
+double MinSingularValue(const RobotModel& model, const Eigen::VectorXd& q);
+
 struct IkResult {
   bool converged = false;
   Eigen::VectorXd q;
