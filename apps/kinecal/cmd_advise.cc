@@ -92,7 +92,10 @@ RunFn AddAdviseCommand(CLI::App& app) {
     j["model"] = CalibrationModelName(report.model);
     j["poses"] = report.subsets.size();
     j["target"] = {{"mm", args->target_mm}, {"deg", args->target_deg}};
-    const PredictedUncertainty now = SummarizeUncertainty(*report.estimate, report.subsets, config.kinematic);
+    // AdviseNextPose has summarised the poses so far when it advised.
+    const PredictedUncertainty now =
+        advice.ok ? advice.before
+                  : SummarizeUncertainty(*report.estimate, report.subsets, config.kinematic);
     j["before"] = ToJson(now);
     const bool met = MeetsTarget(now, report.model, args->target_mm, args->target_deg);
     j["target_met"] = met;

@@ -50,10 +50,12 @@ void TrueError(CalibrationModel model, const CalibrationReport& report,
 // The calibration from the first poses of a session (the pipeline's poses in visit order).
 CalibrationReport CalibrateFirst(const SessionPoses& all, int k, const RobotModel& r1,
                                  const RobotModel& r2, const PipelineConfig& config, Method method) {
-  SessionPoses first = all;
-  first.subsets.resize(k);
-  first.pairs.resize(k);
+  // The counts and the first k poses (the per-sample labels are not needed to calibrate).
+  SessionPoses first;
+  first.counts = all.counts;
   first.counts.used = k;
+  first.subsets.assign(all.subsets.begin(), all.subsets.begin() + k);
+  first.pairs.assign(all.pairs.begin(), all.pairs.begin() + k);
   return CalibrateFromPoses(std::move(first), r1, r2, config, method);
 }
 
@@ -98,9 +100,9 @@ EnoughDataRun RunOne(const sim::Scenario& base, const EnoughDataOptions& o, Cali
     if (k >= s.pipeline.solve.min_samples) {
       report = CalibrateFirst(poses, k, r1, r2, s.pipeline, method);
       if (report.ok() && report.estimate) {
-        const std::vector<PoseSubset> first(poses.subsets.begin(), poses.subsets.begin() + k);
+        // report.subsets: the first k poses.
         const PredictedUncertainty u =
-            SummarizeUncertainty(*report.estimate, first, s.pipeline.kinematic);
+            SummarizeUncertainty(*report.estimate, report.subsets, s.pipeline.kinematic);
         ratio = TargetRatio(u, model, o.target.mm, o.target.deg);
         met = MeetsTarget(u, model, o.target.mm, o.target.deg);
         if (k == run.poses) run.variance_factor = u.variance_factor;
@@ -110,9 +112,8 @@ EnoughDataRun RunOne(const sim::Scenario& base, const EnoughDataOptions& o, Cali
     const bool stop = run.poses_needed < 0 && met;
     const bool paper = k == o.paper_poses && std::isfinite(ratio);
     if (!stop && !paper) continue;
-    const std::vector<PoseSubset> first(poses.subsets.begin(), poses.subsets.begin() + k);
     double mm = 0, deg = 0;
-    TrueError(model, report, first, truth, seed, &mm, &deg);
+    TrueError(model, report, report.subsets, truth, seed, &mm, &deg);
     if (stop) {
       run.poses_needed = k;
       const PoseSubset& last = poses.subsets[k - 1];
