@@ -50,3 +50,8 @@ if(TARGET kinecal_render)
   target_link_libraries(render_bench PRIVATE kinecal::render kinecal::sim benchmark::benchmark kinecal_warnings)
   target_compile_definitions(render_bench PRIVATE KINECAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# The C++ side of bench/python_bench.py (the Python module's cost per call against the same calls).
+add_executable(binding_bench binding_bench.cc)
+target_link_libraries(binding_bench PRIVATE kinecal::core benchmark::benchmark kinecal_warnings)
+target_compile_definitions(binding_bench PRIVATE KINECAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -10,7 +10,7 @@
 #include "commands.h"
 #include "kinecal/input_error.h"
 #include "kinecal/dataset/dataset.h"
-#include "scenario_check.h"
+#include "kinecal/dataset/whole_scenario.h"
 
 namespace kinecal::cli {
 
@@ -65,7 +65,7 @@ RunFn AddDatasetCommand(CLI::App& app) {
     o.force = args->force;
     o.progress = args->quiet ? nullptr : stderr;
     o.stop_after = args->stop_after;
-    (void)LoadWholeScenario(o.scenario_path);  // every section, not only those of a dataset
+    (void)dataset::LoadWholeScenario(o.scenario_path);  // every section, not only those of a dataset
     const dataset::DatasetOutcome r = dataset::RunDataset(o);
     if (r.up_to_date) {
       std::printf("%s already holds this dataset; nothing to do\n", o.out.c_str());

@@ -19,7 +19,7 @@
 #include "kinecal/sim/scenario.h"
 #include "kinecal/sim/simulate.h"
 #include "kinecal/study/summary.h"
-#include "scenario_check.h"
+#include "kinecal/dataset/whole_scenario.h"
 
 namespace kinecal::cli {
 namespace {
@@ -80,7 +80,7 @@ RunFn AddDeviationsCommand(CLI::App& app) {
   AddSeedOption(sub, &args->seed, "first seed (default: the scenario's)");
   sub->add_flag("--json", args->json, "print the figures as JSON");
   return [args]() {
-    sim::Scenario scenario = LoadWholeScenario(args->scenario);
+    sim::Scenario scenario = dataset::LoadWholeScenario(args->scenario);
     const std::uint64_t seed0 = args->seed ? *args->seed : scenario.seed;
     nlohmann::json out{{"scenario", scenario.name}, {"first_seed", seed0},
                        {"configurations", args->configs}, {"robots", nlohmann::json::array()}};

@@ -9,7 +9,7 @@
 #include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
 #include "kinecal/study/enough_data.h"
-#include "scenario_check.h"
+#include "kinecal/dataset/whole_scenario.h"
 
 namespace kinecal::cli {
 
@@ -54,7 +54,7 @@ RunFn AddEnoughDataCommand(CLI::App& app) {
   AddSeedOption(sub, &args->seed, "first seed of the runs (overrides the scenario's)");
   sub->add_option("--json", args->json, "write the runs and the summary as JSON to this file");
   return [args]() {
-    sim::Scenario scenario = LoadWholeScenario(args->scenario);
+    sim::Scenario scenario = dataset::LoadWholeScenario(args->scenario);
     if (args->seed) scenario.seed = *args->seed;
     study::EnoughDataOptions options = args->options;
     options.jobs = JobsFromArg(args->jobs);

@@ -14,7 +14,7 @@
 #include "kinecal/study/compare.h"
 #include "kinecal/study/shard.h"
 #include "kinecal/study/study.h"
-#include "scenario_check.h"
+#include "kinecal/dataset/whole_scenario.h"
 
 #ifdef KINECAL_HAVE_MPI
 #include <mpi.h>
@@ -220,7 +220,7 @@ RunFn AddMontecarloCommand(CLI::App& app) {
       "montecarlo", "Monte Carlo study: many simulated experiments, optionally over a grid of scenario keys");
   AddMontecarloOptions(sub, args.get());
   return [args]() {
-    (void)LoadWholeScenario(args->scenario);  // every section, before any trial
+    (void)dataset::LoadWholeScenario(args->scenario);  // every section, before any trial
     const study::StudySpec spec = SpecFrom(*args);
     const study::StudyOptions options = OptionsFrom(*args);
     const study::Baseline baseline = BaselineFor(*args, spec);

@@ -18,7 +18,7 @@
 #include "kinecal/sim/scenario.h"
 #include "kinecal/sim/simulate.h"
 #include "render_args.h"
-#include "scenario_check.h"
+#include "kinecal/dataset/whole_scenario.h"
 
 #ifdef KINECAL_HAVE_RENDER
 #include "kinecal/render/camera.h"
@@ -96,7 +96,7 @@ nlohmann::json CameraJson(const std::string& name, const render::CameraModel& mo
 }
 
 int Run(const Args& args) {
-  const sim::Scenario scenario = LoadWholeScenario(args.scenario);
+  const sim::Scenario scenario = dataset::LoadWholeScenario(args.scenario);
   const render::RenderOptions options = ToRenderOptions(args.render);
   const std::vector<render::CameraSpec> cameras = SelectCameras(scenario, args.render, "");
   sim::Cell cell = sim::BuildCell(scenario);

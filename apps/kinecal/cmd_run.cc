@@ -9,7 +9,7 @@
 #include "kinecal/input_error.h"
 #include "kinecal/sim/experiment.h"
 #include "render_args.h"
-#include "scenario_check.h"
+#include "kinecal/dataset/whole_scenario.h"
 
 namespace kinecal::cli {
 
@@ -31,7 +31,7 @@ RunFn AddRunCommand(CLI::App& app) {
                   "the kinematic model also reports the rigid one beside it");
   AddPictureArgs(sub, &args->pictures);
   return [args]() {
-    sim::Scenario scenario = LoadWholeScenario(args->scenario);
+    sim::Scenario scenario = dataset::LoadWholeScenario(args->scenario);
     if (args->seed) scenario.seed = *args->seed;
     sim::ExperimentOptions options;
     options.out_dir = args->out;

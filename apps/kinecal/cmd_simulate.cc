@@ -7,7 +7,7 @@
 #include "kinecal/sim/scenario.h"
 #include "kinecal/sim/simulate.h"
 #include "render_args.h"
-#include "scenario_check.h"
+#include "kinecal/dataset/whole_scenario.h"
 
 namespace kinecal::cli {
 
@@ -25,7 +25,7 @@ RunFn AddSimulateCommand(CLI::App& app) {
   AddSeedOption(sub, &args->seed, "seed (overrides the scenario's)");
   AddPictureArgs(sub, &args->pictures);
   return [args]() {
-    sim::Scenario scenario = LoadWholeScenario(args->scenario);
+    sim::Scenario scenario = dataset::LoadWholeScenario(args->scenario);
     if (args->seed) scenario.seed = *args->seed;
     sim::SimulateOptions options;
     PictureSession pictures;  // only --snapshots / --frames touch OpenGL

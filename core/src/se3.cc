@@ -98,6 +98,13 @@ Pose Pose::FromMatrix(const Eigen::Matrix4d& T) {
   return Pose(T.topLeftCorner<3, 3>(), T.topRightCorner<3, 1>());
 }
 
+Pose Pose::FromMatrixKeepingRotation(const Eigen::Matrix4d& T) {
+  Pose pose = FromMatrix(T);  // every check; the projection
+  const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
+  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() <= 1e-12) pose.R_ = R;
+  return pose;
+}
+
 Pose Pose::FromQuaternion(const Eigen::Quaterniond& q, const Eigen::Vector3d& t) {
   const double n = q.norm();
   if (!std::isfinite(n) || std::abs(n - 1.0) > 1e-3) {

@@ -71,6 +71,22 @@ TEST(Se3Test, PoseRejectsNonRotations) {
   EXPECT_THROW(Pose(M, Eigen::Vector3d::Zero()), std::invalid_argument);
 }
 
+TEST(Se3Test, FromMatrixKeepingRotationReturnsAPoseHandedOutBitForBit) {
+  std::mt19937_64 rng(5);
+  for (int i = 0; i < 20; ++i) {
+    const Pose P = testing::RandomPose(rng, 1.0);
+    const Pose Q = Pose::FromMatrixKeepingRotation(P.matrix());
+    EXPECT_EQ(Q.matrix(), P.matrix());
+  }
+  // Further from a rotation than round-off: projected, as FromMatrix does; and checked alike.
+  Eigen::Matrix4d T = testing::RandomPose(rng, 1.0).matrix();
+  T(0, 1) += 1e-9;
+  EXPECT_EQ(Pose::FromMatrixKeepingRotation(T).matrix(), Pose::FromMatrix(T).matrix());
+  EXPECT_NE(Pose::FromMatrixKeepingRotation(T).matrix(), T);
+  T(3, 0) = 1;
+  EXPECT_THROW(Pose::FromMatrixKeepingRotation(T), std::invalid_argument);
+}
+
 TEST(Se3Test, CompositionFollowsFrameConvention) {
   std::mt19937_64 rng(3);
   const Pose T_a_b = testing::RandomPose(rng, 1.0), T_b_c = testing::RandomPose(rng, 1.0);

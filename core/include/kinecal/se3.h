@@ -54,6 +54,10 @@ class Pose {
   /// rotation within kRotationTolerance or the last row is not [0 0 0 1]. The rotation is
   /// re-orthonormalised.
   static Pose FromMatrix(const Eigen::Matrix4d& T);
+  /// The same, but a rotation block that is orthonormal to round-off (|R^T R - I| <= 1e-12, as
+  /// a Pose's own matrix() read back from Python or a file of 17-digit values) is kept bit for
+  /// bit instead of projected again, so that a pose handed out and back is the same pose.
+  static Pose FromMatrixKeepingRotation(const Eigen::Matrix4d& T);
   /// From a unit quaternion (normalised here; throws if its norm is far from 1) and translation.
   static Pose FromQuaternion(const Eigen::Quaterniond& q, const Eigen::Vector3d& t);
   /// Projects an arbitrary 3x3 block onto SO(3) (for solver output); never throws.
