@@ -4,16 +4,25 @@ project(kinecal VERSION 0.1.0 LANGUAGES C CXX)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+# Position-independent code everywhere: the libraries are linked into the Python module (python/)
+# and may be built shared (BUILD_SHARED_LIBS), so the internal static helpers must be PIC too.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Release by default, but only as the top project: inside another project (add_subdirectory)
+# the build type is that project's.
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
+# Install directories (lib, include, share/kinecal, share/doc/kinecal): cmake/KinecalInstall.cmake.
+include(GNUInstallDirs)
 
 option(KINECAL_WERROR "Treat compiler warnings as errors" OFF)
 option(KINECAL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(KINECAL_BUILD_SIM "Build the MuJoCo simulator (sim/)" ON)
 option(KINECAL_BUILD_RENDER "Build offscreen rendering (sim/render, needs OSMesa and libpng)" ON)
-option(KINECAL_BUILD_TESTS "Build the tests" ON)
-option(KINECAL_BUILD_BENCH "Build the benchmarks" ON)
+# Tests and benchmarks by default only when kinecal is the top project, not a subproject.
+option(KINECAL_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
+option(KINECAL_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(KINECAL_INSTALL "Generate kinecal's install rules and CMake package" ${PROJECT_IS_TOP_LEVEL})
 option(KINECAL_FUZZ "Build the libFuzzer targets of fuzz/ (clang only; its own build folder)" OFF)
 set(KINECAL_WITH_MPI AUTO CACHE STRING
     "kinecal montecarlo across MPI ranks: AUTO (when an MPI is found), ON (required) or OFF")
@@ -50,7 +59,7 @@ endif()
 get_filename_component(_kinecal_default_shared ${CMAKE_CURRENT_SOURCE_DIR}/../shared ABSOLUTE)
 set(KINECAL_SHARED_DIR ${_kinecal_default_shared} CACHE PATH
     "Folder with datasets/ (real data the tests read; not part of the repository)")
-if(NOT IS_DIRECTORY ${KINECAL_SHARED_DIR}/datasets)
+if(KINECAL_BUILD_TESTS AND NOT IS_DIRECTORY ${KINECAL_SHARED_DIR}/datasets)
   message(WARNING "No real datasets at ${KINECAL_SHARED_DIR}/datasets: the tests that read them "
                   "will be skipped (set -DKINECAL_SHARED_DIR=/path/to/shared)")
 endif()
@@ -65,21 +74,13 @@ find_package(Threads REQUIRED)
 find_package(Ceres 2.1 REQUIRED)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/KinecalLibrary.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/KinecalDependencies.cmake)
 add_subdirectory(core)
 
 if(KINECAL_BUILD_SIM)
   find_package(mujoco 2.2 QUIET)
   if(mujoco_FOUND)
-    # Debian's libmujoco-dev 2.2.2 config lists /usr/include/libqhull_r/, which the package does
-    # not install; drop include directories that do not exist.
-    get_target_property(_mj_includes mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
-    set(_mj_existing)
-    foreach(_dir IN LISTS _mj_includes)
-      if(EXISTS "${_dir}")
-        list(APPEND _mj_existing "${_dir}")
-      endif()
-    endforeach()
-    set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mj_existing}")
+    kinecal_fix_mujoco_includes()
     add_subdirectory(sim)
     # The utilities study and dataset share (base/): built with them, so that a core-only build
     # needs neither HDF5 nor MuJoCo.
@@ -97,14 +98,9 @@ if(KINECAL_BUILD_SIM)
     message(STATUS "kinecal montecarlo over MPI ranks: ${KINECAL_USE_MPI}")
     # Offscreen rendering (sim/render): needs OSMesa (libosmesa6-dev) and libpng.
     if(KINECAL_BUILD_RENDER)
-      find_path(KINECAL_OSMESA_INCLUDE_DIR GL/osmesa.h)
-      find_library(KINECAL_OSMESA_LIBRARY OSMesa)
+      kinecal_find_osmesa()
       find_package(PNG QUIET)
-      if(KINECAL_OSMESA_INCLUDE_DIR AND KINECAL_OSMESA_LIBRARY AND PNG_FOUND)
-        add_library(kinecal::osmesa UNKNOWN IMPORTED)
-        set_target_properties(kinecal::osmesa PROPERTIES
-          IMPORTED_LOCATION "${KINECAL_OSMESA_LIBRARY}"
-          INTERFACE_INCLUDE_DIRECTORIES "${KINECAL_OSMESA_INCLUDE_DIR}")
+      if(KINECAL_OSMESA_FOUND AND PNG_FOUND)
         add_subdirectory(sim/render)
       else()
         message(WARNING "OSMesa or libpng not found (apt-get install libosmesa6-dev libpng-dev): "
@@ -139,4 +135,9 @@ if(KINECAL_BUILD_BENCH)
   else()
     message(STATUS "Google Benchmark not found: skipping bench/")
   endif()
+endif()
+
+# install() and kinecalConfig.cmake (find_package(kinecal)).
+if(KINECAL_INSTALL AND NOT KINECAL_FUZZ)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/KinecalInstall.cmake)
 endif()

@@ -11,7 +11,7 @@ kinecal_library(base
   PUBLIC kinecal::core
   PRIVATE yaml-cpp Threads::Threads
 )
-# version.h is generated into the build tree.
+# version.h is generated into the build tree (and installed beside the other headers).
 target_include_directories(kinecal_base PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
 
 # kinecal_base_h5 — internal: the helpers over HDF5's C API (h5/h5.h) that results.h5 (study) and
@@ -19,7 +19,10 @@ target_include_directories(kinecal_base PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT
 # link it PRIVATELY and no public header of kinecal carries HDF5's types.
 add_library(kinecal_base_h5 STATIC h5/h5.cc)
 add_library(kinecal::base_h5 ALIAS kinecal_base_h5)
-target_include_directories(kinecal_base_h5 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/h5)
-target_include_directories(kinecal_base_h5 SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
-target_compile_definitions(kinecal_base_h5 PUBLIC ${HDF5_C_DEFINITIONS} ${HDF5_DEFINITIONS})
-target_link_libraries(kinecal_base_h5 PUBLIC kinecal::core ${HDF5_C_LIBRARIES} PRIVATE kinecal_warnings)
+# Installed (static) only as a link dependency of kinecal::study and kinecal::dataset; h5.h is not.
+# HDF5 through FindHDF5's imported target (includes, definitions, libraries), which the installed
+# kinecalConfig.cmake finds again instead of this machine's paths.
+set_target_properties(kinecal_base_h5 PROPERTIES EXPORT_NAME base_h5)
+target_include_directories(kinecal_base_h5 PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/h5>)
+target_link_libraries(kinecal_base_h5 PUBLIC kinecal::core hdf5::hdf5
+                      PRIVATE $<BUILD_INTERFACE:kinecal_warnings>)

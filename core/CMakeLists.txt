@@ -35,8 +35,10 @@ kinecal_library(core
 
 # kinecal::yaml — the one checked YAML reader (yaml/kinecal/yaml/reader.h; compiled into core),
 # for the libraries that read YAML files. Internal: linked PRIVATE, because its header shows
-# yaml-cpp types, which no public header does.
+# yaml-cpp types, which no public header does. Exported (without its header) only as a link
+# dependency of the static sim, render and dataset libraries.
 add_library(kinecal_yaml INTERFACE)
 add_library(kinecal::yaml ALIAS kinecal_yaml)
+set_target_properties(kinecal_yaml PROPERTIES EXPORT_NAME yaml)
 target_include_directories(kinecal_yaml INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/yaml>)
 target_link_libraries(kinecal_yaml INTERFACE kinecal::core yaml-cpp)

@@ -5,11 +5,14 @@
 # MuJoCo's types never appear in a public header. Part of sim: its errors are sim's SimError.
 add_library(kinecal_sim_mujoco STATIC mujoco/mj_convert.cc mujoco/urdf_links.cc)
 add_library(kinecal::sim_mujoco ALIAS kinecal_sim_mujoco)
+# Installed (static) only as a link dependency of kinecal::sim and kinecal::render; its headers
+# are not (cmake/KinecalInstall.cmake).
+set_target_properties(kinecal_sim_mujoco PROPERTIES EXPORT_NAME sim_mujoco)
 target_include_directories(kinecal_sim_mujoco
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/mujoco
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/mujoco>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(kinecal_sim_mujoco PUBLIC kinecal::core mujoco::mujoco
-                      PRIVATE ${urdfdom_LIBRARIES} kinecal_warnings)
+                      PRIVATE ${urdfdom_LIBRARIES} $<BUILD_INTERFACE:kinecal_warnings>)
 
 # kinecal::sim — MuJoCo simulation of two weld-coupled robots (issue 4): scene generation from the
 # URDF models, gravity-compensating controllers, the operator's virtual hand, encoder sampling and
