@@ -137,7 +137,10 @@ if(KINECAL_BUILD_BENCH)
   endif()
 endif()
 
-# install() and kinecalConfig.cmake (find_package(kinecal)).
+# install(), kinecalConfig.cmake (find_package(kinecal)) and the .deb (cpack -G DEB).
 if(KINECAL_INSTALL AND NOT KINECAL_FUZZ)
   include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/KinecalInstall.cmake)
+  if(PROJECT_IS_TOP_LEVEL)
+    include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/KinecalPackaging.cmake)
+  endif()
 endif()

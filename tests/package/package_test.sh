@@ -19,7 +19,7 @@ here="$(cd "$(dirname "$0")" && pwd)"
 cmake="${CMAKE:-cmake}"
 
 # The installed public headers include no header of kinecal's private dependencies (yaml-cpp,
-# HDF5, MuJoCo, OpenGL/OSMesa, libpng, Ceres, urdfdom), and no internal header is installed.
+# HDF5, MuJoCo, OpenGL/OSMesa, libpng, Ceres, urdfdom) nor an internal header of kinecal's.
 check_headers() {
   local prefix="$1" inc="$1/include"
   if [[ ! -f "$inc/kinecal/se3.h" ]]; then
@@ -32,12 +32,6 @@ check_headers() {
   if [[ -n "$leaks" ]]; then
     echo "package_test: public headers include private dependencies:" >&2
     echo "$leaks" >&2
-    return 1
-  fi
-  local others
-  others="$(find "$inc" -mindepth 1 -maxdepth 1 ! -name kinecal)"
-  if [[ -n "$others" ]]; then
-    echo "package_test: $inc has more than kinecal/: $others" >&2
     return 1
   fi
   echo "package_test: $(find "$inc/kinecal" -name '*.h' | wc -l) headers under $inc/kinecal, no private includes"
@@ -81,6 +75,11 @@ case "$mode" in
     "$cmake" --install "$build_dir" --prefix "$work/prefix" >"$work/install.log" 2>&1 ||
       { tail -30 "$work/install.log" >&2; echo "package_test: cmake --install failed" >&2; exit 1; }
     echo "package_test: installed $build_dir into $work/prefix"
+    others="$(find "$work/prefix/include" -mindepth 1 -maxdepth 1 ! -name kinecal)"
+    if [[ -n "$others" ]]; then
+      echo "package_test: include/ has more than kinecal/: $others" >&2
+      exit 1
+    fi
     check_prefix "$work/prefix" "$work" "$@"
     ;;
   prefix)
