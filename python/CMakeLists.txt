@@ -54,7 +54,10 @@ add_dependencies(kinecal_python kinecal_python_files)
 set(KINECAL_PYTHON_DIR ${CMAKE_BINARY_DIR}/python CACHE INTERNAL "PYTHONPATH of the built module")
 set(KINECAL_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "the Python the module is for")
 
-set(KINECAL_PYTHON_INSTALL_DIR lib/python3/dist-packages/kinecal CACHE PATH
-    "where the kinecal Python package is installed, relative to the prefix")
-install(TARGETS kinecal_python LIBRARY DESTINATION ${KINECAL_PYTHON_INSTALL_DIR} COMPONENT python)
-install(FILES ${_kinecal_py_outputs} DESTINATION ${KINECAL_PYTHON_INSTALL_DIR} COMPONENT python)
+# Installed with the CLI (component runtime: the `kinecal` .deb of cmake/KinecalPackaging.cmake).
+if(KINECAL_INSTALL)
+  set(KINECAL_PYTHON_INSTALL_DIR lib/python3/dist-packages/kinecal CACHE PATH
+      "where the kinecal Python package is installed, relative to the prefix")
+  install(TARGETS kinecal_python LIBRARY DESTINATION ${KINECAL_PYTHON_INSTALL_DIR} COMPONENT runtime)
+  install(FILES ${_kinecal_py_outputs} DESTINATION ${KINECAL_PYTHON_INSTALL_DIR} COMPONENT runtime)
+endif()
