@@ -60,6 +60,23 @@ void CheckNoCycles(const urdf::ModelInterface& model, const std::string& source_
   }
 }
 
+// The checked parse of a URDF: InputError unless `xml` is a valid URDF without cycles; the
+// holder breaks urdfdom's reference cycles when it goes.
+ReleaseLinks ParseCheckedUrdf(const std::string& xml, const std::string& source_name) {
+  urdf::ModelInterfaceSharedPtr urdf_model = urdf::parseURDF(xml);
+  if (!urdf_model) {
+    throw InputError(source_name, 0, "",
+                     "not a valid URDF (urdfdom could not parse it; its message is printed above)");
+  }
+  try {
+    CheckNoCycles(*urdf_model, source_name);
+  } catch (...) {
+    const ReleaseLinks release{urdf_model};  // the cycle's links are freed all the same
+    throw;
+  }
+  return ReleaseLinks{urdf_model};  // a prvalue: no copy that would release the links early
+}
+
 }  // namespace
 
 RobotModel RobotModel::FromUrdfFile(const std::string& path, const std::string& root_link,
@@ -89,13 +106,8 @@ RobotModel RobotModel::FromUrdfFile(const std::string& path, const std::string& 
 
 RobotModel RobotModel::FromUrdfString(const std::string& xml, const std::string& source_name,
                                       const std::string& root_link, const std::string& tip_link) {
-  urdf::ModelInterfaceSharedPtr urdf_model = urdf::parseURDF(xml);
-  if (!urdf_model) {
-    throw InputError(source_name, 0, "",
-                     "not a valid URDF (urdfdom could not parse it; its message is printed above)");
-  }
-  const ReleaseLinks release{urdf_model};
-  CheckNoCycles(*urdf_model, source_name);
+  const ReleaseLinks tree = ParseCheckedUrdf(xml, source_name);
+  const urdf::ModelInterfaceSharedPtr& urdf_model = tree.model;
   RobotModel model;
   model.name_ = urdf_model->getName();
   model.source_ = source_name;
@@ -296,6 +308,60 @@ void SetJointOrigin(std::string* xml, const std::string& name, const Pose& origi
 }
 
 }  // namespace
+
+bool UrdfHasLink(const std::string& xml, const std::string& source_name, const std::string& link) {
+  const ReleaseLinks tree = ParseCheckedUrdf(xml, source_name);
+  return tree.model->getLink(link) != nullptr;
+}
+
+std::string UrdfRootLink(const std::string& xml, const std::string& source_name) {
+  const ReleaseLinks tree = ParseCheckedUrdf(xml, source_name);
+  return tree.model->getRoot()->name;
+}
+
+Pose FixedLinkTransform(const std::string& xml, const std::string& source_name,
+                        const std::string& from_link, const std::string& to_link) {
+  const ReleaseLinks tree = ParseCheckedUrdf(xml, source_name);
+  // Each link's ancestors (itself first), with T_ancestor_link and the first moving joint
+  // between them (empty while there is none).
+  struct Ancestor {
+    std::string link;
+    Pose T_ancestor_link;
+    std::string moving_joint;
+  };
+  auto ancestors = [&](const std::string& name) {
+    urdf::LinkConstSharedPtr link = tree.model->getLink(name);
+    if (!link) throw InputError(source_name, 0, "link", "link '" + name + "' not found");
+    std::vector<Ancestor> up{{name, Pose::Identity(), ""}};
+    for (; link->parent_joint; link = tree.model->getLink(link->parent_joint->parent_link_name)) {
+      const urdf::JointConstSharedPtr& joint = link->parent_joint;
+      const Ancestor& below = up.back();
+      up.push_back({joint->parent_link_name,
+                    ToPose(joint->parent_to_joint_origin_transform) * below.T_ancestor_link,
+                    !below.moving_joint.empty() || joint->type == urdf::Joint::FIXED
+                        ? below.moving_joint
+                        : joint->name});
+    }
+    return up;
+  };
+  const std::vector<Ancestor> from_up = ancestors(from_link);
+  const std::vector<Ancestor> to_up = ancestors(to_link);
+  for (const Ancestor& t : to_up) {
+    for (const Ancestor& f : from_up) {
+      if (f.link != t.link) continue;  // not the lowest common ancestor yet
+      const std::string& moving = f.moving_joint.empty() ? t.moving_joint : f.moving_joint;
+      if (!moving.empty()) {
+        throw InputError(source_name, 0, "joint " + moving,
+                         "moves, so '" + from_link + "' and '" + to_link +
+                             "' have no fixed transform between them");
+      }
+      return f.T_ancestor_link.inverse() * t.T_ancestor_link;  // T_from_ancestor T_ancestor_to
+    }
+  }
+  // One root (urdfdom refuses more), so two links always meet; kept for a clear message.
+  throw InputError(source_name, 0, "link",
+                   "'" + from_link + "' and '" + to_link + "' are in separate trees");
+}
 
 std::string CorrectedUrdf(const std::string& xml, const std::string& source_name,
                           const RobotModel& nominal, const RobotModel& corrected) {

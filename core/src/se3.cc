@@ -171,8 +171,13 @@ Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& R) {
     r = 0.0;
     y = std::atan2(-R(0, 1), R(1, 1));
   } else {
-    r = std::atan2(R(2, 1), R(2, 2));
+    // Roll from Rz(y)^T R = Ry(p) Rx(r), whose row 1 is [0, cos r, -sin r]: near gimbal lock y
+    // and r are each ill-determined (atan2 of values ~cos p), and this r makes up for y's error,
+    // so that the angles give R back to rounding (atan2(R(2,1), R(2,2)) lost 1e-8 rad at
+    // p = pi/2 - 1e-9).
     y = std::atan2(R(1, 0), R(0, 0));
+    const double cy = std::cos(y), sy = std::sin(y);
+    r = std::atan2(sy * R(0, 2) - cy * R(1, 2), cy * R(1, 1) - sy * R(0, 1));
   }
   return Eigen::Vector3d(r, p, y);
 }

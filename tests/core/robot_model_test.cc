@@ -298,6 +298,60 @@ TEST(RobotModelTest, CorrectedUrdfReadsAsTheCorrectedModel) {
 }
 
 // Configuration checks of planning (the simulated operator, kinecal advise).
+// A tree for the link queries: root a; b below a and c below b (fixed); d below a (revolute);
+// e below a (fixed).
+constexpr const char* kLinkTree = R"(<robot name="tree">
+  <link name="a"/><link name="b"/><link name="c"/><link name="d"/><link name="e"/>
+  <joint name="a_b" type="fixed"><parent link="a"/><child link="b"/>
+    <origin xyz="1 0 0" rpy="0 0 1.5707963267948966"/></joint>
+  <joint name="b_c" type="fixed"><parent link="b"/><child link="c"/><origin xyz="0 2 0"/></joint>
+  <joint name="a_d" type="revolute"><parent link="a"/><child link="d"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="a_e" type="fixed"><parent link="a"/><child link="e"/>
+    <origin xyz="0 0 3" rpy="3.141592653589793 0 0"/></joint>
+</robot>)";
+
+TEST(FixedLinkTransformTest, ComposesFixedJointsUpDownAndAcross) {
+  const Pose T_a_b(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
+                   Eigen::Vector3d(1, 0, 0));
+  const Pose T_b_c = Pose::Translation(Eigen::Vector3d(0, 2, 0));
+  const Pose T_a_e(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix(),
+                   Eigen::Vector3d(0, 0, 3));
+  const Pose T_a_c = T_a_b * T_b_c;
+  // c is at (1, 0, 0) + Rz(pi/2) (0, 2, 0) = (-1, 0, 0) in a.
+  EXPECT_TRUE(T_a_c.translation().isApprox(Eigen::Vector3d(-1, 0, 0), 1e-12));
+  EXPECT_TRUE(PoseNear(FixedLinkTransform(kLinkTree, "tree.urdf", "a", "c"), T_a_c, 1e-12, 1e-12));
+  EXPECT_TRUE(PoseNear(FixedLinkTransform(kLinkTree, "tree.urdf", "c", "a"), T_a_c.inverse(), 1e-12,
+                       1e-12));
+  EXPECT_TRUE(PoseNear(FixedLinkTransform(kLinkTree, "tree.urdf", "c", "e"),
+                       T_a_c.inverse() * T_a_e, 1e-12, 1e-12));
+  EXPECT_TRUE(PoseNear(FixedLinkTransform(kLinkTree, "tree.urdf", "b", "b"), Pose::Identity(), 0, 0));
+  EXPECT_TRUE(UrdfHasLink(kLinkTree, "tree.urdf", "e"));
+  EXPECT_FALSE(UrdfHasLink(kLinkTree, "tree.urdf", "base_link"));
+  EXPECT_EQ(UrdfRootLink(kLinkTree, "tree.urdf"), "a");
+  EXPECT_EQ(UrdfRootLink(ReadFile(SourcePath("models/ur10/ur10.urdf")), "ur10.urdf"), "base");
+}
+
+TEST(FixedLinkTransformTest, AMovingJointOrAMissingLinkIsBadInputNamingIt) {
+  for (const auto& [from, to] : {std::pair{"c", "d"}, std::pair{"d", "a"}}) {
+    try {
+      FixedLinkTransform(kLinkTree, "tree.urdf", from, to);
+      FAIL() << from << " -> " << to;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "tree.urdf");
+      EXPECT_EQ(e.field(), "joint a_d") << e.what();
+    }
+  }
+  try {
+    FixedLinkTransform(kLinkTree, "tree.urdf", "a", "base_link");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'base_link' not found"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(UrdfRootLink("<robot>", "broken.urdf"), InputError);
+  EXPECT_THROW(UrdfHasLink("<robot>", "broken.urdf", "a"), InputError);
+}
+
 TEST(ReachTest, WithinLimitsUsesTheMargin) {
   const RobotModel model = RobotModel::FromUrdfFile(SourcePath("models/ur10/ur10.urdf"));
   Eigen::VectorXd q = Eigen::VectorXd::Zero(6);

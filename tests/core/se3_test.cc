@@ -110,7 +110,12 @@ TEST(Se3Test, ProjectionOfANonFiniteMatrixIsNaN) {
 
 TEST(Se3Test, RpyRoundTripIncludingNearGimbalAndPi) {
   for (const Eigen::Vector3d& rpy : std::vector<Eigen::Vector3d>{Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d(-3.1, 0.1, 2.0),
-                                    Eigen::Vector3d(M_PI, 0, 0), Eigen::Vector3d(0.2, 1.5, -0.4)}) {
+                                    Eigen::Vector3d(M_PI, 0, 0), Eigen::Vector3d(0.2, 1.5, -0.4),
+                                    // within 1e-6 and 1e-9 of gimbal lock, and at it
+                                    Eigen::Vector3d(0.3, M_PI / 2 - 1e-6, -0.2),
+                                    Eigen::Vector3d(0.3, M_PI / 2 - 1e-9, -0.2),
+                                    Eigen::Vector3d(-2.5, -M_PI / 2 + 1e-9, 1.0),
+                                    Eigen::Vector3d(0.3, M_PI / 2, -0.2)}) {
     const Eigen::Matrix3d R = RotationFromRpy(rpy);
     EXPECT_NEAR((RotationFromRpy(RpyFromRotation(R)) - R).norm(), 0, 1e-12);
   }

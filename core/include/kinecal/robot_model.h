@@ -86,6 +86,22 @@ class RobotModel {
   Pose T_last_tip_;  // fixed offset from the last moving joint's child link to the tip
 };
 
+/// Links outside a chain, for naming frames the way other tools do (e.g. ROS's `base_link`,
+/// which the UR descriptions put Rz(pi) away from the controller's `base`). Each throws
+/// InputError naming `source_name` if `xml` is not a valid URDF.
+///
+/// Whether the URDF has a link named `link`.
+bool UrdfHasLink(const std::string& xml, const std::string& source_name, const std::string& link);
+/// The URDF's root link: the one link without a parent joint (in a tf tree, the only link of
+/// the robot that another tree may be attached to as a child).
+std::string UrdfRootLink(const std::string& xml, const std::string& source_name);
+/// T_from_to: the pose of link `to` in link `from` through the URDF's joints, which must all be
+/// fixed on the path between the two (either may be the other's ancestor, or both below a common
+/// one; from == to gives the identity). Throws InputError naming the link that is missing, or the
+/// moving joint on the path (its transform depends on q: not a fixed relation).
+Pose FixedLinkTransform(const std::string& xml, const std::string& source_name,
+                        const std::string& from_link, const std::string& to_link);
+
 /// The URDF text `xml` (the file `nominal` was read from) with its joint origins changed so that
 /// it reads as `corrected` (the same chain with other origins, e.g. KinematicModel::Apply's):
 /// each moving joint's <origin> becomes origin * (T_parent_joint^-1 T_parent_joint') and the
