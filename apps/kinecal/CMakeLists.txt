@@ -1,5 +1,5 @@
 set(KINECAL_CLI_SOURCES main.cc common.cc cmd_solve.cc cmd_fk.cc cmd_calibrate.cc calibrate_follow.cc
-    cmd_advise.cc session_args.cc)
+    cmd_advise.cc session_args.cc ros_args.cc)
 if(KINECAL_BUILD_SIM)
   list(APPEND KINECAL_CLI_SOURCES cmd_simulate.cc cmd_run.cc cmd_render.cc render_args.cc
        cmd_montecarlo.cc cmd_dataset.cc cmd_deviations.cc cmd_enough_data.cc scenario_check.cc)

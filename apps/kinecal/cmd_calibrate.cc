@@ -1,7 +1,8 @@
 // kinecal calibrate --robot1 URDF --robot2 URDF (--log1 F --log2 F | --log MERGED)
 //   [--eval-log1 F --eval-log2 F | --eval-log MERGED] [--config FILE] [--method NAME]
 //   [--model rigid|kinematic] [--calibration1 F] [--calibration2 F] [--write-calibration DIR]
-//   [--out result.json]
+//   [--out result.json] [--root LINK] [--ros FILE] [--ros-frame LINK] [--ros-prefix1 P]
+//   [--ros-prefix2 P] [--ros-joint NAME] (ros_args.cc)
 // kinecal calibrate --robot1 URDF --robot2 URDF --log1 F --log2 F --follow [--target-mm X]
 //   [--target-deg Y] [--poll-s S] [--idle-s S] [--advise] [--out result.json]
 //   (calibrate_follow.cc)
@@ -12,6 +13,7 @@
 
 #include "calibrate_follow.h"
 #include "commands.h"
+#include "ros_args.h"
 #include "session_args.h"
 #include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
@@ -25,16 +27,22 @@ RunFn AddCalibrateCommand(CLI::App& app) {
   struct Args {
     std::string robot1, robot2, log1, log2, log, eval_log1, eval_log2, eval_log, config, out;
     std::string method, model, calibration1, calibration2, write_calibration;
+    std::string root = "base";
     bool follow = false;
     FollowOptions live;
+    RosArgs ros;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
       "calibrate",
       "Calibrate T_M1_M2 and T_E1_E2 from recorded joint logs of two coupled robots (paper §3): "
       "merge, stationary filter, subsets, FK, solve, and evaluate on a held-out session");
-  sub->add_option("--robot1", args->robot1, "URDF of robot 1 (chain base -> tool0)")->required();
-  sub->add_option("--robot2", args->robot2, "URDF of robot 2 (chain base -> tool0)")->required();
+  sub->add_option("--robot1", args->robot1, "URDF of robot 1 (chain --root -> tool0)")->required();
+  sub->add_option("--robot2", args->robot2, "URDF of robot 2 (chain --root -> tool0)")->required();
+  sub->add_option("--root", args->root,
+                  "root link of both chains: T_M1_M2 is robot 2's root link in robot 1's (the "
+                  "shipped UR models: base = DH frame 0; ROS's ur_description: base_link)")
+      ->capture_default_str();
   AddSessionOptions(sub, "", "", &args->log1, &args->log2, &args->log);
   AddSessionOptions(sub, "eval-", "held-out session: ", &args->eval_log1, &args->eval_log2,
                     &args->eval_log);
@@ -47,6 +55,7 @@ RunFn AddCalibrateCommand(CLI::App& app) {
                   "robot1.urdf, robot2.urdf (the URDFs with the corrected joint origins) into this "
                   "existing directory");
   sub->add_option("--out", args->out, "write the result as JSON to this file");
+  AddRosOptions(sub, &args->ros, /*with_urdf=*/true);
   // Following a recording (calibrate_follow.cc; docs/pipeline.md).
   sub->add_flag("--follow", args->follow,
                 "read --log1/--log2 as the recorder appends to them, print the predicted std "
@@ -103,16 +112,20 @@ RunFn AddCalibrateCommand(CLI::App& app) {
                "finished logs");
       }
       if (args->log1.empty()) refuse("needs the logs being recorded: --log1 F --log2 F");
+      if (!args->ros.file.empty()) {
+        refuse("does not write the ROS output: run calibrate with --ros on the finished logs");
+      }
       CheckFollowOptions(args->live);
     }
-    const RobotModel r1 = LoadRobot(args->robot1, config.robot1_calibration);
-    const RobotModel r2 = LoadRobot(args->robot2, config.robot2_calibration);
+    const RobotModel r1 = LoadRobot(args->robot1, config.robot1_calibration, args->root);
+    const RobotModel r2 = LoadRobot(args->robot2, config.robot2_calibration, args->root);
     if (args->follow) {
       args->live.log1 = args->log1;
       args->live.log2 = args->log2;
       args->live.out = args->out;
       return RunCalibrateFollow(args->live, r1, r2, config, method);
     }
+    const RosFrames ros = RosFramesFromUrdfs(args->ros, args->robot1, args->robot2, args->root);
     const SessionLogs calib = ReadSession(args->log1, args->log2, args->log, "calibration session");
     if (calib.empty()) {
       throw InputError("--log1", 0, "", "give the calibration session: --log1 F --log2 F, or --log F");
@@ -130,6 +143,7 @@ RunFn AddCalibrateCommand(CLI::App& app) {
       std::cout << DescribeKinematicResult(*report.estimate)
                 << "solver: " << report.estimate->BriefReport() << "\n";
     }
+    EmitRosOutput(args->ros, ros, report.T_M1_M2(), report.ok(), "calibrate");
     nlohmann::json j = ToJson(report);
     int code = report.ok() ? kExitOk : kExitFailure;
     if (report.status() != SolveStatus::kOk) {
@@ -184,7 +198,7 @@ RunFn AddCalibrateCommand(CLI::App& app) {
         const std::string urdf_path =
             args->write_calibration + "/robot" + std::to_string(robot + 1) + ".urdf";
         WriteFileAtomic(urdf_path,
-                        CorrectedUrdf(ReadFile(urdf), urdf, RobotModel::FromUrdfFile(urdf), corrected));
+                        CorrectedUrdf(ReadFile(urdf), urdf, RobotModel::FromUrdfFile(urdf, args->root), corrected));
         std::cout << "wrote " << (km.dh_form() ? path + " and " : std::string()) << urdf_path << "\n";
       }
     }

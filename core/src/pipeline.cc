@@ -213,8 +213,9 @@ std::string DescribeTable1(const CouplerStats& s) {
   return buf;
 }
 
-RobotModel LoadRobot(const std::string& urdf_path, const std::string& ur_calibration) {
-  RobotModel model = RobotModel::FromUrdfFile(urdf_path);
+RobotModel LoadRobot(const std::string& urdf_path, const std::string& ur_calibration,
+                     const std::string& root_link) {
+  RobotModel model = RobotModel::FromUrdfFile(urdf_path, root_link);
   if (ur_calibration.empty()) return model;
   const DhDeltas deltas = ReadUrCalibration(ur_calibration);
   try {

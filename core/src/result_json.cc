@@ -88,13 +88,21 @@ std::string DescribePose(const std::string& name, const Pose& T) {
   return buf;
 }
 
-std::string UrdfOrigin(const Pose& T) {
-  const Eigen::Vector3d t = WithoutNegativeZeros(T.translation(), 6);
-  const Eigen::Vector3d rpy = WithoutNegativeZeros(RpyFromRotation(T.rotation()), 6);
-  char buf[256];
-  std::snprintf(buf, sizeof buf, "<origin xyz=\"%.6f %.6f %.6f\" rpy=\"%.6f %.6f %.6f\"/>", t.x(),
-                t.y(), t.z(), rpy.x(), rpy.y(), rpy.z());
-  return buf;
+std::string UrdfOrigin(const Pose& T, int decimals) {
+  const Eigen::Vector3d t = WithoutNegativeZeros(T.translation(), decimals);
+  const Eigen::Vector3d rpy = WithoutNegativeZeros(RpyFromRotation(T.rotation()), decimals);
+  const int d = decimals;
+  std::string buf(64, '\0');
+  for (;;) {  // twice at most: a translation of 1e300 m prints 300 digits
+    const int n = std::snprintf(buf.data(), buf.size() + 1,
+                                "<origin xyz=\"%.*f %.*f %.*f\" rpy=\"%.*f %.*f %.*f\"/>", d, t.x(), d,
+                                t.y(), d, t.z(), d, rpy.x(), d, rpy.y(), d, rpy.z());
+    if (static_cast<std::size_t>(n) <= buf.size()) {
+      buf.resize(static_cast<std::size_t>(n));
+      return buf;
+    }
+    buf.resize(static_cast<std::size_t>(n));
+  }
 }
 
 std::string DescribeSolveResult(const SolveResult& r) {

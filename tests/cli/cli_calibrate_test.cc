@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <nlohmann/json.hpp>
 
@@ -84,6 +85,94 @@ TEST(CliCalibrateTest, TwoLogsWithEvaluationWriteTheResultAndTable1) {
   EXPECT_NEAR(e["mean"]["z_mm"].get<double>(), 25.82, 0.05);
   EXPECT_NEAR(std::abs(e["mean"]["rx_deg"].get<double>()), 179.95, 0.005);
   EXPECT_LT(e["std"]["rx_deg"].get<double>(), 0.005);
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// --ros: robot 2's base_link in robot 1's base_link, composed through the URDF's half turn
+// between base_link and base (the chain's root, where T_M1_M2 is); with --root base_link the
+// chains start there and nothing is composed.
+TEST(CliCalibrateTest, RosOutputConnectsTheBaseLinksThroughTheUrdfs) {
+  const std::string urdf = testing::Tmp("ur10_base_link.urdf");
+  Write(urdf, testing::Ur10UrdfWithBaseLink());
+  const std::string robots = " --robot1 " + urdf + " --robot2 " + urdf;
+  const std::string logs = WriteRtdePair(Session(kCalibrationSeed), "ros", "");
+  const std::string out = testing::Tmp("ros.json"), ros = testing::Tmp("ros.txt");
+  const Pose half_turn = Pose::RotZ(M_PI);  // T_base_link_base
+  for (const std::string root : {"base", "base_link"}) {
+    std::remove(out.c_str());
+    std::remove(ros.c_str());
+    const testing::RunResult r = testing::RunCli("calibrate" + robots + logs + " --root " + root +
+                                                 " --out " + out + " --ros " + ros);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const std::string text = ReadText(ros);
+    EXPECT_NE(r.output.find(text), std::string::npos) << r.output;  // printed as written
+    EXPECT_NE(text.find(" --frame-id robot1/base_link --child-frame-id robot2/base_link\n"),
+              std::string::npos)
+        << text;
+    EXPECT_NE(text.find("<joint name=\"robot1_to_robot2\" type=\"fixed\">\n  <parent "
+                        "link=\"robot1/base_link\"/>\n  <child link=\"robot2/base_link\"/>"),
+              std::string::npos)
+        << text;
+    const Pose T_M1_M2 = PoseOf(ReadJson(out)["T_M1_M2"]);
+    const Pose T_BL1_BL2 =
+        root == "base" ? half_turn * T_M1_M2 * half_turn.inverse() : T_M1_M2;  // the printed one
+    EXPECT_TRUE(testing::PoseNear(testing::PoseFromStaticTransformCommand(text), T_BL1_BL2, 1e-9,
+                                  1e-9))
+        << root << "\n" << text;
+    // Either way it is the true base_link relation.
+    EXPECT_TRUE(testing::PoseNear(T_BL1_BL2, half_turn * testing::TrueT_M1_M2() * half_turn.inverse(),
+                                  1e-4, 5e-5))
+        << root;
+  }
+  // The shipped URDF has no base_link: the base frames, T_M1_M2 as it is, other prefixes.
+  std::remove(ros.c_str());
+  const testing::RunResult r = testing::RunCli("calibrate" + Robots() + logs + " --out " + out +
+                                               " --ros " + ros +
+                                               " --ros-prefix1 left_ --ros-prefix2 '' --ros-joint mount");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string text = ReadText(ros);
+  EXPECT_NE(text.find(" --frame-id left_base --child-frame-id base\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("<joint name=\"mount\" type=\"fixed\">"), std::string::npos) << text;
+  EXPECT_TRUE(testing::PoseNear(testing::PoseFromStaticTransformCommand(text),
+                                PoseOf(ReadJson(out)["T_M1_M2"]), 1e-9, 1e-9))
+      << text;
+}
+
+// A name that would need quoting in the command line or escaping in the XML is exit 2 naming
+// the option, before anything is computed; nothing is written.
+TEST(CliCalibrateTest, RosNamesThatNeedQuotingAreRefused) {
+  const std::string logs = WriteRtdePair(Session(kCalibrationSeed), "rosbad", "");
+  const std::string out = testing::Tmp("rosbad.json"), ros = testing::Tmp("rosbad.txt");
+  const struct {
+    std::string args, expected;
+  } cases[] = {
+      {" --ros-prefix1 'robot 1/'", "--ros-prefix1: 'robot 1/': 1 to 256 of the letters"},
+      {" --ros-prefix2 /robot2/", "--ros-prefix2: '/robot2/'"},
+      {" --ros-joint 'a\"b'", "--ros-joint: 'a\"b'"},
+      {" --ros-frame 'base<link>'", "--ros-frame: 'base<link>'"},
+      {" --ros-frame \"it's\"", "--ros-frame: 'it's'"},
+      {" --ros-frame 'a&amp;b'", "--ros-frame: 'a&amp;b'"},
+      {" --ros-frame base_link", "'base_link' not found"},  // valid, but not in the shipped URDF
+  };
+  for (const auto& c : cases) {
+    std::remove(out.c_str());
+    std::remove(ros.c_str());
+    const testing::RunResult r =
+        testing::RunCli("calibrate" + Robots() + logs + " --out " + out + " --ros " + ros + c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.args << "\n" << r.output;
+    EXPECT_EQ(r.output.find("stationary"), std::string::npos) << "computed: " << c.args;
+    EXPECT_FALSE(testing::Exists(out)) << c.args;
+    EXPECT_FALSE(testing::Exists(ros)) << c.args;
+  }
+  const testing::RunResult follow =
+      testing::RunCli("calibrate" + Robots() + logs + " --follow --ros " + ros);
+  EXPECT_EQ(follow.exit_code, 2) << follow.output;
+  EXPECT_NE(follow.output.find("does not write the ROS output"), std::string::npos) << follow.output;
 }
 
 TEST(CliCalibrateTest, MergedLogsAndAConfigFile) {

@@ -13,7 +13,9 @@
 #include <fstream>
 #include <iterator>
 #include <functional>
+#include <map>
 #include <random>
+#include <sstream>
 #include <string>
 
 #include "kinecal/se3.h"
@@ -41,6 +43,21 @@ inline std::string ScenarioTextWithAbsoluteModels(const std::string& file) {
   for (std::size_t at = text.find("../models"); at != std::string::npos; at = text.find("../models", at)) {
     text.replace(at, 9, models);
   }
+  return text;
+}
+
+/// The shipped UR-10 URDF with ROS's `base_link` above `base` as UR's descriptions put it:
+/// base_link the root, base its child rotated by Rz(pi) (x and y flipped), the arm below base.
+inline std::string Ur10UrdfWithBaseLink() {
+  std::ifstream in(SourcePath("models/ur10/ur10.urdf"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t end = text.rfind("</robot>");
+  text.insert(end,
+              "  <link name=\"base_link\"/>\n"
+              "  <joint name=\"base_link-base_fixed_joint\" type=\"fixed\">\n"
+              "    <parent link=\"base_link\"/><child link=\"base\"/>\n"
+              "    <origin xyz=\"0 0 0\" rpy=\"0 0 3.141592653589793\"/>\n"
+              "  </joint>\n");
   return text;
 }
 
@@ -110,6 +127,26 @@ inline Eigen::Matrix3d RandomRotation(std::mt19937_64& rng) {
 inline Pose RandomPose(std::mt19937_64& rng, double max_translation) {
   std::uniform_real_distribution<double> u(-max_translation, max_translation);
   return Pose(RandomRotation(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)));
+}
+
+/// T_parent_child read back from the first `ros2 run tf2_ros static_transform_publisher --x X
+/// ... --qw W ...` line in `text` (ros_output.h): its --x --y --z --qx --qy --qz --qw values.
+inline Pose PoseFromStaticTransformCommand(const std::string& text) {
+  const std::size_t at = text.find("ros2 run tf2_ros static_transform_publisher");
+  EXPECT_NE(at, std::string::npos) << text;
+  if (at == std::string::npos) return Pose::Identity();
+  std::istringstream words(text.substr(at, text.find('\n', at) - at));
+  std::map<std::string, double> v;
+  std::string word, value;
+  while (words >> word) {
+    if (word.rfind("--", 0) == 0 && word.find("frame-id") == std::string::npos && words >> value) {
+      v[word] = std::stod(value);
+    }
+  }
+  const Eigen::Quaterniond q(v["--qw"], v["--qx"], v["--qy"], v["--qz"]);
+  EXPECT_NEAR(q.norm(), 1.0, 1e-9) << text;
+  EXPECT_GE(q.w(), 0.0) << text;
+  return Pose::FromQuaternion(q, Eigen::Vector3d(v["--x"], v["--y"], v["--z"]));
 }
 
 }  // namespace kinecal::testing

@@ -142,8 +142,10 @@ nlohmann::json ToJson(const Evaluation& evaluation);
 std::string DescribeCounts(const StageCounts& counts);
 std::string DescribeTable1(const CouplerStats& stats);
 
-/// Loads a robot model from a URDF and, if `ur_calibration` is not empty, applies that UR
-/// calibration.conf's DH deviations. Throws InputError naming the file at fault.
-RobotModel LoadRobot(const std::string& urdf_path, const std::string& ur_calibration = "");
+/// Loads a robot model (the chain `root_link` -> tool0) from a URDF and, if `ur_calibration` is
+/// not empty, applies that UR calibration.conf's DH deviations. Throws InputError naming the file
+/// at fault.
+RobotModel LoadRobot(const std::string& urdf_path, const std::string& ur_calibration = "",
+                     const std::string& root_link = "base");
 
 }  // namespace kinecal

@@ -20,8 +20,9 @@ nlohmann::json SolveResultToJson(const SolveResult& r);
 
 /// A readable summary of a transform: xyz [mm], rpy [deg], quaternion (x, y, z, w).
 std::string DescribePose(const std::string& name, const Pose& T);
-/// The URDF line `<origin xyz="..." rpy="..."/>` for a pose (m, rad).
-std::string UrdfOrigin(const Pose& T);
+/// The URDF line `<origin xyz="..." rpy="..."/>` for a pose (m, rad), with `decimals` digits
+/// after the point (6: 1 um, 1 urad; ros_output.h prints 10, so that the line reads back to 1e-9).
+std::string UrdfOrigin(const Pose& T, int decimals = 6);
 /// Multi-line human summary of a solve result.
 std::string DescribeSolveResult(const SolveResult& r);
 
