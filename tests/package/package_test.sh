@@ -71,11 +71,11 @@ check_prefix() {
 check_python() {
   local site="$1/lib/python3/dist-packages"
   [[ -d "$site/kinecal" ]] || { echo "package_test: no Python package installed"; return 0; }
-  (cd / && PYTHONPATH="$site" /usr/bin/python3 - "$1/share/kinecal/models/ur10/ur10.urdf" <<'PY'
+  (cd / && PYTHONPATH="$site" /usr/bin/python3 - "$1/share/kinecal/models/ur10/ur10.urdf" "$site" <<'PY'
 import sys
 import numpy as np
 import kinecal
-assert kinecal.__file__.startswith(sys.path[1]) or "dist-packages" in kinecal.__file__, kinecal.__file__
+assert kinecal.__file__.startswith(sys.argv[2]), kinecal.__file__  # not the build tree's
 r = kinecal.RobotModel.from_urdf(sys.argv[1])
 Q = np.random.default_rng(1).uniform(-1, 1, size=(10, 6))
 A = r.fk_batch(Q)
