@@ -125,7 +125,9 @@ RunFn AddCalibrateCommand(CLI::App& app) {
       args->live.out = args->out;
       return RunCalibrateFollow(args->live, r1, r2, config, method);
     }
-    const RosFrames ros = RosFramesFromUrdfs(args->ros, args->robot1, args->robot2, args->root);
+    std::string ros_note;
+    const std::optional<RosFrames> ros =
+        RosFramesIfNameable(args->ros, args->robot1, args->robot2, args->root, &ros_note);
     const SessionLogs calib = ReadSession(args->log1, args->log2, args->log, "calibration session");
     if (calib.empty()) {
       throw InputError("--log1", 0, "", "give the calibration session: --log1 F --log2 F, or --log F");
@@ -143,7 +145,7 @@ RunFn AddCalibrateCommand(CLI::App& app) {
       std::cout << DescribeKinematicResult(*report.estimate)
                 << "solver: " << report.estimate->BriefReport() << "\n";
     }
-    EmitRosOutput(args->ros, ros, report.T_M1_M2(), report.ok(), "calibrate");
+    EmitRosOutput(args->ros, ros, ros_note, report.T_M1_M2(), report.ok(), "calibrate");
     nlohmann::json j = ToJson(report);
     int code = report.ok() ? kExitOk : kExitFailure;
     if (report.status() != SolveStatus::kOk) {

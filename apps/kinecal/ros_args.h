@@ -3,7 +3,9 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "kinecal/ros_output.h"
 
@@ -17,6 +19,9 @@ struct RosArgs {
   std::string frame;                       ///< calibrate --ros-frame (empty: base_link if the
                                            ///< URDF has it, else the --root link)
   std::string link = "base";               ///< solve --ros-link: the pose pairs' frames
+  std::vector<const CLI::Option*> options;  ///< the options above (AddRosOptions)
+  /// Whether any --ros* option was given: then a name that cannot be used is an error.
+  bool asked() const;
 };
 
 /// Adds --ros, --ros-prefix1, --ros-prefix2 and --ros-joint, and --ros-frame (`with_urdf`:
@@ -31,6 +36,12 @@ struct RosFrames {
 };
 RosFrames RosFramesFromUrdfs(const RosArgs& args, const std::string& urdf1,
                              const std::string& urdf2, const std::string& root_link);
+/// RosFramesFromUrdfs when a --ros* option was given (its errors stop the command); without one, a
+/// URDF whose links cannot be named in ROS (a name tf2 refuses) does not stop the calibration:
+/// the result is empty and *note says why the ROS output is left out.
+std::optional<RosFrames> RosFramesIfNameable(const RosArgs& args, const std::string& urdf1,
+                                             const std::string& urdf2, const std::string& root_link,
+                                             std::string* note);
 /// Both robots' ROS frames without URDFs (solve): prefix + --ros-link.
 RosFrames RosFramesWithoutUrdfs(const RosArgs& args);
 
@@ -38,6 +49,10 @@ RosFrames RosFramesWithoutUrdfs(const RosArgs& args);
 /// atomically (OutputError, exit 1, when it cannot be written). `ok`: the solve's status is ok;
 /// otherwise nothing is printed or written and stderr says why the file was not written.
 void EmitRosOutput(const RosArgs& args, const RosFrames& frames, const Pose& T_M1_M2, bool ok,
+                   const std::string& command);
+/// The same for frames that may be missing (RosFramesIfNameable): then only the note is printed.
+void EmitRosOutput(const RosArgs& args, const std::optional<RosFrames>& frames,
+                   const std::string& note, const Pose& T_M1_M2, bool ok,
                    const std::string& command);
 
 }  // namespace kinecal::cli

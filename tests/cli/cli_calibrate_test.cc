@@ -175,6 +175,28 @@ TEST(CliCalibrateTest, RosNamesThatNeedQuotingAreRefused) {
   EXPECT_NE(follow.output.find("does not write the ROS output"), std::string::npos) << follow.output;
 }
 
+// Without any --ros* option, links ROS cannot name do not stop a calibration: it runs, exit 0,
+// and says why the ROS output is left out; asked for with --ros, the same URDF is exit 2.
+TEST(CliCalibrateTest, UnnameableLinksLeaveOutTheRosOutputUnlessItIsAskedFor) {
+  std::string xml = ReadText(Ur10Urdf());
+  for (size_t at = xml.find("\"base\""); at != std::string::npos; at = xml.find("\"base\"", at)) {
+    xml.replace(at, 6, "\"base&amp;1\"");  // the link named base&1
+  }
+  const std::string urdf = testing::Tmp("ur10_odd_base.urdf");
+  Write(urdf, xml);
+  const std::string robots = " --robot1 " + urdf + " --robot2 " + urdf + " --root 'base&1'";
+  const std::string logs = WriteRtdePair(Session(kCalibrationSeed), "rosodd", "");
+  const testing::RunResult r = testing::RunCli("calibrate" + robots + logs);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("no ROS output: "), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("static_transform_publisher"), std::string::npos) << r.output;
+  const std::string ros = testing::Tmp("rosodd.txt");
+  std::remove(ros.c_str());
+  const testing::RunResult asked = testing::RunCli("calibrate" + robots + logs + " --ros " + ros);
+  EXPECT_EQ(asked.exit_code, 2) << asked.output;
+  EXPECT_FALSE(testing::Exists(ros));
+}
+
 TEST(CliCalibrateTest, MergedLogsAndAConfigFile) {
   const testing::SyntheticSession calib = Session(kCalibrationSeed);
   const testing::SyntheticSession eval = Session(kEvaluationSeed);
