@@ -130,6 +130,9 @@ RunFn AddCalibrateCommand(CLI::App& app) {
       std::cout << DescribeKinematicResult(*report.estimate)
                 << "solver: " << report.estimate->BriefReport() << "\n";
     }
+    for (const std::string& w : report.warnings) {
+      std::cerr << "kinecal calibrate: warning: calibration session: " << w << "\n";
+    }
     nlohmann::json j = ToJson(report);
     int code = report.ok() ? kExitOk : kExitFailure;
     if (report.status() != SolveStatus::kOk) {
@@ -150,6 +153,9 @@ RunFn AddCalibrateCommand(CLI::App& app) {
       std::cout << "evaluation session:\n"
                 << DescribeCounts(evaluation.counts) << DescribeTable1(evaluation.stats);
       j["evaluation"] = ToJson(evaluation);
+      for (const std::string& w : evaluation.warnings) {
+        std::cerr << "kinecal calibrate: warning: evaluation session: " << w << "\n";
+      }
       if (!evaluation.ok()) {
         std::cerr << "kinecal calibrate: " << evaluation.stats.message
                   << "; hold each evaluation pose still for at least "

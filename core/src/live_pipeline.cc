@@ -69,9 +69,11 @@ SessionPoses PoseExtractor::Poses() const {
   n.stationary = stationary_.stationary_samples;
   n.dwells = static_cast<int>(stationary_.dwells.size());
   n.short_dwells = stationary_.short_dwells;
+  n.short_dwell_s = stationary_.short_dwell_s;
   n.dwell_samples = stationary_.dwell_samples;
   n.subsets = clusters.found;
   n.small_subsets = clusters.dropped_small;
+  n.small_subset_samples = clusters.dropped_small_samples;
   n.used = static_cast<int>(clusters.subsets.size());
   out.subsets = clusters.subsets;
   // FK only of the subsets that are new or changed since the last call (a new dwell adds one or

@@ -1,6 +1,9 @@
 #include "kinecal/pipeline.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -37,10 +40,72 @@ std::string TooFewPosesMessage(const StageCounts& n, const PipelineConfig& confi
   return m.str();
 }
 
+std::string Number(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+
+// How many of `dropped` (of `total` items) must be kept for at most kDroppedWarningFraction to
+// stay dropped.
+std::size_t NeededBack(std::size_t dropped, std::size_t total) {
+  const auto allowed = static_cast<std::size_t>(std::floor(kDroppedWarningFraction * total));
+  return dropped > allowed ? dropped - allowed : 0;
+}
+
+bool TooMany(std::size_t dropped, std::size_t total) {
+  return total > 0 && dropped > kDroppedWarningFraction * static_cast<double>(total);
+}
+
+std::string Percent(std::size_t dropped, std::size_t total) {
+  return std::to_string(static_cast<int>(std::lround(100.0 * dropped / total))) + " %";
+}
+
 constexpr const char* kDegenerateAdvice =
     "; rotate the coupled flanges about more than one axis, by tens of degrees, between poses";
 
 }  // namespace
+
+std::vector<std::string> DroppedDataWarnings(const StageCounts& n, const PipelineConfig& config) {
+  std::vector<std::string> out;
+  // Runs shorter than the velocity window are a motion turning about, not a rest someone held.
+  std::vector<double> length;
+  for (const double l : n.short_dwell_s) {
+    if (l >= config.stationary.velocity_window_s) length.push_back(l);
+  }
+  const std::size_t short_runs = length.size();
+  const std::size_t runs = static_cast<std::size_t>(n.dwells) + short_runs;
+  if (config.stationary.enabled && short_runs > 0 && TooMany(short_runs, runs)) {
+    std::sort(length.begin(), length.end(), std::greater<double>());
+    // The value that keeps the longest dropped runs, enough of them to leave at most the
+    // allowed fraction dropped; rounded down to 10 ms so the run that sets it is kept.
+    const double keep_s = std::floor(length[NeededBack(short_runs, runs) - 1] * 100.0) / 100.0;
+    const auto kept = std::count_if(length.begin(), length.end(),
+                                    [&](double l) { return l >= keep_s; });
+    out.push_back(std::to_string(short_runs) + " of " + std::to_string(runs) +
+                  " stationary runs (" + Percent(short_runs, runs) +
+                  ") were shorter than stationary.min_dwell_s = " +
+                  Number(config.stationary.min_dwell_s) + " s and dropped (the longest lasted " +
+                  Number(std::floor(length.front() * 1000.0) / 1000.0) +
+                  " s); stationary.min_dwell_s: " + Number(keep_s) + " would keep " +
+                  std::to_string(kept) + " of them, or hold each pose still longer");
+  }
+  const std::size_t subsets = static_cast<std::size_t>(n.subsets);
+  const std::size_t small = n.small_subset_samples.size();
+  if (small > 0 && TooMany(small, subsets)) {
+    std::vector<int> samples = n.small_subset_samples;
+    std::sort(samples.begin(), samples.end(), std::greater<int>());
+    const int keep = samples[NeededBack(small, subsets) - 1];
+    const auto kept = std::count_if(samples.begin(), samples.end(), [&](int k) { return k >= keep; });
+    out.push_back(std::to_string(small) + " of " + std::to_string(subsets) + " subsets (" +
+                  Percent(small, subsets) + ") had fewer than clustering.min_samples = " +
+                  std::to_string(config.clustering.min_samples) +
+                  " samples and were dropped (the largest had " + std::to_string(samples.front()) +
+                  "); clustering.min_samples: " + std::to_string(keep) + " would keep " +
+                  std::to_string(kept) + " of them");
+  }
+  return out;
+}
 
 void CheckPipelineJoints(const RobotModel& robot) {
   if (robot.dof() != kLogJoints) {
@@ -59,6 +124,7 @@ CalibrationReport CalibrateFromPoses(SessionPoses poses, const RobotModel& r1,
   report.robot1 = r1;
   report.robot2 = r2;
   report.counts = poses.counts;
+  report.warnings = DroppedDataWarnings(report.counts, config);
   report.subsets = std::move(poses.subsets);
   report.pairs = std::move(poses.pairs);
   if (static_cast<int>(report.pairs.size()) < config.solve.min_samples) {
@@ -111,13 +177,17 @@ CalibrationReport RunCalibration(const MergedLog& calib, const RobotModel& r1,
 Evaluation Evaluate(const JointLog& eval1, const JointLog& eval2, const RobotModel& r1,
                     const RobotModel& r2, const PipelineConfig& config, const Pose& T_M1_M2) {
   SessionPoses poses = ExtractPoses(eval1, eval2, r1, r2, config);
-  return {poses.counts, EvaluateCoupler(poses.pairs, T_M1_M2), std::move(poses.subsets)};
+  std::vector<std::string> warnings = DroppedDataWarnings(poses.counts, config);
+  return {poses.counts, EvaluateCoupler(poses.pairs, T_M1_M2), std::move(poses.subsets),
+          std::move(warnings)};
 }
 
 Evaluation Evaluate(const MergedLog& eval, const RobotModel& r1, const RobotModel& r2,
                     const PipelineConfig& config, const Pose& T_M1_M2) {
   SessionPoses poses = ExtractPoses(eval, r1, r2, config);
-  return {poses.counts, EvaluateCoupler(poses.pairs, T_M1_M2), std::move(poses.subsets)};
+  std::vector<std::string> warnings = DroppedDataWarnings(poses.counts, config);
+  return {poses.counts, EvaluateCoupler(poses.pairs, T_M1_M2), std::move(poses.subsets),
+          std::move(warnings)};
 }
 
 nlohmann::json ToJson(const StageCounts& n) {
@@ -173,6 +243,12 @@ nlohmann::json ToJson(const CalibrationReport& report) {
     // The rigid model's covariance is that of its weighted least-squares refit.
     j["covariance"] = e["covariance"];
   }
+  // The session's dropped-data warnings first, then the kinematic model's own.
+  nlohmann::json warnings = report.warnings;
+  if (j.contains("warnings")) {
+    for (const auto& w : j["warnings"]) warnings.push_back(w);
+  }
+  j["warnings"] = warnings;
   return j;
 }
 
@@ -182,6 +258,7 @@ nlohmann::json ToJson(const Evaluation& evaluation) {
                       {"std", ToJson(evaluation.stats.std)},
                       {"pipeline", ToJson(evaluation.counts)}};
   if (!evaluation.stats.ok()) j["message"] = evaluation.stats.message;
+  j["warnings"] = evaluation.warnings;
   return j;
 }
 
@@ -203,7 +280,7 @@ std::string DescribeTable1(const CouplerStats& s) {
   const CouplerComponents& m = s.mean;
   const CouplerComponents& d = s.std;
   std::snprintf(buf, sizeof buf,
-                "T_E1_E2 over M = %d evaluation poses (Gaspar et al. 2018, Table 1):\n"
+                "T_E1_E2 over M = %d evaluation poses (this cell's Table 1):\n"
                 "%-10s%30s%30s\n%-10s%10s%10s%10s%10s%10s%10s\n"
                 "%-10s%10.3f%10.3f%10.3f%10.3f%10.3f%10.3f\n"
                 "%-10s%10.4f%10.4f%10.4f%10.4f%10.4f%10.4f\n",

@@ -108,6 +108,7 @@ ClusterResult PoseClusterer::Result(std::size_t samples) const {
     const Accumulator& s = subsets[k];
     if (s.samples < state_->options.min_samples) {
       ++result.dropped_small;
+      result.dropped_small_samples.push_back(s.samples);
       continue;
     }
     kept_index[k] = static_cast<int>(result.subsets.size());

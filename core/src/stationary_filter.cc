@@ -141,6 +141,7 @@ void DwellFinder::Close(const MergedLog& log, std::size_t end, StationaryResult*
     result->dwell_samples += static_cast<int>(end - run_begin_);
   } else {
     ++result->short_dwells;
+    result->short_dwell_s.push_back(duration);
   }
 }
 

@@ -203,6 +203,13 @@ TEST(CliCalibrateTest, TooShortDwellsExitThreeSayingHowLongToHold) {
   ASSERT_TRUE(testing::Exists(out));
   EXPECT_EQ(ReadJson(out)["status"], "degenerate");
   EXPECT_GT(ReadJson(out)["pipeline"]["short_dwells"].get<int>(), 0);
+  // The data lost are named as a warning, on stderr and in result.json.
+  EXPECT_NE(r.output.find("kinecal calibrate: warning: calibration session: "), std::string::npos)
+      << r.output;
+  const nlohmann::json warnings = ReadJson(out)["warnings"];
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].get<std::string>().find("stationary.min_dwell_s: 0."), std::string::npos)
+      << warnings[0];
 }
 
 TEST(CliCalibrateTest, RotationAboutOneAxisExitsThree) {

@@ -248,6 +248,94 @@ TEST(PipelineTest, DwellsShorterThanTheMinimumAreDegenerateWithAdvice) {
       << report.solve.message;
 }
 
+// Counts of a session that dropped `short_s.size()` of its runs as short and the subsets of
+// `small` samples as small.
+StageCounts Dropped(int dwells, std::vector<double> short_s, int subsets, std::vector<int> small) {
+  StageCounts n;
+  n.dwells = dwells;
+  n.short_dwells = static_cast<int>(short_s.size());
+  n.short_dwell_s = std::move(short_s);
+  n.subsets = subsets;
+  n.small_subsets = static_cast<int>(small.size());
+  n.small_subset_samples = std::move(small);
+  return n;
+}
+
+// Up to 10 % dropped is quiet; more names the parameter, its value and the value that keeps
+// all but the allowed 10 %.
+TEST(PipelineTest, DroppedDataWarnOnlyAboveTenPercent) {
+  const PipelineConfig config;  // min_dwell_s 1, min_samples 10
+  EXPECT_TRUE(DroppedDataWarnings(Dropped(30, {}, 30, {}), config).empty());
+  EXPECT_TRUE(DroppedDataWarnings(StageCounts(), config).empty());
+  // 3 of 30 runs (10 %) and 3 of 30 subsets: not more than 10 %.
+  EXPECT_TRUE(DroppedDataWarnings(Dropped(27, {0.9, 0.8, 0.7}, 30, {9, 8, 7}), config).empty());
+  // Runs shorter than the velocity window (0.2 s) are a motion turning about: not counted.
+  EXPECT_TRUE(DroppedDataWarnings(Dropped(27, {0.9, 0.01, 0.8, 0.7, 0.19}, 30, {}), config).empty());
+
+  // 4 of 30 runs: 3 may stay dropped, so the longest must be kept (0.876 s -> 0.87).
+  const std::vector<std::string> runs =
+      DroppedDataWarnings(Dropped(26, {0.5, 0.876, 0.7, 0.3}, 26, {}), config);
+  ASSERT_EQ(runs.size(), 1u);
+  for (const char* part : {"4 of 30 stationary runs (13 %)", "stationary.min_dwell_s = 1 s",
+                           "the longest lasted 0.876 s", "stationary.min_dwell_s: 0.87 would keep 1"}) {
+    EXPECT_NE(runs[0].find(part), std::string::npos) << part << "\n" << runs[0];
+  }
+  // 13 of 26 runs dropped (as a too short default dwell does): 11 must come back, the 0.3 s
+  // one may stay dropped.
+  std::vector<double> many(12, 0.8);
+  many.push_back(0.3);
+  const std::vector<std::string> half = DroppedDataWarnings(Dropped(13, many, 13, {}), config);
+  ASSERT_EQ(half.size(), 1u);
+  EXPECT_NE(half[0].find("13 of 26 stationary runs (50 %)"), std::string::npos) << half[0];
+  EXPECT_NE(half[0].find("stationary.min_dwell_s: 0.8 would keep 12"), std::string::npos) << half[0];
+
+  // Subsets: 5 of 20 dropped, 2 may stay: the third largest (6 samples) sets the value.
+  const std::vector<std::string> subsets =
+      DroppedDataWarnings(Dropped(20, {}, 20, {3, 9, 6, 1, 7}), config);
+  ASSERT_EQ(subsets.size(), 1u);
+  for (const char* part : {"5 of 20 subsets (25 %)", "clustering.min_samples = 10",
+                           "the largest had 9", "clustering.min_samples: 6 would keep 3"}) {
+    EXPECT_NE(subsets[0].find(part), std::string::npos) << part << "\n" << subsets[0];
+  }
+  // Both at once, runs first; none with the filter disabled (it drops no runs).
+  EXPECT_EQ(DroppedDataWarnings(Dropped(2, {0.5, 0.5}, 10, {1, 2}), config).size(), 2u);
+  PipelineConfig off = config;
+  off.stationary.enabled = false;
+  EXPECT_EQ(DroppedDataWarnings(Dropped(2, {0.5, 0.5}, 10, {}), off).size(), 0u);
+}
+
+// A session with rests shorter than min_dwell_s warns in the report and its JSON; the default
+// session does not (and its JSON has an empty list).
+TEST(PipelineTest, ShortRestsWarnInTheReportAndItsJson) {
+  const testing::SyntheticSession good = Session(2e-5, kCalibrationSeed);
+  const CalibrationReport quiet =
+      RunCalibration(good.log1, good.log2, Ur10(), Ur10(), PipelineConfig(), DefaultMethod());
+  EXPECT_TRUE(quiet.warnings.empty());
+  EXPECT_EQ(ToJson(quiet)["warnings"], nlohmann::json::array());
+
+  testing::SessionSpec spec;
+  spec.dwell_s = 0.6;
+  const testing::SyntheticSession s = Session(2e-5, kCalibrationSeed, spec);
+  const CalibrationReport report =
+      RunCalibration(s.log1, s.log2, Ur10(), Ur10(), PipelineConfig(), DefaultMethod());
+  ASSERT_EQ(report.warnings.size(), 1u);
+  EXPECT_NE(report.warnings[0].find("stationary.min_dwell_s: 0."), std::string::npos)
+      << report.warnings[0];
+  EXPECT_EQ(ToJson(report)["warnings"][0], report.warnings[0]);
+  const Evaluation e = Evaluate(s.log1, s.log2, Ur10(), Ur10(), PipelineConfig(), Pose::Identity());
+  EXPECT_EQ(e.warnings, report.warnings);
+  EXPECT_EQ(ToJson(e)["warnings"][0], report.warnings[0]);
+  // With the value the warning names, the runs are kept.
+  PipelineConfig kept;
+  const std::string& w = report.warnings[0];
+  const std::size_t at = w.find("stationary.min_dwell_s: ") + 24;
+  kept.stationary.min_dwell_s = std::stod(w.substr(at));
+  const CalibrationReport again =
+      RunCalibration(s.log1, s.log2, Ur10(), Ur10(), kept, DefaultMethod());
+  EXPECT_TRUE(again.warnings.empty()) << again.warnings[0];
+  EXPECT_GE(again.counts.used, spec.distinct_poses);
+}
+
 TEST(PipelineTest, RotationAboutOneAxisIsDegenerateWithAdvice) {
   testing::SessionSpec spec;
   spec.rotation_axis = Eigen::Vector3d::UnitZ();

@@ -87,6 +87,7 @@ TEST(PoseClusteringTest, DropsSmallSubsets) {
   const ClusterResult r = ClusterPoses(b.log, b.dwells, options);
   EXPECT_EQ(r.found, 2);
   EXPECT_EQ(r.dropped_small, 1);
+  EXPECT_EQ(r.dropped_small_samples, std::vector<int>{5});
   ASSERT_EQ(r.subsets.size(), 1u);
   EXPECT_EQ(r.subsets[0].samples, 100);
 }

@@ -166,6 +166,10 @@ TEST(StationaryFilterTest, FindsDwellsAndDropsShortOnes) {
   const StationaryResult r = FindDwells(log, options);
   ASSERT_EQ(r.dwells.size(), 2u);
   EXPECT_EQ(r.short_dwells, 1);
+  // The dropped run's length is recorded: the 0.5 s rest less the velocity window's blur.
+  ASSERT_EQ(r.short_dwell_s.size(), 1u);
+  EXPECT_GT(r.short_dwell_s[0], 0.2);
+  EXPECT_LT(r.short_dwell_s[0], 0.8);
   EXPECT_NEAR(log.t[r.dwells[0].begin], 0.0, 1e-9);
   EXPECT_GT(log.t[r.dwells[0].end - 1], 0.85);
   EXPECT_LE(log.t[r.dwells[0].end - 1], 1.02);

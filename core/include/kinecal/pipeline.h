@@ -35,7 +35,23 @@ struct StageCounts {
   int subsets = 0;          ///< subsets (poses) found
   int small_subsets = 0;    ///< subsets dropped for having too few samples
   int used = 0;             ///< averaged poses given to the solver / evaluation
+  /// The length of each dropped short dwell [s] and the samples of each dropped small subset
+  /// (short_dwells / small_subsets entries; for DroppedDataWarnings, not written by ToJson).
+  std::vector<double> short_dwell_s;
+  std::vector<int> small_subset_samples;
 };
+
+/// Above this fraction of a stage's items dropped, DroppedDataWarnings warns.
+constexpr double kDroppedWarningFraction = 0.10;
+
+/// Warnings for data a session lost silently: more than kDroppedWarningFraction of the
+/// stationary runs dropped by stationary.min_dwell_s (runs shorter than
+/// stationary.velocity_window_s, a motion turning about, are not counted), or of the subsets by
+/// clustering.min_samples. Each names the parameter, its value and the value that would keep
+/// all but at most that fraction of them (e.g. "stationary.min_dwell_s: 0.75 would keep ...").
+/// Empty when nothing worth a warning was dropped (or the filter is disabled).
+std::vector<std::string> DroppedDataWarnings(const StageCounts& counts,
+                                             const PipelineConfig& config);
 
 /// What the pipeline decided for every sample of a session, on the merged timeline (the timeline
 /// robot's time stamps that survived the merge; see MergeOptions::timeline).
@@ -86,6 +102,8 @@ struct CalibrationReport {
   std::optional<KinematicCalibrationResult> estimate;
   /// The models the answer goes with: the given ones, or the kinematic model's corrected ones.
   RobotModel robot1, robot2;
+  /// DroppedDataWarnings of the session (ToJson writes them first in `warnings`).
+  std::vector<std::string> warnings;
 
   bool ok() const { return status() == SolveStatus::kOk; }
   SolveStatus status() const;
@@ -115,6 +133,8 @@ struct Evaluation {
   CouplerStats stats;  ///< T_E1_E2 over the evaluation poses (Table 1)
   /// The averaged evaluation poses (joint angles as logged; they do not depend on the models).
   std::vector<PoseSubset> subsets;
+  /// DroppedDataWarnings of the evaluation session (ToJson: `warnings`).
+  std::vector<std::string> warnings;
   bool ok() const { return stats.ok(); }
 };
 
@@ -129,8 +149,9 @@ Evaluation Evaluate(const MergedLog& eval, const RobotModel& r1, const RobotMode
 /// T_M1_M2, T_E1_E2 as 4x4 row-major nested lists, residuals) plus `pipeline` (the counts),
 /// `model`, `covariance` (both models), and for the kinematic model `kinematics`,
 /// `unobservable`, `correlations`, `warnings` and `rigid_start` (the method's answer it started
-/// from); T_M1_M2, T_E1_E2, status and message are then the kinematic model's.
-/// Evaluation: {samples, mean, std, pipeline}, mean and std with keys x_mm, y_mm, z_mm, rx_deg,
+/// from); T_M1_M2, T_E1_E2, status and message are then the kinematic model's. `warnings`
+/// (always a list): the session's DroppedDataWarnings, then the kinematic model's warnings.
+/// Evaluation: {samples, mean, std, pipeline, warnings}, mean and std with keys x_mm, y_mm, z_mm, rx_deg,
 /// ry_deg, rz_deg.
 nlohmann::json ToJson(const StageCounts& counts);
 nlohmann::json ToJson(const CouplerComponents& c);

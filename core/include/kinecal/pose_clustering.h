@@ -38,6 +38,8 @@ struct ClusterResult {
   int found = 0;
   /// Subsets dropped for having fewer than min_samples samples.
   int dropped_small = 0;
+  /// The samples of each dropped subset (dropped_small entries, in order of first sample).
+  std::vector<int> dropped_small_samples;
   /// Per merged sample (log.size() entries): the index into `subsets` of the subset the sample
   /// was averaged into; -1 for samples outside the dwells or in a dropped subset.
   std::vector<int> sample_subset;

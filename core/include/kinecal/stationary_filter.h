@@ -42,6 +42,9 @@ struct StationaryResult {
   int dwell_samples = 0;
   /// Runs dropped for being shorter than min_dwell_s.
   int short_dwells = 0;
+  /// The length of each run dropped for being short [s] (last minus first sample time), in
+  /// time order (short_dwells entries).
+  std::vector<double> short_dwell_s;
 };
 
 /// EstimateJointSpeed as a loop over a merged log that grows at its end (a live recording): each
