@@ -4,6 +4,8 @@
 # own seed, so the DH deviations, the operator's targets and the sensor noise differ too.
 name: dataset_ur10_pair
 seed: 7
+# The paper's cell: `kinecal run` prints and writes its Table 1 beside this one's.
+compare: gaspar2018_table1
 robots:
   - urdf: ../models/ur10/ur10.urdf
     base: {translation_m: [0, 0, 0], rpy_deg: [0, 0, 0]}

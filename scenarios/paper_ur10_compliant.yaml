@@ -8,6 +8,8 @@
 # Everything else as paper_ur10_pair.yaml.
 name: paper_ur10_compliant
 seed: 2018
+# The paper's cell: `kinecal run` prints and writes its Table 1 beside this one's.
+compare: gaspar2018_table1
 robots:
   - urdf: ../models/ur10/ur10.urdf
     base: {translation_m: [0, 0, 0], rpy_deg: [0, 0, 0]}

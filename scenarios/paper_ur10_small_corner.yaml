@@ -5,6 +5,8 @@
 # +-0.12 m around one home). Its Table 1 std is 5-15x below the paper's.
 name: paper_ur10_small_corner
 seed: 2018
+# The paper's cell: `kinecal run` prints and writes its Table 1 beside this one's.
+compare: gaspar2018_table1
 robots:
   - urdf: ../models/ur10/ur10.urdf
     base: {translation_m: [0, 0, 0], rpy_deg: [0, 0, 0]}

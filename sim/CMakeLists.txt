@@ -17,6 +17,7 @@ target_link_libraries(kinecal_sim_mujoco PUBLIC kinecal::core mujoco::mujoco
 kinecal_library(sim
   SOURCES
     src/scenario.cc
+    src/home.cc
     src/scene.cc
     src/pair_simulator.cc
     src/gravity_controller.cc

@@ -63,6 +63,10 @@ void PrintSummary(const study::FinishedStudy& fin) {
                 "%.4g deg\n",
                 p.point, p.sweep.empty() ? "" : " ", base::DescribeOverrides(p.sweep).c_str(),
                 p.ok, p.trials, mm.median, deg.median, mm.p90, deg.p90);
+    if (p.warned > 0) {
+      std::fprintf(stderr, "kinecal montecarlo: warning: point %d: %d of %d trials dropped data: %s\n",
+                   p.point, p.warned, p.trials, p.first_warning.c_str());
+    }
   }
   if (!fin.complete) {
     std::printf("incomplete: %zu of %zu trials in the table\n", fin.rows.size(), fin.expected);

@@ -61,6 +61,9 @@ RunFn AddRunCommand(CLI::App& app) {
                   << "solver: " << report.calibration.estimate->BriefReport() << "\n";
       }
     }
+    for (const std::string& w : sim::ExperimentWarnings(report)) {
+      std::cerr << "kinecal run: warning: " << w << "\n";
+    }
     using S = sim::ExperimentStatus;
     if (report.status == S::kBadScenario) {
       std::cerr << "kinecal run: " << args->scenario << ": " << report.message << "\n";

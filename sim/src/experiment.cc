@@ -11,6 +11,7 @@
 #include "kinecal/pipeline_config.h"
 #include "kinecal/result_json.h"
 #include "kinecal/sim/outputs.h"
+#include "kinecal/sim/paper_reference.h"
 
 namespace kinecal::sim {
 namespace {
@@ -42,9 +43,6 @@ JointLog SessionLog(const SessionResult& session, int robot) {
   return ParseRtdeLog(RtdeCsv(session.packets[robot]),
                       session.name + "_robot" + std::to_string(robot + 1));
 }
-
-CouplerComponents PaperTable1Mean() { return {-0.94, -0.92, 25.82, -179.95, -0.15, -1.10}; }
-CouplerComponents PaperTable1Std() { return {0.82, 0.52, 0.64, 0.04, 0.06, 0.11}; }
 
 ExperimentReport RunExperiment(const Scenario& scenario, const ExperimentOptions& options) {
   ExperimentReport rep;
@@ -132,6 +130,15 @@ const char* StatusName(ExperimentStatus s) {
   return "invalid";  // not an enumerator (every one is named above; -Wswitch checks)
 }
 
+std::vector<std::string> ExperimentWarnings(const ExperimentReport& r) {
+  std::vector<std::string> out;
+  using S = ExperimentStatus;
+  if (r.status == S::kBadScenario || r.status == S::kDiverged) return out;
+  for (const std::string& w : r.calibration.warnings) out.push_back("calibration session: " + w);
+  for (const std::string& w : r.evaluation.warnings) out.push_back("evaluation session: " + w);
+  return out;
+}
+
 namespace {
 
 nlohmann::json ErrorJson(const TruthError& e) {
@@ -149,6 +156,7 @@ nlohmann::json ExperimentJson(const ExperimentReport& r, bool with_wall_time) {
   j["method"] = MethodName(r.method);
   j["truth"] = {{"T_M1_M2", PoseToJson(r.sim.T_M1_M2)}, {"T_E1_E2", PoseToJson(r.sim.T_E1_E2)}};
   j["sim"] = SimStatsJson(r.sim, with_wall_time);
+  j["warnings"] = ExperimentWarnings(r);
   if (r.status == ExperimentStatus::kBadScenario || r.status == ExperimentStatus::kDiverged) {
     return j;
   }
@@ -166,7 +174,12 @@ nlohmann::json ExperimentJson(const ExperimentReport& r, bool with_wall_time) {
                 {"translation_mm", r.error_T_M1_M2.translation_mm},
                 {"rotation_deg", r.error_T_M1_M2.rotation_deg}};
   j["evaluation"] = ToJson(r.evaluation);
-  j["paper_table1"] = {{"mean", ToJson(PaperTable1Mean())}, {"std", ToJson(PaperTable1Std())}};
+  if (const ReferenceTable1* paper = ReferenceOf(r.sim.scenario.compare)) {
+    j["paper_table1"] = {{"citation", paper->citation},
+                         {"samples", paper->samples},
+                         {"mean", ToJson(paper->mean)},
+                         {"std", ToJson(paper->std)}};
+  }
   j["spread_vs_truth"] = {{"largest_std_translation_mm", r.spread_translation_mm},
                           {"largest_std_rotation_deg", r.spread_rotation_deg},
                           {"true_error_translation_mm", r.error_T_M1_M2.translation_mm},
@@ -197,22 +210,28 @@ std::string DescribeExperiment(const ExperimentReport& r) {
   out += "Method " + MethodName(r.method) + ", model " + CalibrationModelName(r.calibration.model) +
          "\n";
   if (r.evaluation.ok()) {
-    const CouplerComponents& m = r.evaluation.stats.mean;
-    const CouplerComponents& d = r.evaluation.stats.std;
-    const CouplerComponents pm = PaperTable1Mean(), pd = PaperTable1Std();
-    std::snprintf(buf, sizeof buf,
-                  "T_E1_E2 over M = %d evaluation poses, beside Gaspar et al. 2018 Table 1 (M = 21):\n"
-                  "                     Translation [mm]            Rotation [deg]\n"
-                  "                     x        y        z         x         y        z\n"
-                  "  Mean      sim   %8.3f %8.3f %8.3f %9.3f %8.3f %8.3f\n"
-                  "            paper %8.2f %8.2f %8.2f %9.2f %8.2f %8.2f\n"
-                  "  Std dev   sim   %8.3f %8.3f %8.3f %9.3f %8.3f %8.3f\n"
-                  "            paper %8.2f %8.2f %8.2f %9.2f %8.2f %8.2f\n",
-                  r.evaluation.stats.samples, m.x_mm, m.y_mm, m.z_mm, m.rx_deg, m.ry_deg, m.rz_deg,
-                  pm.x_mm, pm.y_mm, pm.z_mm, pm.rx_deg, pm.ry_deg, pm.rz_deg, d.x_mm, d.y_mm,
-                  d.z_mm, d.rx_deg, d.ry_deg, d.rz_deg, pd.x_mm, pd.y_mm, pd.z_mm, pd.rx_deg,
-                  pd.ry_deg, pd.rz_deg);
-    out += buf;
+    const ReferenceTable1* paper = ReferenceOf(r.sim.scenario.compare);
+    if (!paper) {
+      out += DescribeTable1(r.evaluation.stats);
+    } else {
+      const CouplerComponents& m = r.evaluation.stats.mean;
+      const CouplerComponents& d = r.evaluation.stats.std;
+      const CouplerComponents& pm = paper->mean;
+      const CouplerComponents& pd = paper->std;
+      std::snprintf(buf, sizeof buf,
+                    "T_E1_E2 over M = %d evaluation poses, beside %s (M = %d):\n"
+                    "                     Translation [mm]            Rotation [deg]\n"
+                    "                     x        y        z         x         y        z\n"
+                    "  Mean      sim   %8.3f %8.3f %8.3f %9.3f %8.3f %8.3f\n"
+                    "            paper %8.2f %8.2f %8.2f %9.2f %8.2f %8.2f\n"
+                    "  Std dev   sim   %8.3f %8.3f %8.3f %9.3f %8.3f %8.3f\n"
+                    "            paper %8.2f %8.2f %8.2f %9.2f %8.2f %8.2f\n",
+                    r.evaluation.stats.samples, paper->citation, paper->samples, m.x_mm, m.y_mm,
+                    m.z_mm, m.rx_deg, m.ry_deg, m.rz_deg, pm.x_mm, pm.y_mm, pm.z_mm, pm.rx_deg,
+                    pm.ry_deg, pm.rz_deg, d.x_mm, d.y_mm, d.z_mm, d.rx_deg, d.ry_deg, d.rz_deg,
+                    pd.x_mm, pd.y_mm, pd.z_mm, pd.rx_deg, pd.ry_deg, pd.rz_deg);
+      out += buf;
+    }
   } else {
     out += "evaluation: " + r.evaluation.stats.message + "\n";
   }

@@ -10,6 +10,7 @@
 #include "kinecal/atomic_file.h"
 #include "kinecal/input_error.h"
 #include "kinecal/robot_model.h"
+#include "kinecal/sim/home.h"
 #include "kinecal/sim/scene.h"
 #include "kinecal/solver.h"
 #include "kinecal/text.h"
@@ -21,6 +22,8 @@ namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
 constexpr int kDof = 6;
+// The home search's joint-limit margin beyond operator.joint_limit_margin_deg [rad].
+constexpr double kHomeExtraMarginRad = 0.3;
 
 using yaml::Bounds;
 using Reader = yaml::Reader;
@@ -157,9 +160,12 @@ RobotSpec ReadRobot(const Reader& r, const YAML::Node& n, const std::string& pat
   s.urdf_path = r.ExistingPath(n, "urdf", path);
   CheckSimulatedArm(r, n["urdf"], path + ".urdf", s.urdf_path);
   s.T_W_M = r.ReadPose(r.Child(n, "base", path, true), path + ".base");
-  const std::vector<double> seed =
-      r.Numbers(r.Child(n, "q_seed_deg", path, true), path + ".q_seed_deg", kDof, kDegToRad);
-  s.q_seed = Eigen::Map<const Eigen::VectorXd>(seed.data(), kDof);
+  // Without q_seed_deg the home search fills q_seed once the operator's home is read.
+  if (n["q_seed_deg"]) {
+    const std::vector<double> seed =
+        r.Numbers(n["q_seed_deg"], path + ".q_seed_deg", kDof, kDegToRad);
+    s.q_seed = Eigen::Map<const Eigen::VectorXd>(seed.data(), kDof);
+  }
   s.deviations = ReadDeviations(r, n, path);
   s.payload_error_kg = r.Number(n, "payload_error_kg", path, 0.0, Bounds::Within(-5.0, 5.0));
   s.sampling = ReadSampling(r, n["sampling"], path + ".sampling");
@@ -226,6 +232,38 @@ SessionSpec ReadSession(const Reader& r, const YAML::Node& op, const std::string
   s.poses = static_cast<int>(s.targets.size());
   if (s.poses < 3) r.Fail(n, spath, "needs at least 3 poses");
   return s;
+}
+
+// Robot i's q_seed from the home search (sim/home.h), for a robot without q_seed_deg: its
+// flange where the operator's home puts it (robot 2's through the coupler), nominal kinematics
+// (the seed only picks the branch the true models' IK starts from).
+void FindHome(const Reader& r, const YAML::Node& robot_node, int i, Scenario* s) {
+  RobotSpec& robot = s->robots[i];
+  const RobotModel model = RobotModel::FromUrdfFile(robot.urdf_path);
+  const Pose T_W_E = i == 0 ? s->op.T_W_E1_home : s->op.T_W_E1_home * s->coupler.T_E1_E2;
+  HomeSearchOptions options;
+  // Room for the generated targets around home beyond the operator's own margin.
+  options.limit_margin_rad = s->op.joint_limit_margin_rad + kHomeExtraMarginRad;
+  const HomeSearchResult home = FindHomeConfiguration(model, robot.T_W_M.inverse() * T_W_E, options);
+  const std::string field = "robots[" + std::to_string(i) + "].q_seed_deg";
+  if (!home.ok) {
+    r.Fail(robot_node, field,
+           "not given, and no home configuration of robot " + std::to_string(i + 1) +
+               " reaches its flange pose at operator.home" +
+               (i == 1 ? std::string(" (through the coupler)") : std::string()) + ": " +
+               home.message + "; move the base or operator.home, or give q_seed_deg");
+  }
+  robot.q_seed = home.q;
+  robot.q_seed_found = true;
+}
+
+Comparison ReadComparison(const Reader& r, const YAML::Node& n) {
+  if (!n.IsDefined()) return Comparison::kNone;
+  const std::string name = r.String(n, "compare");
+  for (const Comparison c : {Comparison::kNone, Comparison::kGaspar2018Table1}) {
+    if (name == ComparisonName(c)) return c;
+  }
+  r.Fail(n, "compare", "unknown comparison '" + name + "' (known: none, gaspar2018_table1)");
 }
 
 OperatorSpec ReadOperator(const Reader& r, const YAML::Node& n, const std::string& path) {
@@ -373,7 +411,7 @@ Scenario ParseScenario(const std::string& yaml, const std::string& source_name,
   const Reader r(source_name, base_dir);
   r.CheckKeys(root, "",
               {"name", "description", "seed", "robots", "coupler", "operator", "physics",
-               "pipeline", "method", "cameras", "dataset"});
+               "pipeline", "method", "compare", "cameras", "dataset"});
   Scenario s;
   s.source = source_name;
   s.text = yaml;
@@ -393,6 +431,10 @@ Scenario ParseScenario(const std::string& yaml, const std::string& source_name,
   }
   s.coupler = ReadCoupler(r, r.Child(root, "coupler", "", true), "coupler");
   s.op = ReadOperator(r, r.Child(root, "operator", "", true), "operator");
+  for (int i = 0; i < 2; ++i) {
+    if (s.robots[i].q_seed.size() == 0) FindHome(r, robots[i], i, &s);
+  }
+  s.compare = ReadComparison(r, root["compare"]);
   s.physics = ReadPhysics(r, root["physics"], "physics");
   // The gear spring must be resolvable by the timestep (scene.h, ResolveGearMode).
   for (int i = 0; i < 2; ++i) {
@@ -440,6 +482,14 @@ Scenario ParseScenario(const std::string& yaml, const std::string& source_name,
   }
   s.cameras = ReadCameras(r, root["cameras"]);
   return s;
+}
+
+const char* ComparisonName(Comparison comparison) {
+  switch (comparison) {
+    case Comparison::kNone: return "none";
+    case Comparison::kGaspar2018Table1: return "gaspar2018_table1";
+  }
+  return "invalid";  // not an enumerator (-Wswitch checks that every one is named)
 }
 
 Scenario LoadScenario(const std::string& path) {
@@ -529,6 +579,7 @@ std::string ScenarioToYaml(const Scenario& s, const std::array<DhDeltas, 2>& tru
     e << YAML::Key << "q_seed_deg" << YAML::Value;
     EmitVector(e, std::vector<double>(r.q_seed.data(), r.q_seed.data() + r.q_seed.size()),
                180.0 / M_PI);
+    if (r.q_seed_found) e << YAML::Comment("found by the home search (q_seed_deg was not given)");
     if (!true_deltas[i].empty()) {
       e << YAML::Key << "deviations" << YAML::Value << YAML::BeginMap;
       e << YAML::Key << "explicit" << YAML::Value << YAML::BeginMap;
@@ -634,6 +685,9 @@ std::string ScenarioToYaml(const Scenario& s, const std::array<DhDeltas, 2>& tru
   }
   if (s.method) e << YAML::Key << "method" << YAML::Value << MethodName(*s.method);
   if (s.method_kinematic) e << YAML::Key << "method" << YAML::Value << "kinematic";
+  if (s.compare != Comparison::kNone) {
+    e << YAML::Key << "compare" << YAML::Value << ComparisonName(s.compare);
+  }
   // The `cameras:` section belongs to the renderer (kinecal::render); carried through unchanged.
   if (src.IsMap() && src["cameras"]) e << YAML::Key << "cameras" << YAML::Value << src["cameras"];
   e << YAML::EndMap;

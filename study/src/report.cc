@@ -196,6 +196,17 @@ std::string WriteReport(const std::string& dir, const ReportInput& in,
       md += "| " + status + " | " + std::to_string(count[status]) + " | " + reason + " |\n";
     }
   }
+  bool warned = false;
+  for (const PointSummary& p : points) warned = warned || p.warned > 0;
+  if (warned) {
+    md += "\n## Warnings: data the pipeline dropped\n\n| point | trials | first warning |\n"
+          "|---:|---:|---|\n";
+    for (const PointSummary& p : points) {
+      if (p.warned == 0) continue;
+      md += "| " + std::to_string(p.point) + " | " + std::to_string(p.warned) + " of " +
+            std::to_string(p.trials) + " | " + p.first_warning + " |\n";
+    }
+  }
   if (!in.budget_markdown.empty()) md += "\n## Error budget\n\n" + in.budget_markdown;
   md += "\n## Plots\n\n";
   std::string gnuplot;

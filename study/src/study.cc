@@ -143,6 +143,11 @@ long MaxRssKb() {
 void FillRow(const sim::ExperimentReport& rep, TrialRow* row) {
   row->status = StatusName(rep.status);
   row->message = rep.message;
+  // The pipeline's dropped-data warnings travel in the message column (summary.h,
+  // TrialWarnings), so a resumed study still counts them.
+  for (const std::string& w : sim::ExperimentWarnings(rep)) {
+    row->message += (row->message.empty() ? "" : " | ") + std::string("warning: ") + w;
+  }
   row->sim_wall_s = rep.sim.wall_time_s;
   using S = sim::ExperimentStatus;
   if (rep.status == S::kBadScenario || rep.status == S::kDiverged) return;

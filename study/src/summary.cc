@@ -27,6 +27,20 @@ const std::vector<std::string>& SummaryColumns() {
   return kColumns;
 }
 
+std::vector<std::string> TrialWarnings(const std::string& message) {
+  static const std::string kPrefix = "warning: ", kSeparator = " | ";
+  std::vector<std::string> out;
+  std::size_t at = 0;
+  while (at <= message.size()) {
+    const std::size_t end = std::min(message.find(kSeparator, at), message.size());
+    if (message.compare(at, kPrefix.size(), kPrefix) == 0) {
+      out.push_back(message.substr(at + kPrefix.size(), end - at - kPrefix.size()));
+    }
+    at = end + kSeparator.size();
+  }
+  return out;
+}
+
 std::vector<PointSummary> Summarize(const std::vector<TrialRow>& rows,
                                     const std::vector<base::SweepAxis>& axes) {
   constexpr double kP90 = 0.90, kP99 = 0.99, kMedian = 0.5;
@@ -41,6 +55,10 @@ std::vector<PointSummary> Summarize(const std::vector<TrialRow>& rows,
     if (r.point < 0 || static_cast<std::size_t>(r.point) >= n_points) continue;
     PointSummary& s = out[r.point];
     ++s.trials;
+    const std::vector<std::string> warnings = TrialWarnings(r.message);
+    if (!warnings.empty()) {
+      if (s.warned++ == 0) s.first_warning = warnings.front();
+    }
     if (!r.ok()) {
       ++s.failed;
       ++s.failures[r.status];
@@ -79,6 +97,7 @@ nlohmann::json ToJson(const PointSummary& s) {
   j["ok"] = s.ok;
   j["failed"] = s.failed;
   j["failures"] = s.failures;
+  if (s.warned > 0) j["warnings"] = {{"trials", s.warned}, {"first", s.first_warning}};
   for (const auto& [name, q] : s.errors) {
     j["errors"][name] = {{"median", Num(q.median)}, {"p90", Num(q.p90)}, {"p99", Num(q.p99)}};
   }

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "kinecal/sim/paper_reference.h"
 #include "sim_testing.h"
 
 namespace kinecal::sim {
@@ -28,6 +29,25 @@ TEST(Experiment, IdealRecoversTheTruthWithinFloors) {
   RecordProperty("error_um", std::to_string(r.error_T_M1_M2.translation_mm * 1e3));
   // Same scenario and seed: the same report, wall-time fields aside.
   EXPECT_EQ(ExperimentJson(RunExperiment(s, {}), false).dump(), ExperimentJson(r, false).dump());
+  // Not the paper's cell: its own Table 1 alone, and nothing dropped.
+  const nlohmann::json j = ExperimentJson(r, false);
+  EXPECT_FALSE(j.contains("paper_table1"));
+  EXPECT_EQ(j["warnings"], nlohmann::json::array());
+  EXPECT_TRUE(ExperimentWarnings(r).empty());
+  EXPECT_EQ(DescribeExperiment(r).find("paper"), std::string::npos) << DescribeExperiment(r);
+  EXPECT_NE(DescribeExperiment(r).find("this cell's Table 1"), std::string::npos);
+}
+
+// The session's dropped-data warnings, prefixed with the session, are report.json's `warnings`.
+TEST(Experiment, DroppedRestsWarnPerSession) {
+  Scenario s = EndToEnd("ideal", 8, 6);
+  s.pipeline.stationary.min_dwell_s = 1.0;  // longer than the 0.8 s dwell leaves
+  const ExperimentReport r = RunExperiment(s, {});
+  const std::vector<std::string> w = ExperimentWarnings(r);
+  ASSERT_FALSE(w.empty()) << DescribeExperiment(r);
+  EXPECT_EQ(w[0].rfind("calibration session: ", 0), 0u) << w[0];
+  EXPECT_NE(w[0].find("stationary.min_dwell_s = 1 s"), std::string::npos) << w[0];
+  EXPECT_EQ(ExperimentJson(r, false)["warnings"][0], w[0]);
 }
 
 // The paper scenario (shortened): kinematic deviations the size of a real arm's give an error of
@@ -47,7 +67,12 @@ TEST(Experiment, PaperScenarioErrorAndSpread) {
   }
   EXPECT_TRUE(j["error"].contains("translation_mm"));
   EXPECT_TRUE(j["sim"].contains("steps_per_s"));
-  EXPECT_NE(DescribeExperiment(r).find("paper"), std::string::npos);
+  EXPECT_NE(DescribeExperiment(r).find("beside Gaspar et al. 2018 Table 1 (M = 21)"),
+            std::string::npos);
+  // compare: gaspar2018_table1 writes the paper's table (sim/paper_reference.h).
+  ASSERT_TRUE(j.contains("paper_table1"));
+  EXPECT_EQ(j["paper_table1"]["std"]["y_mm"], kGaspar2018Table1.std.y_mm);
+  EXPECT_EQ(j["paper_table1"]["mean"]["rz_deg"], -1.10);
 }
 
 // The shipped scenarios at full size (37 + 21 poses; ~1.2 s CPU each).

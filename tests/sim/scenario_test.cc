@@ -170,6 +170,88 @@ TEST(Scenario, BadEntriesNameFileLineAndField) {
   EXPECT_THROW(LoadScenario("/nonexistent/scenario.yaml"), InputError);
 }
 
+// `compare:` says which scenarios model the paper's cell: read, re-emitted, absent = none, and
+// an unknown value names the allowed ones with the file's line.
+TEST(Scenario, CompareNamesThePapersCellOnly) {
+  const std::string dir = SourcePath("scenarios");
+  for (const char* paper : {"paper_ur10_pair", "paper_ur10_compliant", "paper_ur10_small_corner",
+                            "dataset_ur10_pair"}) {
+    SCOPED_TRACE(paper);
+    const Scenario s = LoadScenario(testing::ScenarioPath(paper));
+    EXPECT_EQ(s.compare, Comparison::kGaspar2018Table1);
+    EXPECT_EQ(ParseScenario(ScenarioToYaml(s, {}), "again.yaml", "/").compare,
+              Comparison::kGaspar2018Table1);
+  }
+  const std::string text = ReadFile(testing::ScenarioPath("ideal"));
+  EXPECT_EQ(ParseScenario(text, "ideal.yaml", dir).compare, Comparison::kNone);
+  EXPECT_EQ(ParseScenario(text + "compare: none\n", "ideal.yaml", dir).compare, Comparison::kNone);
+  EXPECT_EQ(std::string(ComparisonName(Comparison::kGaspar2018Table1)), "gaspar2018_table1");
+  const std::string bad = text + "compare: gaspar2019\n";
+  try {
+    ParseScenario(bad, "bad.yaml", dir);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "compare");
+    EXPECT_EQ(e.line(), kinecal::testing::LineOf(bad, "compare: gaspar2019"));
+    EXPECT_NE(std::string(e.what()).find("known: none, gaspar2018_table1"), std::string::npos)
+        << e.what();
+  }
+}
+
+// Without q_seed_deg the home search finds each arm's configuration for the operator's home
+// (robot 2's flange through the coupler), the resolved copy records it, and it reads back.
+TEST(Scenario, AMissingSeedIsFoundByTheHomeSearch) {
+  const std::string dir = SourcePath("scenarios");
+  const std::string text = ReadFile(testing::ScenarioPath("ideal"));
+  const Scenario given = ParseScenario(text, "ideal.yaml", dir);
+  std::string unseeded = text;
+  for (const char* seed : {"    q_seed_deg: [164, -87, 104, -18, 74, -90]\n",
+                           "    q_seed_deg: [164, -87, 104, -18, 74, 90]\n"}) {
+    unseeded = Replace(unseeded, seed, "");
+  }
+  ASSERT_EQ(unseeded.find("q_seed_deg"), std::string::npos);
+  const Scenario s = ParseScenario(unseeded, "unseeded.yaml", dir);
+  for (int i = 0; i < 2; ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_FALSE(given.robots[i].q_seed_found);
+    ASSERT_TRUE(s.robots[i].q_seed_found);
+    ASSERT_EQ(s.robots[i].q_seed.size(), 6);
+    const RobotModel model = RobotModel::FromUrdfFile(s.robots[i].urdf_path);
+    EXPECT_TRUE(WithinLimits(model, s.robots[i].q_seed, s.op.joint_limit_margin_rad));
+    const Pose T_W_E = i == 0 ? s.op.T_W_E1_home : s.op.T_W_E1_home * s.coupler.T_E1_E2;
+    EXPECT_TRUE(PoseNear(s.robots[i].T_W_M * model.Fk(s.robots[i].q_seed), T_W_E, 1e-8, 1e-8));
+  }
+  const std::string yaml = ScenarioToYaml(s, {});
+  EXPECT_NE(yaml.find("found by the home search"), std::string::npos) << yaml;
+  const Scenario again = ParseScenario(yaml, "resolved.yaml", "/");
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_FALSE(again.robots[i].q_seed_found);
+    EXPECT_TRUE(again.robots[i].q_seed.isApprox(s.robots[i].q_seed, 1e-14));
+  }
+  // Twice the same answer (the search's draws do not depend on the scenario's seed).
+  const Scenario other_seed =
+      ParseScenario(Replace(unseeded, "seed: ", "seed: 9"), "unseeded.yaml", dir);
+  EXPECT_EQ(other_seed.robots[1].q_seed, s.robots[1].q_seed);
+}
+
+// A home that no configuration reaches is refused with exit 2's error, naming the robot's
+// q_seed_deg, its line and why.
+TEST(Scenario, AnUnreachableHomeWithoutSeedSaysWhy) {
+  const std::string text = ReadFile(testing::ScenarioPath("ideal"));
+  std::string bad = Replace(text, "    q_seed_deg: [164, -87, 104, -18, 74, 90]\n", "");
+  bad = Replace(bad, "translation_m: [1.4, 0, 0]", "translation_m: [6, 0, 0]");
+  try {
+    ParseScenario(bad, "far.yaml", SourcePath("scenarios"));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "robots[1].q_seed_deg");
+    EXPECT_GT(e.line(), 0);
+    const std::string what = e.what();
+    EXPECT_NE(what.find("no home configuration of robot 2"), std::string::npos) << what;
+    EXPECT_NE(what.find("out of reach"), std::string::npos) << what;
+  }
+}
+
 // operator.strategy: advised is read, survives re-emission, and the default stays random.
 TEST(Scenario, AdvisedStrategyIsReadAndReEmitted) {
   const std::string text = ReadFile(testing::ScenarioPath("ideal"));
@@ -382,6 +464,7 @@ TEST(Scenario, EveryShippedFileRoundTripsThroughItsResolvedCopy) {
     EXPECT_EQ(r.pipeline.stationary.min_dwell_s, s.pipeline.stationary.min_dwell_s);
     EXPECT_EQ(r.pipeline.solve.min_samples, s.pipeline.solve.min_samples);
     EXPECT_EQ(r.method, s.method);
+    EXPECT_EQ(r.compare, s.compare);
     ASSERT_EQ(r.cameras.size(), s.cameras.size());
     for (std::size_t c = 0; c < s.cameras.size(); ++c) {
       EXPECT_EQ(r.cameras[c].name, s.cameras[c].name);

@@ -57,5 +57,34 @@ TEST(Summarize, CountsFailuresAndUsesOnlyOkRows) {
   EXPECT_DOUBLE_EQ(back.errors.at("err_M_mm").p90, s[0].errors.at("err_M_mm").p90);
 }
 
+// The dropped-data warnings a row's message carries are counted per point, with the first.
+TEST(Summarize, CountsTrialsThatDroppedData) {
+  EXPECT_TRUE(TrialWarnings("").empty());
+  EXPECT_TRUE(TrialWarnings("found 3 stationary poses, need at least 6").empty());
+  EXPECT_EQ(TrialWarnings("warning: a; b"), std::vector<std::string>{"a; b"});
+  EXPECT_EQ(TrialWarnings("too few poses | warning: a | warning: b"),
+            (std::vector<std::string>{"a", "b"}));
+  const std::vector<base::SweepAxis> axes{{"k", {"a", "b"}}};
+  std::vector<TrialRow> rows;
+  const char* messages[] = {"", "warning: calibration session: 13 of 26 stationary runs",
+                            "warning: evaluation session: 4 of 30 subsets", ""};
+  for (int t = 0; t < 4; ++t) {
+    TrialRow r;
+    r.point = t < 3 ? 0 : 1;
+    r.trial = t;
+    r.status = "ok";
+    r.message = messages[t];
+    rows.push_back(r);
+  }
+  const std::vector<PointSummary> points = Summarize(rows, axes);
+  EXPECT_EQ(points[0].warned, 2);
+  EXPECT_EQ(points[0].first_warning, "calibration session: 13 of 26 stationary runs");
+  EXPECT_EQ(points[1].warned, 0);
+  const nlohmann::json j = ToJson(points[0]);
+  EXPECT_EQ(j["warnings"]["trials"], 2);
+  EXPECT_EQ(j["warnings"]["first"], points[0].first_warning);
+  EXPECT_FALSE(ToJson(points[1]).contains("warnings"));
+}
+
 }  // namespace
 }  // namespace kinecal::study

@@ -14,10 +14,6 @@
 
 namespace kinecal::sim {
 
-/// The paper's Table 1 (Gaspar et al. 2018): mean and standard deviation of T_E1_E2 over the 21
-/// evaluation poses.
-CouplerComponents PaperTable1Mean();
-CouplerComponents PaperTable1Std();
 
 /// Distance of an estimate from the truth.
 struct TruthError {
@@ -82,10 +78,17 @@ JointLog SessionLog(const SessionResult& session, int robot);
 /// Runs the experiment. Throws InputError for a bad scenario or pipeline section.
 ExperimentReport RunExperiment(const Scenario& scenario, const ExperimentOptions& options);
 
+/// The data the pipeline dropped in either session (DroppedDataWarnings), each prefixed with
+/// "calibration session: " or "evaluation session: "; report.json's `warnings`.
+std::vector<std::string> ExperimentWarnings(const ExperimentReport& report);
+
 /// report.json: truth, estimate, error, evaluation, pipeline, sim (wall-time fields only when
-/// with_wall_time), status, message, method, spread.
+/// with_wall_time), status, message, method, spread, warnings, and for a scenario with
+/// `compare: gaspar2018_table1` the paper's table as `paper_table1` {citation, samples, mean,
+/// std} (sim/paper_reference.h).
 nlohmann::json ExperimentJson(const ExperimentReport& report, bool with_wall_time);
-/// Standard output of `kinecal run`: Table 1 beside the paper's values, the error against the
+/// Standard output of `kinecal run`: the cell's Table 1 (beside the paper's values when the
+/// scenario says `compare: gaspar2018_table1`), the error against the
 /// truth and the evaluation spread with their ratio.
 std::string DescribeExperiment(const ExperimentReport& report);
 

@@ -51,7 +51,11 @@ struct SamplingSpec {
 struct RobotSpec {
   std::string urdf_path;            ///< resolved path of the nominal URDF
   Pose T_W_M;                       ///< base frame in the world
-  Eigen::VectorXd q_seed;           ///< IK seed picking the arm's configuration branch [rad]
+  /// IK seed picking the arm's configuration branch [rad]: `q_seed_deg`, or when the file has
+  /// none, the home configuration FindHomeConfiguration (sim/home.h) found for the operator's
+  /// home (q_seed_found is then true; the resolved copy writes it as q_seed_deg).
+  Eigen::VectorXd q_seed;
+  bool q_seed_found = false;
   DeviationSpec deviations;
   double payload_error_kg = 0.0;    ///< configured payload minus the true coupler half
   SamplingSpec sampling;
@@ -89,6 +93,9 @@ enum class GuidingStrategy {
   kAdvised,  ///< of `advised_candidates` valid draws, the one kinecal/next_pose.h advises
 };
 
+/// Default of operator.dwell_s [s]; see OperatorSpec::dwell_s.
+constexpr double kDefaultDwellS = 1.5;
+
 /// The operator: targets for the coupler and the compliant virtual hand that pulls it there.
 struct OperatorSpec {
   /// operator.strategy: the calibration session's generated targets (the evaluation session
@@ -105,7 +112,11 @@ struct OperatorSpec {
   Eigen::Vector3d rotation_axis_E1 = Eigen::Vector3d::UnitZ();  ///< that axis, in E1 at home
   double move_s = 1.2;              ///< min-jerk move duration
   double hold_s = 0.2;              ///< hand keeps holding at the target before letting go
-  double dwell_s = 0.8;             ///< released, at rest
+  /// Released, at rest. The default leaves the pipeline's default stationary.min_dwell_s
+  /// (1.0 s) a wide margin: the velocity window (stationary.velocity_window_s, 0.2 s) blurs
+  /// about 0.1 s at each end of a rest, so hold_s + dwell_s = 1.7 s gives runs of about 1.5 s.
+  /// (0.8 s gave runs of about 0.8 s, which the default filter dropped.)
+  double dwell_s = kDefaultDwellS;
   double stiffness_n_per_m = 6000, damping_n_s_per_m = 300;
   double stiffness_nm_per_rad = 400, damping_nm_s_per_rad = 15;
   double max_force_n = 120, max_torque_nm = 25;
@@ -138,6 +149,15 @@ struct CameraSpec {
   int line = 0;  ///< line of its entry in the scenario's cameras: section (0: not from a file)
 };
 
+/// What `kinecal run` prints and writes beside the cell's own Table 1 (`compare:`).
+enum class Comparison {
+  kNone,              ///< the cell's own Table 1 alone (the default)
+  kGaspar2018Table1,  ///< `compare: gaspar2018_table1`: the paper's Table 1 beside it
+};
+
+/// The YAML name of a comparison ("none", "gaspar2018_table1").
+const char* ComparisonName(Comparison comparison);
+
 struct Scenario {
   std::string source;               ///< the file it was read from
   std::string name;
@@ -148,6 +168,8 @@ struct Scenario {
   PhysicsSpec physics;
   PipelineConfig pipeline;          ///< the `pipeline:` section (the defaults if absent)
   bool has_pipeline = false;        ///< whether the file has a `pipeline:` section
+  /// `compare:`: whether the scenario models the paper's cell and is compared with its Table 1.
+  Comparison compare = Comparison::kNone;
   std::optional<Method> method;     ///< the `method:` field (absent: the caller's default)
   /// `method: kinematic`: the kinematic model (pipeline.model = kKinematic) from the default
   /// rigid start; `method` is then empty.

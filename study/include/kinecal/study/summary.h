@@ -35,12 +35,21 @@ struct PointSummary {
   int failed = 0;                            ///< rows with status != ok
   std::map<std::string, int> failures;       ///< by status
   std::map<std::string, Quantiles> errors;   ///< by SummaryColumns() name, over ok rows
+  /// Trials whose pipeline dropped data worth a warning (kinecal::DroppedDataWarnings; in the
+  /// trial table's message column, TrialWarnings), and the first of their warnings.
+  int warned = 0;
+  std::string first_warning;
 };
+
+/// The dropped-data warnings a trial row carries in its message (each "warning: ..." part of
+/// the " | "-separated message that FillRow writes), without the "warning: " prefix.
+std::vector<std::string> TrialWarnings(const std::string& message);
 
 /// Summaries of every point 0 .. n_points-1 (points without rows have trials == 0).
 std::vector<PointSummary> Summarize(const std::vector<TrialRow>& rows,
                                     const std::vector<base::SweepAxis>& axes);
 
+/// ToJson: `warnings` {trials, first} only for a point with warned trials.
 nlohmann::json ToJson(const PointSummary& s);
 /// Parses ToJson's form back (for baselines). Throws InputError naming `source`.
 PointSummary PointSummaryFromJson(const nlohmann::json& j, const std::string& source);

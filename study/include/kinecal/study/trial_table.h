@@ -24,7 +24,9 @@ struct TrialRow {
   std::vector<std::string> sweep;       ///< the point's value of every swept key, in axis order
   std::uint64_t seed = 0;               ///< TrialSeed(scenario seed, point, trial)
   std::string status;                   ///< ok, diverged, degenerate, not_converged, bad_scenario, error
-  std::string message;                  ///< the reason when status != ok (newlines become spaces)
+  /// The reason when status != ok (newlines become spaces), then the pipeline's dropped-data
+  /// warnings, each as " | warning: ..." (summary.h: TrialWarnings).
+  std::string message;
   /// err_M_mm, err_M_deg: T_M1_M2 vs truth; err_E_mm, err_E_deg: coupler T_E1_E2 vs truth;
   /// std_x_mm .. std_rz_deg: Table 1 std over the evaluation poses; calib_merged,
   /// calib_stationary, calib_dwells, calib_subsets, calib_used, eval_used: pipeline counts;
