@@ -18,6 +18,7 @@ kinecal_library(sim
   SOURCES
     src/scenario.cc
     src/home.cc
+    src/cell_init.cc
     src/scene.cc
     src/pair_simulator.cc
     src/gravity_controller.cc

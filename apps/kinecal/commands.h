@@ -57,6 +57,7 @@ RunFn AddAdviseCommand(CLI::App& app);
 #ifdef KINECAL_HAVE_SIM
 RunFn AddSimulateCommand(CLI::App& app);
 RunFn AddRunCommand(CLI::App& app);
+RunFn AddInitCommand(CLI::App& app);
 RunFn AddMontecarloCommand(CLI::App& app);
 RunFn AddMergeCommand(CLI::App& app);
 RunFn AddRenderCommand(CLI::App& app);

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
 #ifdef KINECAL_HAVE_SIM
   add(AddSimulateCommand(app));
   add(AddRunCommand(app));
+  add(AddInitCommand(app));
   add(AddMontecarloCommand(app));
   add(AddMergeCommand(app));
   add(AddRenderCommand(app));
