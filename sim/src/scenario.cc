@@ -566,8 +566,14 @@ std::string ScenarioToYaml(const Scenario& s, const std::array<DhDeltas, 2>& tru
   e.SetDoublePrecision(17);
   e << YAML::BeginMap;
   e << YAML::Key << "name" << YAML::Value << s.name;
+  std::string found;  // the robots whose q_seed_deg the home search found
+  for (int i = 0; i < 2; ++i) {
+    if (s.robots[i].q_seed_found) found += (found.empty() ? "" : " and ") + std::to_string(i + 1);
+  }
   e << YAML::Key << "description" << YAML::Value
-    << ("resolved from " + s.source + " (paths absolute, true deviations explicit)");
+    << ("resolved from " + s.source + " (paths absolute, true deviations explicit" +
+        (found.empty() ? std::string() : ", q_seed_deg of robot " + found + " found by the home search") +
+        ")");
   e << YAML::Key << "seed" << YAML::Value << s.seed;
   e << YAML::Key << "robots" << YAML::Value << YAML::BeginSeq;
   for (int i = 0; i < 2; ++i) {
@@ -579,7 +585,6 @@ std::string ScenarioToYaml(const Scenario& s, const std::array<DhDeltas, 2>& tru
     e << YAML::Key << "q_seed_deg" << YAML::Value;
     EmitVector(e, std::vector<double>(r.q_seed.data(), r.q_seed.data() + r.q_seed.size()),
                180.0 / M_PI);
-    if (r.q_seed_found) e << YAML::Comment("found by the home search (q_seed_deg was not given)");
     if (!true_deltas[i].empty()) {
       e << YAML::Key << "deviations" << YAML::Value << YAML::BeginMap;
       e << YAML::Key << "explicit" << YAML::Value << YAML::BeginMap;

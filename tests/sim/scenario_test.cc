@@ -222,7 +222,8 @@ TEST(Scenario, AMissingSeedIsFoundByTheHomeSearch) {
     EXPECT_TRUE(PoseNear(s.robots[i].T_W_M * model.Fk(s.robots[i].q_seed), T_W_E, 1e-8, 1e-8));
   }
   const std::string yaml = ScenarioToYaml(s, {});
-  EXPECT_NE(yaml.find("found by the home search"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("q_seed_deg of robot 1 and 2 found by the home search"), std::string::npos)
+      << yaml;
   const Scenario again = ParseScenario(yaml, "resolved.yaml", "/");
   for (int i = 0; i < 2; ++i) {
     EXPECT_FALSE(again.robots[i].q_seed_found);
