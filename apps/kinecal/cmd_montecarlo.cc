@@ -64,6 +64,7 @@ void PrintSummary(const study::FinishedStudy& fin) {
                 p.point, p.sweep.empty() ? "" : " ", base::DescribeOverrides(p.sweep).c_str(),
                 p.ok, p.trials, mm.median, deg.median, mm.p90, deg.p90);
     if (p.warned > 0) {
+      std::fflush(stdout);  // the warning after its point's line
       std::fprintf(stderr, "kinecal montecarlo: warning: point %d: %d of %d trials dropped data: %s\n",
                    p.point, p.warned, p.trials, p.first_warning.c_str());
     }

@@ -40,6 +40,30 @@ TEST(CliMontecarlo, CompareExitsZeroWhenEqualAndFiveWhenWorse) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
 }
 
+// Trials whose pipeline dropped rests (a minimum dwell longer than the script's rests) warn:
+// on stderr, in summary.json and report.md, and again when the study is resumed from its table.
+TEST(CliMontecarlo, TrialsThatDroppedDataWarn) {
+  const std::string dir = FreshDir("cli_warn");
+  const std::string scenario = ShortPaperScenario(dir);
+  const std::string run = "montecarlo " + scenario +
+                          " --trials 2 --jobs 2 --no-plots --set pipeline.stationary.min_dwell_s=1.0"
+                          " --out " + dir + "/s";
+  for (int pass = 0; pass < 2; ++pass) {
+    SCOPED_TRACE(pass);
+    const RunResult r = RunCli(run);
+    EXPECT_NE(r.output.find("kinecal montecarlo: warning: point 0: 2 of 2 trials dropped data: "
+                            "calibration session: "),
+              std::string::npos)
+        << r.output;
+    const nlohmann::json summary = nlohmann::json::parse(ReadFile(dir + "/s/summary.json"));
+    EXPECT_EQ(summary["points"][0]["warnings"]["trials"], 2) << summary.dump(2);
+    EXPECT_NE(summary["points"][0]["warnings"]["first"].get<std::string>().find(
+                  "stationary.min_dwell_s = 1 s"),
+              std::string::npos);
+    EXPECT_NE(ReadFile(dir + "/s/report.md").find("## Warnings"), std::string::npos);
+  }
+}
+
 TEST(CliMontecarlo, BadSweepKeyIsExitTwoNamingTheKey) {
   const std::string dir = FreshDir("cli_badkey");
   const std::string scenario = ShortPaperScenario(dir);
