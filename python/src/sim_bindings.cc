@@ -29,8 +29,10 @@ std::string YamlValue(const py::handle& value, const std::string& key) {
   return FromPython(value, key).dump();
 }
 
+// As dataset/src/ranges.cc's BaseDir (a scenario in the working directory resolves against ".").
 std::string BaseDir(const sim::Scenario& s) {
-  return std::filesystem::path(s.source).parent_path().string();
+  const std::string base = std::filesystem::path(s.source).parent_path().string();
+  return base.empty() ? "." : base;
 }
 
 // The session's log of robot 1 or 2 as the pipeline reads it (the RTDE CSV's rounding included).

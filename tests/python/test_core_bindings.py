@@ -213,7 +213,6 @@ def coupled_session(tmp_path, name, poses, seed):
     Y = pose_from(rx=np.pi, t=[0, 0, 0.0258])
     seed1 = np.deg2rad([164, -87, 104, -18, 74, -90])
     seed2 = np.deg2rad([164, -87, 104, -18, 74, 90])
-    home = r1.fk(seed1)
     q1s, q2s = [], []
     while len(q1s) < poses:
         q1 = seed1 + rng.uniform(-0.3, 0.3, size=6)
@@ -221,7 +220,6 @@ def coupled_session(tmp_path, name, poses, seed):
         if ik["converged"]:
             q1s.append(q1)
             q2s.append(ik["q"])
-    del home
     t, a, b = [], [], []
     k = 0
     for i in range(poses):
