@@ -151,8 +151,19 @@ int RunCalibrateFollow(const FollowOptions& options, const RobotModel& r1, const
     const double idle = std::chrono::duration<double>(Clock::now() - grew).count();
     if (options.idle_s > 0 && idle >= options.idle_s) {
       // The end of input: the last lines and the samples that waited for more data.
-      live.Append1(tail1.Finish());
-      live.Append2(tail2.Finish());
+      // A last line without its newline may be a write in progress (the recorder paused
+      // mid-line for longer than --idle-s): left out with a note rather than parsed.
+      const auto finish = [&](RtdeLogTail& tail) {
+        JointLog rows = tail.Finish(RtdeLogTail::UnterminatedLine::kLeaveOut);
+        if (tail.left_out_bytes() > 0) {
+          std::cerr << "kinecal calibrate: note: " << tail.path() << ":" << tail.left_out_line()
+                    << ": the last line has no newline after " << options.idle_s
+                    << " s without growth (a write in progress?): left out\n";
+        }
+        return rows;
+      };
+      live.Append1(finish(tail1));
+      live.Append2(finish(tail2));
       const State s = Calibrate(live.Finish(), r1, r2, config, method, options);
       std::cout << "no growth for " << options.idle_s << " s: the end of the logs\n"
                 << DescribeCounts(s.report.counts) << Line(s) << std::endl;

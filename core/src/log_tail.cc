@@ -62,6 +62,7 @@ void RtdeLogTail::ReadNew(JointLog* rows) {
         partial_.clear();
       }
       text.remove_prefix(end + 1);
+      ++lines_;
     }
     partial_.append(text.data(), text.size());
   }
@@ -74,10 +75,16 @@ JointLog RtdeLogTail::Poll() {
   return rows;
 }
 
-JointLog RtdeLogTail::Finish() {
+JointLog RtdeLogTail::Finish(UnterminatedLine last_line) {
   JointLog rows;
   ReadNew(&rows);
-  if (!partial_.empty()) parser_.Line(partial_, &rows);
+  if (!partial_.empty()) {
+    if (last_line == UnterminatedLine::kParse) {
+      parser_.Line(partial_, &rows);
+    } else {
+      left_out_bytes_ = partial_.size();
+    }
+  }
   partial_.clear();
   parser_.Finish();
   rows_ += rows.size();

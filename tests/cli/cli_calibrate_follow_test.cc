@@ -209,7 +209,7 @@ TEST(CliCalibrateFollowTest, FollowingTheGrowingLogsToTheirEndGivesTheBatchResul
     Writer writer(path1, path2);
     const testing::RunResult r = testing::RunCli(
         "calibrate" + Robots() + logs + " --model " + model +
-        " --follow --target-mm 1e-9 --target-deg 1e-9 --poll-s 0.05 --idle-s 1 --out " + out);
+        " --follow --target-mm 1e-9 --target-deg 1e-9 --poll-s 0.05 --idle-s 3 --out " + out);
     writer.Join();
     EXPECT_EQ(r.exit_code, 3) << r.output;
     EXPECT_NE(r.output.find("the logs ended before the target was met"), std::string::npos)
@@ -237,7 +237,7 @@ TEST(CliCalibrateFollowTest, ATargetMetOnTheWayExitsZeroWithTheResultSoFar) {
   {
     Writer writer(path1, path2);
     const testing::RunResult probe = testing::RunCli(
-        "calibrate" + Robots() + logs + " --follow --target-mm 1e-9 --target-deg 1e-9 --poll-s 0.05 --idle-s 1");
+        "calibrate" + Robots() + logs + " --follow --target-mm 1e-9 --target-deg 1e-9 --poll-s 0.05 --idle-s 3");
     ASSERT_EQ(probe.exit_code, 3) << probe.output;
     stds = PrintedStds(probe.output);
   }
@@ -282,7 +282,7 @@ TEST(CliCalibrateFollowTest, AdviseSaysWhereToGoAfterEveryPose) {
   Writer writer(path1, path2);
   const testing::RunResult r = testing::RunCli(
       "calibrate" + Robots() + logs +
-      " --follow --advise --target-mm 1e-9 --target-deg 1e-9 --poll-s 0.05 --idle-s 1");
+      " --follow --advise --target-mm 1e-9 --target-deg 1e-9 --poll-s 0.05 --idle-s 3");
   writer.Join();
   EXPECT_EQ(r.exit_code, 3) << r.output;
   const std::size_t lines = PrintedStds(r.output).size();
@@ -344,6 +344,37 @@ TEST(CliCalibrateFollowTest, AModelThatDoesNotFitNeverMeetsTheTargetAndSaysSo) {
   EXPECT_NE(r.output.find("not yet (the model does not fit: variance factor"), std::string::npos)
       << r.output;
   EXPECT_EQ(r.output.find("target met"), std::string::npos) << r.output;
+}
+
+// Logs that stop growing in the middle of a line (a recorder paused mid-write for longer than
+// --idle-s): the half line is left out with a note naming it, not parsed as a short row; the
+// result is the batch result on the complete lines.
+TEST(CliCalibrateFollowTest, AHalfWrittenLastLineAtTheEndIsLeftOutWithANote) {
+  const Texts& t = SessionTexts();
+  const std::string path1 = testing::Tmp("follow_half1.txt");
+  const std::string path2 = testing::Tmp("follow_half2.csv");
+  WriteWhole(path1, t.log1 + "1e9 0 0");
+  WriteWhole(path2, t.log2);
+  const std::string whole1 = testing::Tmp("follow_half_whole1.txt");
+  WriteWhole(whole1, t.log1);
+  const std::string batch_out = testing::Tmp("follow_half_batch.json");
+  ASSERT_EQ(testing::RunCli("calibrate" + Robots() + " --log1 " + whole1 + " --log2 " + path2 +
+                            " --out " + batch_out)
+                .exit_code,
+            0);
+  const std::string out = testing::Tmp("follow_half.json");
+  std::remove(out.c_str());
+  const testing::RunResult r = testing::RunCli(
+      "calibrate" + Robots() + " --log1 " + path1 + " --log2 " + path2 +
+      " --follow --target-mm 1e-9 --target-deg 1e-9 --poll-s 0.05 --idle-s 0.2 --out " + out);
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  const long half_line = std::count(t.log1.begin(), t.log1.end(), '\n') + 1;
+  EXPECT_NE(r.output.find(path1 + ":" + std::to_string(half_line) +
+                          ": the last line has no newline after 0.2 s without growth"),
+            std::string::npos)
+      << r.output;
+  ASSERT_TRUE(testing::Exists(out)) << r.output;
+  EXPECT_EQ(ReadJson(out)["T_M1_M2"], ReadJson(batch_out)["T_M1_M2"]);
 }
 
 TEST(CliCalibrateFollowTest, FollowOptionsAreCheckedAndConflictsAreExitTwo) {

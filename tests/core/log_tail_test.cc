@@ -122,6 +122,24 @@ TEST(LogTailTest, ALastLineWithoutNewlineIsParsedAtTheEnd) {
   EXPECT_EQ(last.q[0][5], 6.0);
 }
 
+// Ending by a timeout: a last line without newline may be half written ("0.008 0 1 2" of
+// "0.008 0 1 2 3 4 6"); it is left out, and its size and line are told.
+TEST(LogTailTest, ALastLineWithoutNewlineCanBeLeftOut) {
+  const std::string path = Fresh("left_out.txt");
+  AppendText(path, std::string(kHeader) + "# a comment\n0.0 0 1 2 3 4 5\n0.008 0 1 2");
+  RtdeLogTail tail(path);
+  EXPECT_EQ(tail.Poll().size(), 1u);
+  EXPECT_EQ(tail.Finish(RtdeLogTail::UnterminatedLine::kLeaveOut).size(), 0u);
+  EXPECT_EQ(tail.left_out_bytes(), std::string("0.008 0 1 2").size());
+  EXPECT_EQ(tail.left_out_line(), 4u);
+
+  const std::string whole = Fresh("nothing_left_out.txt");
+  AppendText(whole, std::string(kHeader) + "0.0 0 1 2 3 4 5\n");
+  RtdeLogTail ended(whole);
+  EXPECT_EQ(ended.Finish(RtdeLogTail::UnterminatedLine::kLeaveOut).size(), 1u);
+  EXPECT_EQ(ended.left_out_bytes(), 0u);
+}
+
 TEST(LogTailTest, BadInputNamesTheLineOfTheWholeFile) {
   const std::string path = Fresh("bad_field.txt");
   RtdeLogTail tail(path);

@@ -26,9 +26,18 @@ class RtdeLogTail {
   /// line of the whole file), and "truncated or rotated: follow needs an append-only log" when
   /// the file became shorter than what was read or the path now names another file.
   JointLog Poll();
-  /// The end of the log: polls, then parses a last line that has no newline (as ParseRtdeLog
-  /// would) and throws ParseRtdeLog's errors for a log without a header or data rows.
-  JointLog Finish();
+  /// What Finish does with a last line that has no newline.
+  enum class UnterminatedLine {
+    kParse,     // a finished file: parsed as ParseRtdeLog parses it
+    kLeaveOut,  // the writer may be mid-line (the end was decided by a timeout): not parsed
+  };
+  /// The end of the log: polls, then treats a last line that has no newline as `last_line`
+  /// says, and throws ParseRtdeLog's errors for a log without a header or data rows.
+  JointLog Finish(UnterminatedLine last_line = UnterminatedLine::kParse);
+  /// After Finish(kLeaveOut): the bytes of the line left out (0 if the log ended with a
+  /// newline) and its line number in the file.
+  std::size_t left_out_bytes() const { return left_out_bytes_; }
+  std::uint64_t left_out_line() const { return lines_ + 1; }
 
   const std::string& path() const { return path_; }
   /// Bytes read so far.
@@ -47,6 +56,8 @@ class RtdeLogTail {
   std::vector<char> buffer_;
   RtdeLineParser parser_;
   std::size_t rows_ = 0;
+  std::uint64_t lines_ = 0;  // newlines read
+  std::size_t left_out_bytes_ = 0;
 };
 
 }  // namespace kinecal
