@@ -134,6 +134,23 @@ std::vector<std::string> Probes(const Range& r) {
   return {List(r.lo), List(r.hi)};
 }
 
+// Throws, naming the range, if one of its probe values does not apply to the scenario.
+void ProbeAlone(const sim::Scenario& scenario, const std::string& key, const Range& range) {
+  try {
+    for (const std::string& value : Probes(range)) {
+      const std::string text = base::ApplyOverrides(scenario.text, {{key, value}}, scenario.source);
+      (void)sim::ParseScenario(text, scenario.source, BaseDir(scenario));
+    }
+  } catch (const InputError& e) {
+    // The inner error's line is one of the edited text, not of the file: keep its field.
+    std::string why = e.what();
+    const std::size_t field = why.find("field '");
+    if (field != std::string::npos) why = why.substr(field);
+    throw InputError(scenario.source, range.line, "dataset.ranges." + key,
+                     "cannot be applied to the scenario: " + why);
+  }
+}
+
 }  // namespace
 
 DatasetSpec ParseDatasetSpec(const sim::Scenario& scenario) {
@@ -158,20 +175,28 @@ DatasetSpec ParseDatasetSpec(const sim::Scenario& scenario) {
       reader.Fail(kv.first, "dataset." + k, "unknown key (use ranges, images)");
     }
   }
-  for (auto& [key, range] : sorted) {
-    try {
-      for (const std::string& value : Probes(range)) {
-        const std::string text = base::ApplyOverrides(scenario.text, {{key, value}}, scenario.source);
-        (void)sim::ParseScenario(text, scenario.source, BaseDir(scenario));
-      }
-    } catch (const InputError& e) {
-      // The inner error's line is one of the edited text, not of the file: keep its field.
-      std::string why = e.what();
-      const std::size_t field = why.find("field '");
-      if (field != std::string::npos) why = why.substr(field);
-      throw InputError(scenario.source, range.line, "dataset.ranges." + key,
-                       "cannot be applied to the scenario: " + why);
+  // Every range must apply to the scenario at its bounds (or each choice). The common case, all
+  // of them applying, is checked with all ranges at once (one parse per probe index, not one per
+  // range and bound); only if that fails is each range probed alone, to name the one that does
+  // not apply. Ranges that apply alone but not together are accepted, as each alone is.
+  std::size_t probes = 0;
+  for (const auto& kv : sorted) probes = std::max(probes, Probes(kv.second).size());
+  bool all_apply = true;
+  for (std::size_t j = 0; j < probes && all_apply; ++j) {
+    std::vector<base::Override> together;
+    for (const auto& [key, range] : sorted) {
+      const std::vector<std::string> values = Probes(range);
+      together.push_back({key, values[std::min(j, values.size() - 1)]});
     }
+    try {
+      (void)sim::ParseScenario(base::ApplyOverrides(scenario.text, together, scenario.source),
+                               scenario.source, BaseDir(scenario));
+    } catch (const InputError&) {
+      all_apply = false;
+    }
+  }
+  for (auto& [key, range] : sorted) {
+    if (!all_apply) ProbeAlone(scenario, key, range);
     spec.ranges.push_back(std::move(range));
   }
   return spec;

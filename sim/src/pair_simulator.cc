@@ -33,6 +33,18 @@ int BodyId(const mjModel* m, const std::string& name) {
   return id;
 }
 
+// The relative pose a weld equality holds (body2 in body1), as MuJoCo compiled it: eq_data is
+// anchor (3), relpose position (3) and quaternion (4, w first), torquescale.
+Pose WeldRelativePose(const mjModel* m, const char* name) {
+  const int id = mj_name2id(m, mjOBJ_EQUALITY, name);
+  if (id < 0 || m->eq_type[id] != mjEQ_WELD) {
+    throw SimError(std::string("generated scene has no weld '") + name + "'");
+  }
+  const mjtNum* data = m->eq_data + static_cast<std::ptrdiff_t>(id) * mjNEQDATA;
+  const Eigen::Quaterniond q(data[6], data[7], data[8], data[9]);
+  return Pose::FromQuaternion(q.normalized(), Eigen::Vector3d(data[3], data[4], data[5]));
+}
+
 }  // namespace
 
 struct PairSimulator::Impl {
@@ -59,14 +71,13 @@ struct PairSimulator::Impl {
   long steps = 0;
 };
 
-PairSimulator::PairSimulator(const std::string& mjcf, const Pose& T_E1_E2)
-    : impl_(std::make_unique<Impl>()) {
+PairSimulator::PairSimulator(const std::string& mjcf) : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
   s.m = LoadMjcfFromString(mjcf, "pair");
   s.d = MjDataPtr(mj_makeData(s.m.get()));
   s.scratch = MjDataPtr(mj_makeData(s.m.get()));
-  s.T_E1_E2 = T_E1_E2;
   mjModel* m = s.m.get();
+  s.T_E1_E2 = WeldRelativePose(m, "coupler_weld");
   if (m->nq != m->nv) throw SimError("generated scene has non-hinge joints");
   for (int r = 0; r < kRobots; ++r) {
     s.flange_body[r] = BodyId(m, std::string(kPrefixes[r]) + "tool0");
@@ -97,6 +108,7 @@ PairSimulator::PairSimulator(const std::string& mjcf, const Pose& T_E1_E2)
 PairSimulator::~PairSimulator() = default;
 
 int PairSimulator::dof(int robot) const { return impl_->dofs[robot]; }
+const Pose& PairSimulator::T_E1_E2() const { return impl_->T_E1_E2; }
 double PairSimulator::time() const { return impl_->d->time; }
 double PairSimulator::timestep() const { return impl_->m->opt.timestep; }
 long PairSimulator::steps() const { return impl_->steps; }

@@ -106,7 +106,7 @@ CellModels DescribeCell(const Scenario& s) {
 Cell BuildCell(const Scenario& s) {
   Cell cell;
   static_cast<CellModels&>(cell) = DescribeCell(s);
-  cell.sim = std::make_unique<PairSimulator>(cell.mjcf, s.coupler.T_E1_E2);
+  cell.sim = std::make_unique<PairSimulator>(cell.mjcf);
   for (int i = 0; i < 2; ++i) {
     // The controller: nominal kinematics and inertias, its configured payload, gravity in its
     // base frame.

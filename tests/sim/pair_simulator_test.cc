@@ -4,6 +4,7 @@
 
 #include <limits>
 
+#include "kinecal/sim/sim_error.h"
 #include "kinecal/sim/simulate.h"
 #include "sim_testing.h"
 
@@ -116,6 +117,31 @@ TEST(PairSimulator, CollisionQueryFindsFoldedArm) {
   EXPECT_FALSE(c.first_pair.empty());
   // The query leaves the simulation state alone.
   EXPECT_LT((cell.sim->q(0) - cell.home.q1).norm(), 1e-15);
+}
+
+// The coupled pose has one source inside the simulation: the loaded model's weld, which is the
+// scenario's coupler (through the generated MJCF's relpose) and what Closure() measures against.
+TEST(PairSimulator, TheCouplerIsTheLoadedWeldsPose) {
+  const Scenario s = testing::ShortScenario("mixed_ur5e_ur10");
+  Cell cell = BuildCell(s);
+  const Pose& weld = cell.sim->T_E1_E2();
+  EXPECT_LT((weld.translation() - s.coupler.T_E1_E2.translation()).norm(), 1e-15);
+  EXPECT_LT(RotationAngle(weld.rotation().transpose() * s.coupler.T_E1_E2.rotation()), 1e-12);
+  // At home the pair is closed: the closure against the weld is at the weld's softness only.
+  cell.sim->Reset(cell.home.q1, cell.home.q2);
+  EXPECT_LT(cell.sim->Closure().translation_m, 1e-6);
+
+  std::string no_weld = cell.mjcf;
+  const std::size_t begin = no_weld.find("<equality>");
+  const std::size_t end = no_weld.find("</equality>");
+  ASSERT_NE(begin, std::string::npos);
+  no_weld.erase(begin, end + std::string("</equality>").size() - begin);
+  try {
+    PairSimulator unwelded(no_weld);
+    ADD_FAILURE() << "a scene without the coupler weld was accepted";
+  } catch (const SimError& e) {
+    EXPECT_NE(std::string(e.what()).find("no weld 'coupler_weld'"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

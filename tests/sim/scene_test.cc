@@ -111,7 +111,7 @@ TEST(Scene, CompliantJointsAreMotorAndSpringHinges) {
 }
 
 TEST(Scene, MujocoRejectionIsATypedError) {
-  EXPECT_THROW(PairSimulator("<mujoco><worldbody><body name=\"x\"><geom type=\"nonsense\"/></body></worldbody></mujoco>", Pose()),
+  EXPECT_THROW(PairSimulator("<mujoco><worldbody><body name=\"x\"><geom type=\"nonsense\"/></body></worldbody></mujoco>"),
                SimError);
 }
 
