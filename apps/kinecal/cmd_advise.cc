@@ -63,7 +63,7 @@ RunFn AddAdviseCommand(CLI::App& app) {
   sub->add_option("--out", args->out, "write the advice as JSON to this file");
 
   return [args]() {
-    const Method method = MethodFromArg(args->method);
+    const Method method = MethodFromName(args->method, "--method");
     const PipelineConfig config =
         ConfigFromArgs(args->config, args->model, args->calibration1, args->calibration2);
     const RobotModel r1 = LoadRobot(args->robot1, config.robot1_calibration);

@@ -83,7 +83,7 @@ RunFn AddCalibrateCommand(CLI::App& app) {
 
   return [args, follow_options]() {
     // Everything is read and checked before anything is computed or written.
-    const Method method = MethodFromArg(args->method);
+    const Method method = MethodFromName(args->method, "--method");
     const PipelineConfig config =
         ConfigFromArgs(args->config, args->model, args->calibration1, args->calibration2);
     if (!args->write_calibration.empty() && config.model != CalibrationModel::kKinematic) {

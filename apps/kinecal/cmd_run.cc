@@ -37,7 +37,7 @@ RunFn AddRunCommand(CLI::App& app) {
     options.out_dir = args->out;
     if (!args->method.empty()) {
       options.has_method = true;
-      options.method = MethodFromArg(args->method);
+      options.method = MethodFromName(args->method, "--method");
     }
     if (!args->model.empty()) {
       options.has_model = true;

@@ -27,7 +27,7 @@ RunFn AddSolveCommand(CLI::App& app) {
   sub->add_option("--out", args->out, "write the result as JSON to this file");
   AddRosOptions(sub, &args->ros, /*with_urdf=*/false);
   return [args]() {
-    const Method method = MethodFromArg(args->method);
+    const Method method = MethodFromName(args->method, "--method");
     const RosFrames ros = RosFramesWithoutUrdfs(args->ros);
     const std::vector<PosePair> pairs = ReadPosePairsCsv(args->pairs);
     const SolveResult result = Solve(pairs, method);

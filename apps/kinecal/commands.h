@@ -40,8 +40,6 @@ int RunMappingErrors(const RunFn& run, std::string* error = nullptr);
 /// is DefaultMethod() (and *method holds its name); otherwise *method stays empty unless given,
 /// and the help says the default is `default_is` (e.g. "the scenario's method:").
 void AddMethodOption(CLI::App* sub, std::string* method, const std::string& default_is = "");
-/// The method a `--method` value names; throws InputError("--method", ...) if unknown.
-Method MethodFromArg(const std::string& name);
 
 /// Adds `--seed N` (overrides the scenario's seed) to a subcommand; `*seed` holds it when given.
 /// Anything but a decimal integer 0 .. 2^64-1 is a parse error (exit 2), not a wrapped number.

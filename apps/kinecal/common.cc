@@ -13,8 +13,7 @@
 namespace kinecal::cli {
 
 void AddMethodOption(CLI::App* sub, std::string* method, const std::string& default_is) {
-  std::string names;
-  for (Method m : AllMethods()) names += (names.empty() ? "" : ", ") + MethodName(m);
+  const std::string names = MethodNames();
   if (default_is.empty()) {
     *method = MethodName(DefaultMethod());
     sub->add_option("--method", *method, "one of: " + names)->capture_default_str();
@@ -73,10 +72,5 @@ void AddSeedOption(CLI::App* sub, std::optional<std::uint64_t>* seed, const std:
       ->type_name("N");
 }
 
-Method MethodFromArg(const std::string& name) {
-  Method method;
-  if (!ParseMethod(name, &method)) throw InputError("--method", 0, "", "unknown method '" + name + "'");
-  return method;
-}
 
 }  // namespace kinecal::cli

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <utility>
 
+#include "kinecal/input_error.h"
 #include "kinecal/levenberg_marquardt.h"
 
 namespace kinecal {
@@ -746,6 +747,20 @@ bool ParseMethod(const std::string& name, Method* m) {
     }
   }
   return false;
+}
+
+std::string MethodNames() {
+  std::string names;
+  for (Method m : AllMethods()) names += (names.empty() ? "" : ", ") + MethodName(m);
+  return names;
+}
+
+Method MethodFromName(const std::string& name, const std::string& source) {
+  Method method;
+  if (!ParseMethod(name, &method)) {
+    throw InputError(source, 0, "", "unknown method '" + name + "' (one of " + MethodNames() + ")");
+  }
+  return method;
 }
 
 Method DefaultMethod() { return Method::kRefined; }

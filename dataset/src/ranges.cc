@@ -15,11 +15,6 @@
 namespace kinecal::dataset {
 namespace {
 
-std::string BaseDir(const sim::Scenario& scenario) {
-  const std::string base = std::filesystem::path(scenario.source).parent_path().string();
-  return base.empty() ? "." : base;
-}
-
 std::string Exact(double x) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", x);
@@ -139,7 +134,7 @@ void ProbeAlone(const sim::Scenario& scenario, const std::string& key, const Ran
   try {
     for (const std::string& value : Probes(range)) {
       const std::string text = base::ApplyOverrides(scenario.text, {{key, value}}, scenario.source);
-      (void)sim::ParseScenario(text, scenario.source, BaseDir(scenario));
+      (void)sim::ParseScenarioAt(text, scenario.source);
     }
   } catch (const InputError& e) {
     // The inner error's line is one of the edited text, not of the file: keep its field.
@@ -189,8 +184,8 @@ DatasetSpec ParseDatasetSpec(const sim::Scenario& scenario) {
       together.push_back({key, values[std::min(j, values.size() - 1)]});
     }
     try {
-      (void)sim::ParseScenario(base::ApplyOverrides(scenario.text, together, scenario.source),
-                               scenario.source, BaseDir(scenario));
+      (void)sim::ParseScenarioAt(base::ApplyOverrides(scenario.text, together, scenario.source),
+                                 scenario.source);
     } catch (const InputError&) {
       all_apply = false;
     }
@@ -231,7 +226,7 @@ sim::Scenario EpisodeScenario(const sim::Scenario& scenario,
   std::vector<base::Override> all = parameters;
   all.push_back({"seed", std::to_string(episode_seed)});
   const std::string text = base::ApplyOverrides(scenario.text, all, scenario.source);
-  return sim::ParseScenario(text, scenario.source, BaseDir(scenario));
+  return sim::ParseScenarioAt(text, scenario.source);
 }
 
 }  // namespace kinecal::dataset

@@ -24,14 +24,7 @@ namespace kinecal::python {
 namespace {
 
 Method MethodArg(const std::optional<std::string>& name) {
-  if (!name) return DefaultMethod();
-  Method method;
-  if (!ParseMethod(*name, &method)) {
-    std::string names;
-    for (Method m : AllMethods()) names += (names.empty() ? "" : ", ") + MethodName(m);
-    RaiseBadInput("method", "unknown method '" + *name + "' (one of " + names + ")");
-  }
-  return method;
+  return name ? MethodFromName(*name, "method") : DefaultMethod();
 }
 
 // The result's class of failure, as the CLI's exit code 3 (DegenerateError / NotConvergedError).

@@ -29,12 +29,6 @@ std::string YamlValue(const py::handle& value, const std::string& key) {
   return FromPython(value, key).dump();
 }
 
-// As dataset/src/ranges.cc's BaseDir (a scenario in the working directory resolves against ".").
-std::string BaseDir(const sim::Scenario& s) {
-  const std::string base = std::filesystem::path(s.source).parent_path().string();
-  return base.empty() ? "." : base;
-}
-
 // The session's log of robot 1 or 2 as the pipeline reads it (the RTDE CSV's rounding included).
 JointLog Log(const sim::SessionResult& s, int robot) { return sim::SessionLog(s, robot); }
 
@@ -109,7 +103,7 @@ void BindScenario(py::module_& m) {
               overrides.push_back({k, YamlValue(value, k)});
             }
             const std::string text = base::ApplyOverrides(s.text, overrides, "with_overrides");
-            sim::Scenario out = sim::ParseScenario(text, s.source, BaseDir(s));
+            sim::Scenario out = sim::ParseScenarioAt(text, s.source);
             dataset::CheckWholeScenario(out);
             if (!values.contains("seed")) out.seed = s.seed;  // the copy's seed, as set in Python
             return out;
@@ -236,7 +230,7 @@ void BindRun(py::module_& m) {
         sim::ExperimentOptions options;
         if (method) {
           options.has_method = true;
-          if (!ParseMethod(*method, &options.method)) RaiseBadInput("method", "unknown method '" + *method + "'");
+          options.method = MethodFromName(*method, "method");
         }
         if (model) {
           options.has_model = true;

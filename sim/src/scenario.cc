@@ -473,9 +473,8 @@ Scenario ParseScenario(const std::string& yaml, const std::string& source_name,
       s.method_kinematic = true;
       s.pipeline.model = CalibrationModel::kKinematic;
     } else if (!ParseMethod(name, &m)) {
-      std::string known;
-      for (const Method k : AllMethods()) known += (known.empty() ? "" : ", ") + MethodName(k);
-      r.Fail(method, "method", "unknown method '" + name + "' (known: " + known + ", kinematic)");
+      r.Fail(method, "method",
+             "unknown method '" + name + "' (known: " + MethodNames() + ", kinematic)");
     } else {
       s.method = m;
     }
@@ -492,10 +491,16 @@ const char* ComparisonName(Comparison comparison) {
   return "invalid";  // not an enumerator (-Wswitch checks that every one is named)
 }
 
-Scenario LoadScenario(const std::string& path) {
+std::string ScenarioDir(const std::string& path) {
   const std::string base = std::filesystem::path(path).parent_path().string();
-  return ParseScenario(ReadFile(path), path, base.empty() ? "." : base);
+  return base.empty() ? "." : base;
 }
+
+Scenario ParseScenarioAt(const std::string& yaml, const std::string& path) {
+  return ParseScenario(yaml, path, ScenarioDir(path));
+}
+
+Scenario LoadScenario(const std::string& path) { return ParseScenarioAt(ReadFile(path), path); }
 
 namespace {
 

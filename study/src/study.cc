@@ -51,17 +51,12 @@ bool IsReservedColumn(const std::string& key) {
   return kFixed.count(key) > 0 || NumberColumn(key) >= 0;
 }
 
-std::string BaseDir(const std::string& path) {
-  const std::string base = fs::path(path).parent_path().string();
-  return base.empty() ? "." : base;
-}
-
 // Parses one point's scenario and checks what RunExperiment would only check later (the
 // pipeline section, the method), so that bad sweep values fail before the first trial.
 sim::Scenario ParsePoint(const std::string& text, const std::string& path,
                          const std::vector<base::Override>& coords, const std::string& option) {
   try {
-    return sim::ParseScenario(text, path, BaseDir(path));
+    return sim::ParseScenarioAt(text, path);
   } catch (const InputError& e) {
     if (coords.empty()) throw;
     const std::string field = coords.size() == 1 ? coords.front().key : "";

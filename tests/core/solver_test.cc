@@ -8,6 +8,7 @@
 #include <map>
 
 #include "heap_counter.h"
+#include "kinecal/input_error.h"
 #include "kinecal/pose_pairs_io.h"
 #include "kinecal_testing.h"
 #include "synthetic_cell.h"
@@ -627,6 +628,20 @@ TEST(SolverNamesTest, RoundTrip) {
   }
   Method unused;
   EXPECT_FALSE(ParseMethod("opencv", &unused));
+}
+
+TEST(SolverNamesTest, AnUnknownNameIsAnInputErrorListingTheMethods) {
+  EXPECT_EQ(MethodFromName("tsai-lenz", "--method"), Method::kTsaiLenz);
+  try {
+    MethodFromName("opencv", "--method");
+    ADD_FAILURE() << "an unknown method was accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("--method"), std::string::npos) << what;
+    EXPECT_NE(what.find("unknown method 'opencv'"), std::string::npos) << what;
+    for (Method m : AllMethods()) EXPECT_NE(what.find(MethodName(m)), std::string::npos) << what;
+  }
+  EXPECT_EQ(MethodNames().find("park-martin"), 0u);
 }
 
 }  // namespace

@@ -511,5 +511,19 @@ TEST(Scenario, ResolvedYamlRoundTrips) {
   EXPECT_EQ(r.cameras[2].lookat_body, "r1_coupler");
 }
 
+// Text edited by overrides parses as the file it came from: relative model paths resolve against
+// the file's folder, or "." for a bare name (a scenario in the working directory).
+TEST(Scenario, TextParsedAtAPathResolvesAgainstItsFolder) {
+  EXPECT_EQ(ScenarioDir("scenarios/a.yaml"), "scenarios");
+  EXPECT_EQ(ScenarioDir("/x/y/a.yaml"), "/x/y");
+  EXPECT_EQ(ScenarioDir("a.yaml"), ".");
+  const std::string path = testing::ScenarioPath("ideal");
+  const Scenario loaded = LoadScenario(path);
+  const Scenario parsed = ParseScenarioAt(loaded.text, path);
+  EXPECT_EQ(parsed.robots[0].urdf_path, loaded.robots[0].urdf_path);
+  EXPECT_EQ(parsed.seed, loaded.seed);
+  EXPECT_THROW(ParseScenarioAt(loaded.text, "/nonexistent-folder/ideal.yaml"), InputError);
+}
+
 }  // namespace
 }  // namespace kinecal::sim

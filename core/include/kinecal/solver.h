@@ -40,6 +40,11 @@ const std::vector<Method>& AllMethods();
 std::string MethodName(Method m);
 /// Parses a CLI name; returns false if unknown.
 bool ParseMethod(const std::string& name, Method* m);
+/// Every method's CLI name, in AllMethods() order, joined by ", " (for messages).
+std::string MethodNames();
+/// Parses a CLI name; throws InputError(source, 0, "", "unknown method 'x' (one of …)") if
+/// unknown (`source` names where it came from: "--method", a Python argument).
+Method MethodFromName(const std::string& name, const std::string& source);
 /// The default method: the most accurate one in tests/core/solver_test.cc.
 Method DefaultMethod();
 

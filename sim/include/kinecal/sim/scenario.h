@@ -188,6 +188,12 @@ Scenario LoadScenario(const std::string& path);
 /// The same from text; `source_name` is used in messages, `base_dir` to resolve paths.
 Scenario ParseScenario(const std::string& yaml, const std::string& source_name,
                        const std::string& base_dir);
+/// The same from text as if it were the file at `path` (relative paths against ScenarioDir):
+/// what LoadScenario does after reading, for a scenario's text edited by overrides.
+Scenario ParseScenarioAt(const std::string& yaml, const std::string& path);
+/// The folder that relative paths inside the scenario file at `path` resolve against: the
+/// file's own ("." for a name without a folder).
+std::string ScenarioDir(const std::string& path);
 
 /// The scenario as YAML that LoadScenario reads back to the same values (paths absolute, seed and
 /// the given true deviations included, so a run can be repeated exactly).
