@@ -8,6 +8,7 @@ kinecal_library(render
     src/image.cc
     src/png_io.cc
     src/camera.cc
+    src/labels.cc
     src/osmesa_context.cc
     src/scene_decor.cc
     src/gl_resources.cc

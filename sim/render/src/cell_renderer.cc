@@ -2,7 +2,9 @@
 
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <mutex>
 #include <sstream>
@@ -34,6 +36,8 @@ constexpr double kAxisWidthRatio = 0.05;
 // Satin aluminium look of the robot shapes (MuJoCo material units, 0..1).
 constexpr float kShapeSpecular = 0.35f;
 constexpr float kShapeShininess = 0.5f;
+// A keypoint on the surface of a shape's bounding sphere counts as inside it.
+constexpr double kOnShape_m = 1e-9;
 
 // MuJoCo reports fatal errors through mju_error, which exits the process unless a handler is
 // installed. While this guard lives, an error becomes RenderError (thrown from the handler; the
@@ -86,7 +90,35 @@ struct VisualShape {
   mjtNum size[3] = {0, 0, 0};  // as mjModel.geom_size: cylinder (r, half length), box half sizes
   std::array<float, 4> rgba{};
   bool caps = false;
+  std::uint16_t segment = kBackgroundSegment;  // its link's
+  int robot = 0;
 };
+
+// The radius of the sphere about a visual shape's centre that holds it (and its joint caps).
+double BoundingRadius(const VisualShape& v) {
+  switch (v.type) {
+    case mjGEOM_CYLINDER:
+      return v.caps ? std::hypot(kCapRadiusScale * v.size[0], v.size[1] + kCapOverhang_m)
+                    : std::hypot(v.size[0], v.size[1]);
+    case mjGEOM_BOX:
+      return std::sqrt(v.size[0] * v.size[0] + v.size[1] * v.size[1] + v.size[2] * v.size[2]);
+    default:
+      return v.size[0];
+  }
+}
+
+// A keypoint of arm `robot`: the origin of `body` or, with joint >= 0, the anchor of that joint.
+struct KeypointDef {
+  std::string name;
+  int robot = 0;
+  int body = -1;
+  int joint = -1;
+};
+
+// Segment colours of MuJoCo's mjRND_IDCOLOR: segid + 1 in the red, green and blue bytes.
+int SegidOfColour(const std::uint8_t* rgb) {
+  return (rgb[0] | (rgb[1] << 8) | (rgb[2] << 16)) - 1;
+}
 
 int BodyId(const mjModel* m, const std::string& name) {
   const int id = mj_name2id(m, mjOBJ_BODY, name.c_str());
@@ -132,6 +164,11 @@ struct CellScene::Data {
   std::array<std::vector<int>, 2> qpos_adr;
   std::vector<VisualShape> shapes;
   std::array<int, 2> base_body{}, flange_body{};
+  std::vector<std::string> segment_names{"background"};
+  std::vector<std::uint16_t> body_segment;   // per body of the model
+  std::vector<int> body_robot;               // per body: 0, 1, or -1 for the world's
+  std::vector<std::uint16_t> segid_segment;  // per segid of the scene as last filled
+  std::vector<KeypointDef> keypoints;
 
   Data(const sim::Scenario& scenario, const sim::CellModels& cell, const RenderOptions& o)
       : options(o) {
@@ -148,7 +185,14 @@ struct CellScene::Data {
     }
     mjModel* m = model.get();
     data.reset(mj_makeData(m));
+    body_segment.assign(m->nbody, kBackgroundSegment);
+    body_robot.assign(m->nbody, -1);
     for (int i = 0; i < 2; ++i) AddRobot(scenario.robots[i].urdf_path, cell.truth[i], i);
+    const std::uint16_t coupler = NewSegment("coupler");
+    for (const char* prefix : kPrefixes) {
+      const int body = mj_name2id(m, mjOBJ_BODY, (std::string(prefix) + "coupler").c_str());
+      if (body >= 0) body_segment[body] = coupler;
+    }
     mjv_defaultOption(&vopt);
     for (int g = 0; g < mjNGROUP; ++g) vopt.geomgroup[g] = g != kHiddenGroup;
     scene.reset(new mjvScene);
@@ -169,6 +213,7 @@ struct CellScene::Data {
       const int b = m->geom_bodyid[g];
       const std::string body = mj_id2name(m, mjOBJ_BODY, b) ? mj_id2name(m, mjOBJ_BODY, b) : "";
       if (body.rfind(prefix, 0) != 0) continue;
+      body_robot[b] = i;
       if (b == coupler) {
         const std::array<float, 4> c = RoleColor(ShapeRole::kCoupler);
         for (int k = 0; k < 4; ++k) m->geom_rgba[4 * g + k] = c[k];
@@ -178,6 +223,9 @@ struct CellScene::Data {
     }
     for (std::size_t l = 0; l < links.size(); ++l) {
       const int body = BodyId(m, prefix + links[l].name);
+      if (!links[l].shapes.empty()) {
+        body_segment[body] = NewSegment("robot" + std::to_string(i + 1) + "/" + links[l].name);
+      }
       for (const sim::LinkShape& s : links[l].shapes) {
         VisualShape v;
         v.body = body;
@@ -202,16 +250,69 @@ struct CellScene::Data {
             ClassifyShape(s, static_cast<int>(l), static_cast<int>(links.size()));
         v.rgba = RoleColor(role);
         v.caps = role == ShapeRole::kHousing;
+        v.segment = body_segment[body];
+        v.robot = i;
         shapes.push_back(v);
       }
     }
     base_body[i] = BodyId(m, prefix + robot.root_link());
     flange_body[i] = BodyId(m, prefix + "tool0");
+    const std::string robot_name = "robot" + std::to_string(i + 1) + "/";
+    keypoints.push_back({robot_name + "base", i, base_body[i], -1});
     for (const JointInfo& j : robot.joints()) {
       const int id = mj_name2id(m, mjOBJ_JOINT, (prefix + j.name).c_str());
       if (id < 0) throw RenderError(RenderErrorKind::kModel, "the scene has no joint '" + prefix + j.name + "'");
       qpos_adr[i].push_back(m->jnt_qposadr[id]);
+      keypoints.push_back({robot_name + j.name, i, BodyId(m, prefix + j.child_link), id});
     }
+    keypoints.push_back({robot_name + "flange", i, flange_body[i], -1});
+  }
+
+  std::uint16_t NewSegment(const std::string& name) {
+    segment_names.push_back(name);
+    return static_cast<std::uint16_t>(segment_names.size() - 1);
+  }
+
+  // The world position of keypoint k at the current joint values.
+  Eigen::Vector3d KeypointPosition(const KeypointDef& k) const {
+    return k.joint >= 0 ? sim::VecFromMj(data->xanchor + 3 * k.joint)
+                        : sim::VecFromMj(data->xpos + 3 * k.body);
+  }
+
+  Keypoint MakeKeypoint(const KeypointDef& k) const {
+    const mjModel* m = model.get();
+    const mjData* d = data.get();
+    Keypoint out;
+    out.name = k.name;
+    out.p_W = KeypointPosition(k);
+    auto add_segment = [&out](std::uint16_t s) {
+      if (s != kBackgroundSegment &&
+          std::find(out.segments.begin(), out.segments.end(), s) == out.segments.end()) {
+        out.segments.push_back(s);
+      }
+    };
+    add_segment(body_segment[k.body]);
+    // Every shape of its arm (links and coupler half) whose bounding sphere holds the point (the
+    // housings at a joint, the flange and coupler at the flange) widens the margin and is a
+    // part the point may be seen on.
+    auto enclose = [&](const Eigen::Vector3d& centre_W, double radius, std::uint16_t segment) {
+      const double distance = (centre_W - out.p_W).norm();
+      if (distance > radius + kOnShape_m) return;
+      out.margin_m = std::max(out.margin_m, distance + radius);
+      add_segment(segment);
+    };
+    for (const VisualShape& v : shapes) {
+      if (v.robot != k.robot) continue;
+      const Eigen::Vector3d p_W_b = sim::VecFromMj(d->xpos + 3 * v.body);
+      enclose(p_W_b + sim::MatFromMj(d->xmat + 9 * v.body) * v.p_body_geom, BoundingRadius(v),
+              v.segment);
+    }
+    for (int g = 0; g < m->ngeom; ++g) {
+      const int body = m->geom_bodyid[g];
+      if (m->geom_group[g] == kHiddenGroup || body_robot[body] != k.robot) continue;
+      enclose(sim::VecFromMj(d->geom_xpos + 3 * g), m->geom_rbound[g], body_segment[body]);
+    }
+    return out;
   }
 
   // Where `camera` looks: its fixed point, or the current position of the body it tracks.
@@ -226,18 +327,28 @@ struct CellScene::Data {
     return sim::VecFromMj(data->xpos + 3 * body);
   }
 
-  mjvGeom* NewGeom() {
+  mjvGeom* NewGeom(std::uint16_t segment = kBackgroundSegment) {
     mjvScene* scn = scene.get();
     if (scn->ngeom >= scn->maxgeom) return nullptr;
     mjvGeom* g = &scn->geoms[scn->ngeom];
     g->segid = scn->ngeom;
+    SetSegment(g->segid, segment);
     ++scn->ngeom;
     return g;
   }
 
+  void SetSegment(int segid, std::uint16_t segment) {
+    if (segid < 0) return;
+    if (segid_segment.size() <= static_cast<std::size_t>(segid)) {
+      segid_segment.resize(segid + 1, kBackgroundSegment);
+    }
+    segid_segment[segid] = segment;
+  }
+
   void AddGeom(int type, const mjtNum size[3], const Eigen::Vector3d& p_W,
-               const Eigen::Matrix3d& R_W, const std::array<float, 4>& rgba) {
-    mjvGeom* g = NewGeom();
+               const Eigen::Matrix3d& R_W, const std::array<float, 4>& rgba,
+               std::uint16_t segment) {
+    mjvGeom* g = NewGeom(segment);
     if (g == nullptr) return;
     mjtNum mat[9];
     ToMjMat(R_W, mat);
@@ -257,7 +368,7 @@ struct CellScene::Data {
       const Eigen::Vector3d p_W_b = sim::VecFromMj(d->xpos + 3 * v.body);
       const Eigen::Matrix3d R_W_g = R_W_b * v.R_body_geom;
       const Eigen::Vector3d p_W_g = p_W_b + R_W_b * v.p_body_geom;
-      AddGeom(v.type, v.size, p_W_g, R_W_g, v.rgba);
+      AddGeom(v.type, v.size, p_W_g, R_W_g, v.rgba, v.segment);
       if (!v.caps) continue;
       const double half = v.size[1];
       const double cap_half = 0.5 * (kCapFraction * 2.0 * half + kCapOverhang_m);
@@ -265,7 +376,7 @@ struct CellScene::Data {
       for (const double side : {-1.0, 1.0}) {
         const Eigen::Vector3d centre =
             p_W_g + R_W_g.col(2) * side * (half + kCapOverhang_m - cap_half);
-        AddGeom(mjGEOM_CYLINDER, cap_size, centre, R_W_g, JointCapColor());
+        AddGeom(mjGEOM_CYLINDER, cap_size, centre, R_W_g, JointCapColor(), v.segment);
       }
     }
   }
@@ -345,17 +456,21 @@ struct CellRenderer::Impl {
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
 
-  Image Draw(const CameraSpec& camera, bool silhouette, const std::string& text) {
-    const std::lock_guard<std::mutex> one_renderer(GlMutex());
+  // Makes the GL context current (the caller holds GlMutex) and checks the offscreen buffer.
+  void Begin() {
     gl.MakeCurrent();
-    mjModel* m = cell->model.get();
-    mjData* d = cell->data.get();
-    mjrContext* con = context.get();
-    const RenderOptions& options = cell->options;
-    mjr_setBuffer(mjFB_OFFSCREEN, con);
-    if (con->currentBuffer != mjFB_OFFSCREEN) {
+    mjr_setBuffer(mjFB_OFFSCREEN, context.get());
+    if (context->currentBuffer != mjFB_OFFSCREEN) {
       throw RenderError(RenderErrorKind::kContext, "MuJoCo fell back from its offscreen buffer");
     }
+  }
+
+  // Fills the scene with the view of `camera` at the current joint values (the silhouette:
+  // without floor, axes, sky or shadows, in segment colours) and records each shape's segment.
+  void Fill(const CameraSpec& camera, bool silhouette) {
+    mjModel* m = cell->model.get();
+    mjData* d = cell->data.get();
+    const RenderOptions& options = cell->options;
     mjvCamera cam;
     mjv_defaultCamera(&cam);
     cam.type = mjCAMERA_FREE;
@@ -370,6 +485,13 @@ struct CellRenderer::Impl {
     if (silhouette) opt.geomgroup[kFloorGroup] = 0;
     mjvScene* scn = cell->scene.get();
     mjv_updateScene(m, d, &opt, nullptr, &cam, mjCAT_ALL, scn);
+    cell->segid_segment.assign(scn->ngeom, kBackgroundSegment);
+    for (int k = 0; k < scn->ngeom; ++k) {
+      const mjvGeom& g = scn->geoms[k];
+      if (g.objtype == mjOBJ_GEOM && g.objid >= 0 && g.objid < m->ngeom) {
+        cell->SetSegment(g.segid, cell->body_segment[m->geom_bodyid[g.objid]]);
+      }
+    }
     cell->AddShapes();
     if (options.draw_frames && !silhouette) {
       for (int i = 0; i < 2; ++i) {
@@ -377,10 +499,24 @@ struct CellRenderer::Impl {
         cell->AddAxes(cell->flange_body[i], options.flange_axis_m);
       }
     }
-    scn->flags[mjRND_SEGMENT] = silhouette;
-    scn->flags[mjRND_IDCOLOR] = silhouette;
-    scn->flags[mjRND_SKYBOX] = !silhouette;
-    scn->flags[mjRND_SHADOW] = !silhouette;
+    SetSegmentFlags(silhouette);
+  }
+
+  void SetSegmentFlags(bool segment) {
+    mjvScene* scn = cell->scene.get();
+    scn->flags[mjRND_SEGMENT] = segment;
+    scn->flags[mjRND_IDCOLOR] = segment;
+    scn->flags[mjRND_SKYBOX] = !segment;
+    scn->flags[mjRND_SHADOW] = !segment;
+  }
+
+  Image Draw(const CameraSpec& camera, bool silhouette, const std::string& text) {
+    const std::lock_guard<std::mutex> one_renderer(GlMutex());
+    Begin();
+    Fill(camera, silhouette);
+    mjrContext* con = context.get();
+    mjvScene* scn = cell->scene.get();
+    const RenderOptions& options = cell->options;
     const mjrRect viewport{0, 0, options.width, options.height};
     mjr_render(viewport, scn, con);
     if (!text.empty()) mjr_overlay(mjFONT_SHADOW, mjGRID_TOPLEFT, viewport, text.c_str(), nullptr, con);
@@ -388,6 +524,63 @@ struct CellRenderer::Impl {
     mjr_readPixels(image.rgb.data(), nullptr, viewport, con);
     FlipRows(&image);
     return image;
+  }
+
+  LabelledPicture DrawLabelled(const CameraSpec& camera, bool segmentation) {
+    const RenderOptions& options = cell->options;
+    if (options.samples > 0) {
+      throw RenderError(RenderErrorKind::kContext,
+                        "labelled pictures need a renderer without multisampling (samples 0), "
+                        "this one has " + std::to_string(options.samples));
+    }
+    const std::lock_guard<std::mutex> one_renderer(GlMutex());
+    Begin();
+    Fill(camera, false);
+    mjrContext* con = context.get();
+    mjvScene* scn = cell->scene.get();
+    const int w = options.width, h = options.height;
+    const mjrRect viewport{0, 0, w, h};
+    mjr_render(viewport, scn, con);
+    LabelledPicture out;
+    out.width = w;
+    out.height = h;
+    out.rgb = Image(w, h);
+    std::vector<float> buffer(static_cast<std::size_t>(w) * h);
+    mjr_readPixels(out.rgb.rgb.data(), buffer.data(), viewport, con);
+    FlipRows(&out.rgb);
+    // The clip planes mjv_updateScene gave this view (the model's znear, zfar times its extent).
+    out.znear_m = scn->camera[0].frustum_near;
+    out.zfar_m = scn->camera[0].frustum_far;
+    out.depth_m.resize(buffer.size());
+    for (int r = 0; r < h; ++r) {
+      const float* from = &buffer[static_cast<std::size_t>(h - 1 - r) * w];  // rows bottom-up
+      float* to = &out.depth_m[static_cast<std::size_t>(r) * w];
+      for (int c = 0; c < w; ++c) {
+        to[c] = from[c] >= 1.0f ? 0.0f
+                                : static_cast<float>(LinearDepth(from[c], out.znear_m, out.zfar_m));
+      }
+    }
+    if (!segmentation) return out;
+    SetSegmentFlags(true);  // the same scene, every shape in the colour of its segid
+    mjr_render(viewport, scn, con);
+    Image ids(w, h);
+    mjr_readPixels(ids.rgb.data(), nullptr, viewport, con);
+    FlipRows(&ids);
+    out.segment.resize(buffer.size());
+    const std::vector<std::uint16_t>& table = cell->segid_segment;
+    for (std::size_t p = 0; p < out.segment.size(); ++p) {
+      const int segid = SegidOfColour(&ids.rgb[3 * p]);
+      if (segid < 0) {
+        out.segment[p] = kBackgroundSegment;
+      } else if (static_cast<std::size_t>(segid) < table.size()) {
+        out.segment[p] = table[segid];
+      } else {
+        throw RenderError(RenderErrorKind::kModel,
+                          "segmentation: pixel " + std::to_string(p) + " has the colour of segid " +
+                              std::to_string(segid) + ", which the scene does not have");
+      }
+    }
+    return out;
   }
 };
 
@@ -466,6 +659,33 @@ Image CellRenderer::Render(const CameraSpec& camera, const Overlay& overlay) {
 
 Image CellRenderer::RenderSilhouette(const CameraSpec& camera) {
   return impl_->Draw(camera, true, "");
+}
+
+LabelledPicture CellRenderer::RenderLabelled(const CameraSpec& camera, bool segmentation) {
+  return impl_->DrawLabelled(camera, segmentation);
+}
+
+const std::vector<std::string>& CellRenderer::SegmentNames() const {
+  return impl_->cell->segment_names;
+}
+
+std::vector<Keypoint> CellRenderer::Keypoints() const {
+  std::vector<Keypoint> out;
+  for (const KeypointDef& k : impl_->cell->keypoints) out.push_back(impl_->cell->MakeKeypoint(k));
+  return out;
+}
+
+std::vector<std::string> CellRenderer::KeypointNames() const {
+  std::vector<std::string> out;
+  for (const KeypointDef& k : impl_->cell->keypoints) out.push_back(k.name);
+  return out;
+}
+
+Pose CellRenderer::BasePose(int robot) const {
+  if (robot < 0 || robot > 1) throw std::invalid_argument("BasePose: robot 0 or 1");
+  const CellScene::Data& cell = *impl_->cell;
+  const int body = cell.base_body[robot];
+  return Pose(sim::MatFromMj(cell.data->xmat + 9 * body), sim::VecFromMj(cell.data->xpos + 3 * body));
 }
 
 CameraModel CellRenderer::Camera(const CameraSpec& camera) const {

@@ -16,6 +16,7 @@
 
 #include "kinecal/render/camera.h"
 #include "kinecal/render/image.h"
+#include "kinecal/render/labels.h"
 #include "kinecal/sim/scenario.h"
 #include "kinecal/sim/simulate.h"
 
@@ -121,6 +122,32 @@ class CellRenderer {
   /// Which pixels show the arms or the coupler (non-black) and which do not (black): the same
   /// view without floor, axes, lights or overlay, through MuJoCo's segmentation rendering.
   Image RenderSilhouette(const CameraSpec& camera);
+
+  /// The picture Render draws (without overlay) with its depth image and, if `segmentation`,
+  /// which part each pixel shows (MuJoCo's segmentation rendering: a second pass with the same
+  /// geometry, every shape in a colour that encodes it). The depth is MuJoCo's depth buffer
+  /// linearised with the scene's clip planes (the model's znear and zfar times its extent).
+  /// Throws RenderError(kContext) when the renderer draws with multisampling (samples > 0:
+  /// segment colours would be blended), RenderError(kModel) like Render.
+  LabelledPicture RenderLabelled(const CameraSpec& camera, bool segmentation);
+
+  /// The names of the segment ids of RenderLabelled, indexed by id: "background" (0), then each
+  /// link of robot 1 with a visual shape ("robot1/base", "robot1/shoulder_link", ...), the same
+  /// for robot 2, and "coupler" (both halves). The same for every cell of the same URDFs.
+  const std::vector<std::string>& SegmentNames() const;
+
+  /// The keypoints of both arms at the current joint values, robot 1's then robot 2's: for each
+  /// its base frame origin ("robotN/base"), the origin of every joint on its axis
+  /// ("robotN/<joint name>", MuJoCo's joint anchor) and the flange frame origin
+  /// ("robotN/flange"). Points of the URDF may coincide (a UR's shoulder pan and lift joint
+  /// origins, its last joint and the flange).
+  std::vector<Keypoint> Keypoints() const;
+
+  /// The names Keypoints() returns, in its order (the same at every joint value).
+  std::vector<std::string> KeypointNames() const;
+
+  /// Robot i's (0 or 1) base frame M in the world frame as drawn (its root link body).
+  Pose BasePose(int robot) const;
 
   /// The pinhole model of the pictures `camera` draws at the current joint values (a camera
   /// tracking a body moves with it): OrbitCameraModel at this renderer's image size. Throws
