@@ -82,8 +82,21 @@ void WritePart(const std::string& path, const Episode& ep, const std::string& si
 // parts together (one superblock instead of one each).
 constexpr std::uintmax_t kAssemblyMarginBytes = 64 * 1024;
 
+// The labels written beside the pictures, e.g. "depth,segmentation" ("" for none or no pictures).
+std::string LabelList(const DatasetOptions& o, const ImageSpec& spec) {
+  if (!o.images) return "";
+  std::string out;
+  for (const auto& [on, name] : {std::pair<bool, const char*>{spec.depth, "depth"},
+                                 {spec.segmentation, "segmentation"},
+                                 {spec.keypoints, "keypoints"}}) {
+    if (on) out += (out.empty() ? "" : ",") + std::string(name);
+  }
+  return out;
+}
+
 void Assemble(const DatasetOptions& o, const sim::Scenario& scenario, const std::string& signature,
-              const fs::path& parts, const std::vector<std::uint64_t>& indices) {
+              const std::string& labels, const fs::path& parts,
+              const std::vector<std::uint64_t>& indices) {
   std::uintmax_t bytes = kAssemblyMarginBytes;
   for (const std::uint64_t k : indices) bytes += fs::file_size(parts / PartName(k));
   CheckRoomFor(o.out, bytes);
@@ -95,6 +108,8 @@ void Assemble(const DatasetOptions& o, const sim::Scenario& scenario, const std:
     WriteUintAttribute(f, "seed", scenario.seed);
     WriteIntAttribute(f, "episodes", static_cast<std::int64_t>(o.episodes));
     WriteIntAttribute(f, "images", o.images ? 1 : 0);
+    // Only with labels, so that a dataset without them keeps the bytes it always had.
+    if (!labels.empty()) base::h5::WriteAttribute(f, "labels", labels);
     base::h5::WriteAttribute(f, "episode_seed_rule", "TrialSeed(seed, 0, episode)");
     base::h5::WriteAttribute(f, "regenerate",
                              RegenerateCommand(o.scenario_path, o.episodes, o.images, "K", o.seed));
@@ -303,7 +318,7 @@ DatasetOutcome RunDataset(const DatasetOptions& o) {
 
   {
     std::lock_guard<std::mutex> lock(H5Mutex());
-    Assemble(o, scenario, signature, parts, indices);
+    Assemble(o, scenario, signature, LabelList(o, spec.images), parts, indices);
   }
   fs::remove_all(parts);
   outcome.complete = true;

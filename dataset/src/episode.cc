@@ -2,6 +2,8 @@
 
 #include "kinecal/yaml/reader.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "kinecal/input_error.h"
@@ -121,9 +123,38 @@ Pictures SetUpPictures(const sim::Scenario& scenario, const ImageSpec& spec,
   return p;
 }
 
+// One picture of camera c with the labels `spec` asks for, appended to `images`.
+void TakePicture(render::CellRenderer& renderer, const render::CameraSpec& camera, std::size_t c,
+                 const ImageSpec& spec, const std::vector<render::Keypoint>& keypoints,
+                 SessionImages* images) {
+  const render::CameraModel model = renderer.Camera(camera);
+  images->T_W_C[c].push_back(model.T_W_C);
+  if (!spec.AnyLabel()) {
+    const render::Image image = renderer.Render(camera);
+    images->rgb[c].insert(images->rgb[c].end(), image.rgb.begin(), image.rgb.end());
+    return;
+  }
+  const render::LabelledPicture p = renderer.RenderLabelled(camera);
+  images->rgb[c].insert(images->rgb[c].end(), p.rgb.rgb.begin(), p.rgb.rgb.end());
+  if (spec.depth) images->depth_m[c].insert(images->depth_m[c].end(), p.depth_m.begin(), p.depth_m.end());
+  if (spec.segmentation) {
+    images->segmentation[c].insert(images->segmentation[c].end(), p.segment.begin(), p.segment.end());
+  }
+  if (!spec.keypoints) return;
+  for (const render::Keypoint& k : keypoints) {
+    const render::KeypointView v =
+        render::ViewKeypoint(model, k, p.depth_m, p.width, p.height, &p.segment);
+    images->keypoints_uvz[c].insert(images->keypoints_uvz[c].end(), {v.u, v.v, v.z});
+    images->keypoint_visibility[c].push_back(v.visibility);
+  }
+  const Pose T_C_W = model.T_W_C.inverse();
+  images->T_C_M1[c].push_back(T_C_W * renderer.BasePose(0));
+  images->T_C_M2[c].push_back(T_C_W * renderer.BasePose(1));
+}
+
 // Draws the snapshots with the run's renderer (borrowed for the time; a new one without a pool
 // or when none could be made) loaded with the episode's scene.
-void Render(Pictures& p, const std::vector<Snapshot>& snapshots,
+void Render(Pictures& p, const ImageSpec& spec, const std::vector<Snapshot>& snapshots,
             RendererPool* renderers, std::array<EpisodeSession, 2>* sessions) {
   std::unique_ptr<render::CellRenderer> renderer;
   if (renderers != nullptr) renderer = renderers->impl().Borrow();
@@ -139,9 +170,23 @@ void Render(Pictures& p, const std::vector<Snapshot>& snapshots,
   } else {
     renderer = std::make_unique<render::CellRenderer>(std::move(*p.scene));
   }
+  const std::size_t n = p.cameras.size();
   for (EpisodeSession& s : *sessions) {
-    s.images.rgb.assign(p.cameras.size(), {});
-    s.images.T_W_C.assign(p.cameras.size(), {});
+    SessionImages& im = s.images;
+    im.rgb.assign(n, {});
+    im.T_W_C.assign(n, {});
+    if (spec.depth) im.depth_m.assign(n, {});
+    if (spec.segmentation) {
+      im.segmentation.assign(n, {});
+      im.segment_names = renderer->SegmentNames();
+    }
+    if (spec.keypoints) {
+      im.keypoint_names = renderer->KeypointNames();
+      im.keypoints_uvz.assign(n, {});
+      im.keypoint_visibility.assign(n, {});
+      im.T_C_M1.assign(n, {});
+      im.T_C_M2.assign(n, {});
+    }
     s.images.K.clear();
     for (const render::CameraSpec& camera : p.cameras) {
       s.images.K.push_back(renderer->Camera(camera).K);  // the same for every picture
@@ -152,10 +197,19 @@ void Render(Pictures& p, const std::vector<Snapshot>& snapshots,
     images.pose.push_back(snap.pose);
     images.time_s.push_back(snap.t);
     renderer->SetJointPositions(snap.q1, snap.q2);
-    for (std::size_t c = 0; c < p.cameras.size(); ++c) {
-      const render::Image image = renderer->Render(p.cameras[c]);
-      images.rgb[c].insert(images.rgb[c].end(), image.rgb.begin(), image.rgb.end());
-      images.T_W_C[c].push_back(renderer->Camera(p.cameras[c]).T_W_C);
+    std::vector<render::Keypoint> keypoints;
+    if (spec.keypoints) {
+      keypoints = renderer->Keypoints();
+      for (const render::Keypoint& k : keypoints) {
+        images.keypoints_W_m.insert(images.keypoints_W_m.end(), k.p_W.data(), k.p_W.data() + 3);
+      }
+      images.q_true_rad[0].insert(images.q_true_rad[0].end(), snap.q1.data(),
+                                  snap.q1.data() + snap.q1.size());
+      images.q_true_rad[1].insert(images.q_true_rad[1].end(), snap.q2.data(),
+                                  snap.q2.data() + snap.q2.size());
+    }
+    for (std::size_t c = 0; c < n; ++c) {
+      TakePicture(*renderer, p.cameras[c], c, spec, keypoints, &images);
     }
   }
 }
@@ -190,6 +244,29 @@ void CheckImageSpec(const sim::Scenario& scenario, const ImageSpec& images) {
   (void)scenario;
   (void)images;
 #endif
+}
+
+void LogAtPictures(const sim::SessionResult& session, SessionImages* images) {
+  for (int r = 0; r < 2; ++r) {
+    const std::vector<sim::Packet>& packets = session.packets[r];
+    images->sample_index[r].clear();
+    images->q_rad[r].clear();
+    for (const double t : images->time_s) {
+      // The first packet that arrived after t; the one before it is the last the PC had.
+      const auto after = std::upper_bound(
+          packets.begin(), packets.end(), t,
+          [](double time, const sim::Packet& p) { return time < p.arrival_s; });
+      const int index = static_cast<int>(after - packets.begin()) - 1;
+      images->sample_index[r].push_back(index);
+      const int dof = packets.empty() ? 0 : static_cast<int>(packets[0].q.size());
+      if (index >= 0) {
+        const Eigen::VectorXd& q = packets[index].q;
+        images->q_rad[r].insert(images->q_rad[r].end(), q.data(), q.data() + q.size());
+      } else {
+        images->q_rad[r].insert(images->q_rad[r].end(), dof, std::nan(""));
+      }
+    }
+  }
 }
 
 SampleTruth LabelPackets(const std::vector<sim::Packet>& packets,
@@ -264,7 +341,10 @@ Episode RunEpisode(const sim::Scenario& scenario, const DatasetSpec& spec, std::
 #ifdef KINECAL_DATASET_HAVE_RENDER
   if (with_images) {
     Pictures p = pictures.get();  // rethrows a set-up error
-    Render(p, snapshots, renderers, &ep.sessions);
+    Render(p, spec.images, snapshots, renderers, &ep.sessions);
+    if (spec.images.keypoints) {
+      for (int s = 0; s < 2; ++s) LogAtPictures(*results[s], &ep.sessions[s].images);
+    }
   }
 #endif
   return ep;

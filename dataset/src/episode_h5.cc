@@ -76,6 +76,70 @@ void WriteRobot(hid_t session, const std::string& name, const std::vector<sim::P
   Ints(g.get(), "label_pose", truth.pose);
 }
 
+// A (n,) array of UTF-8 strings (variable length, unfiltered: HDF5 filters do not apply to them).
+void Strings(hid_t g, const std::string& name, const std::vector<std::string>& v) {
+  std::vector<const char*> ptrs;
+  for (const std::string& x : v) ptrs.push_back(x.c_str());
+  const hsize_t n = v.size();
+  Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose, "dataspace for " + name);
+  Handle type(base::h5::StringType(), H5Tclose, "string type");
+  Handle dcpl(base::h5::UntimedCreationList(H5P_DATASET_CREATE), H5Pclose,
+              "dataset creation list");
+  Handle set(H5Dcreate2(g, name.c_str(), type.get(), space.get(), H5P_DEFAULT, dcpl.get(),
+                        H5P_DEFAULT),
+             H5Dclose, "creating dataset " + name);
+  if (n > 0) {
+    Check(H5Dwrite(set.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()),
+          "writing " + name);
+  }
+}
+
+void Poses(hid_t g, const std::string& name, const std::vector<Pose>& poses) {
+  std::vector<double> v;
+  for (const Pose& T : poses) {
+    const std::vector<double> m = Matrix(T);
+    v.insert(v.end(), m.begin(), m.end());
+  }
+  Doubles(g, name, v, {poses.size(), 4, 4});
+}
+
+// The labels of dataset.images.labels (docs/dataset.md, "Labels").
+void WriteLabels(hid_t g, const SessionImages& images, const ImageSpec& spec) {
+  const hsize_t k = images.pose.size(), h = spec.height, w = spec.width;
+  if (spec.segmentation) Strings(g, "segmentation_names", images.segment_names);
+  if (spec.keypoints) {
+    const hsize_t n = images.keypoint_names.size();
+    Strings(g, "keypoint_names", images.keypoint_names);
+    Doubles(g, "keypoints_W_m", images.keypoints_W_m, {k, n, 3});
+    for (int r = 0; r < 2; ++r) {
+      const std::string robot = "robot" + std::to_string(r + 1);
+      const hsize_t dof = k > 0 ? images.q_true_rad[r].size() / k : 0;
+      Doubles(g, robot + "_q_true_rad", images.q_true_rad[r], {k, dof});
+      Doubles(g, robot + "_q_rad", images.q_rad[r], {k, dof});
+      Ints(g, robot + "_sample_index", images.sample_index[r]);
+    }
+  }
+  for (std::size_t c = 0; c < spec.cameras.size(); ++c) {
+    const std::string& camera = spec.cameras[c];
+    if (spec.depth) {
+      WriteArray(g, camera + "_depth", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, {k, h, w},
+                 images.depth_m.at(c).data());
+    }
+    if (spec.segmentation) {
+      WriteArray(g, camera + "_segmentation", H5T_STD_U16LE, H5T_NATIVE_UINT16, {k, h, w},
+                 images.segmentation.at(c).data());
+    }
+    if (spec.keypoints) {
+      const hsize_t n = images.keypoint_names.size();
+      Doubles(g, camera + "_keypoints", images.keypoints_uvz.at(c), {k, n, 3});
+      WriteArray(g, camera + "_keypoint_visibility", H5T_STD_U8LE, H5T_NATIVE_UINT8, {k, n},
+                 images.keypoint_visibility.at(c).data());
+      Poses(g, camera + "_T_C_M1", images.T_C_M1.at(c));
+      Poses(g, camera + "_T_C_M2", images.T_C_M2.at(c));
+    }
+  }
+}
+
 void WriteImages(hid_t session, const SessionImages& images, const ImageSpec& spec) {
   Handle g(base::h5::CreateGroup(session, "images"), H5Gclose, "creating images");
   Ints(g.get(), "pose", images.pose);
@@ -87,13 +151,9 @@ void WriteImages(hid_t session, const SessionImages& images, const ImageSpec& sp
                 static_cast<hsize_t>(spec.width), 3},
                rgb.data());
     Doubles(g.get(), spec.cameras[c] + "_K", RowMajor(images.K.at(c)), {3, 3});
-    std::vector<double> poses;
-    for (const Pose& T_W_C : images.T_W_C.at(c)) {
-      const std::vector<double> m = Matrix(T_W_C);
-      poses.insert(poses.end(), m.begin(), m.end());
-    }
-    Doubles(g.get(), spec.cameras[c] + "_T_W_C", poses, {images.T_W_C.at(c).size(), 4, 4});
+    Poses(g.get(), spec.cameras[c] + "_T_W_C", images.T_W_C.at(c));
   }
+  WriteLabels(g.get(), images, spec);
 }
 
 void WriteSession(hid_t episode, int s, const sim::SessionResult& result,

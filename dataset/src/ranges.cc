@@ -113,11 +113,38 @@ class SpecReader : public yaml::Reader {
         }
         spec.width = static_cast<int>(v[0]);
         spec.height = static_cast<int>(v[1]);
+      } else if (k == "labels") {
+        ReadLabels(kv.second, field, &spec);
       } else {
-        Fail(kv.first, field, "unknown key (use cameras, size)");
+        Fail(kv.first, field, "unknown key (use cameras, size, labels)");
       }
     }
+    if (spec.AnyLabel() &&
+        (spec.width > kMaxLabelledWidth || spec.height > kMaxLabelledHeight)) {
+      Fail(node["size"], "dataset.images.size",
+           "pictures with labels are at most " + std::to_string(kMaxLabelledWidth) + "x" +
+               std::to_string(kMaxLabelledHeight) + ", got " + std::to_string(spec.width) + "x" +
+               std::to_string(spec.height));
+    }
     return spec;
+  }
+
+  void ReadLabels(const YAML::Node& node, const std::string& field, ImageSpec* spec) const {
+    if (!node.IsSequence() || node.size() == 0) {
+      Fail(node, field, "expected a non-empty list of labels (depth, segmentation, keypoints)");
+    }
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      const std::string label = node[i].IsScalar() ? node[i].Scalar() : "";
+      bool* flag = label == "depth"          ? &spec->depth
+                   : label == "segmentation" ? &spec->segmentation
+                   : label == "keypoints"    ? &spec->keypoints
+                                             : nullptr;
+      if (flag == nullptr) {
+        Fail(node[i], field, "unknown label '" + label + "' (use depth, segmentation, keypoints)");
+      }
+      if (*flag) Fail(node[i], field, "label '" + label + "' given twice");
+      *flag = true;
+    }
   }
 };
 

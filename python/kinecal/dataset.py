@@ -13,6 +13,21 @@ workers (forked processes) each get their own HDF5 handle::
     x, y = r1["q_rad"], r1["label_stationary"]    # (N,6) float64, (N,) uint8
     e["drawn"]                                    # the drawn parameters, key -> value
 
+:class:`Pictures` is the same for the pictures of a dataset made with ``--images``: one sample
+per picture and camera, a dict of numpy arrays (colour, and with ``dataset.images.labels`` the
+depth, segmentation, keypoints, the bases in the camera, the joint values), for training a
+vision model::
+
+    from kinecal.dataset import Pictures
+    pics = Pictures("data.h5")
+    s = pics[0]
+    s["rgb"], s["depth"], s["segmentation"]       # (H,W,3) uint8, (H,W) float32 m, (H,W) uint16
+    s["keypoints"], s["visibility"]               # (N,3) u, v [px], z [m]; (N,) 0/1/2 as COCO
+    s["K"], s["T_C_M1"], s["T_C_M2"]              # (3,3); (4,4) the bases in the camera
+    pics.segmentation_names, pics.keypoint_names  # id -> name
+
+:func:`export_coco` writes them as COCO keypoints + masks JSON beside PNG files.
+
 Only h5py (Debian's python3-h5py) and numpy are needed; the compiled module is not.
 """
 
@@ -22,6 +37,7 @@ import os
 import numpy as np
 
 LAYOUT_VERSIONS = (1, 2)
+SESSIONS = ("calibration", "evaluation")
 
 
 def _value(v):
@@ -51,17 +67,12 @@ def _read_group(g):
     return out
 
 
-class Dataset:
-    """The episodes of one dataset file, in episode order.
+class _File:
+    """A dataset file opened lazily in each process that reads it (h5py handles do not survive
+    a fork), checked for a layout this reader knows."""
 
-    path: the .h5 file. status: keep only episodes with this status ('ok' by default; None for
-    every episode, the failed ones then have no sessions). transform: applied to each episode
-    dict before it is returned (as torchvision's datasets do).
-    """
-
-    def __init__(self, path, status="ok", transform=None):
+    def __init__(self, path):
         self.path = os.fspath(path)
-        self.transform = transform
         self._file = None
         self._pid = None
         f = self._open()
@@ -70,14 +81,6 @@ class Dataset:
             raise ValueError("%s: layout_version %d is not one this reader knows (%s)"
                              % (self.path, version, LAYOUT_VERSIONS))
         self.layout_version = version
-        self.kinecal_version = _value(f.attrs["kinecal_version"])
-        self.scenario = _value(f.attrs["scenario"])
-        self.seed = int(f.attrs["seed"])
-        self.episode_count = int(f.attrs["episodes"])
-        names = sorted(f["episodes"].keys())
-        if status is not None:
-            names = [n for n in names if _value(f["episodes"][n].attrs["status"]) == status]
-        self.names = names
 
     def _open(self):
         import h5py
@@ -86,6 +89,46 @@ class Dataset:
             self._file = h5py.File(self.path, "r")
             self._pid = os.getpid()
         return self._file
+
+    def close(self):
+        if self._file is not None:
+            self._file.close()
+            self._file = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __getstate__(self):
+        # Picklable for multiprocessing (DataLoader workers): the handle is reopened there.
+        state = dict(self.__dict__)
+        state["_file"] = None
+        state["_pid"] = None
+        return state
+
+
+class Dataset(_File):
+    """The episodes of one dataset file, in episode order.
+
+    path: the .h5 file. status: keep only episodes with this status ('ok' by default; None for
+    every episode, the failed ones then have no sessions). transform: applied to each episode
+    dict before it is returned (as torchvision's datasets do).
+    """
+
+    def __init__(self, path, status="ok", transform=None):
+        super().__init__(path)
+        self.transform = transform
+        f = self._open()
+        self.kinecal_version = _value(f.attrs["kinecal_version"])
+        self.scenario = _value(f.attrs["scenario"])
+        self.seed = int(f.attrs["seed"])
+        self.episode_count = int(f.attrs["episodes"])
+        names = sorted(f["episodes"].keys())
+        if status is not None:
+            names = [n for n in names if _value(f["episodes"][n].attrs["status"]) == status]
+        self.names = names
 
     def __len__(self):
         return len(self.names)
@@ -108,24 +151,6 @@ class Dataset:
         for i in range(len(self)):
             yield self[i]
 
-    def close(self):
-        if self._file is not None:
-            self._file.close()
-            self._file = None
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-
-    def __getstate__(self):
-        # Picklable for multiprocessing (DataLoader workers): the handle is reopened there.
-        state = dict(self.__dict__)
-        state["_file"] = None
-        state["_pid"] = None
-        return state
-
 
 def samples(episode, session="calibration", robot=1):
     """One robot's logged samples of an episode as (features, labels): features (N,7) =
@@ -134,3 +159,76 @@ def samples(episode, session="calibration", robot=1):
     r = episode[session]["robot%d" % robot]
     x = np.column_stack([r["arrival_time_s"], r["q_rad"]])
     return x, r["label_stationary"]
+
+
+class Pictures(_File):
+    """One sample per picture and camera of a dataset made with ``--images``, in episode,
+    session, picture, camera order: a map-style data source (``len``, ``[i]``) as
+    :class:`Dataset` is.
+
+    cameras: the cameras to read (default: every camera of the file's first pictures); sessions:
+    which sessions' pictures; transform: applied to each sample dict before it is returned.
+
+    A sample holds ``rgb`` (H,W,3) uint8, ``K`` (3,3), ``T_W_C`` (4,4) and the truth
+    ``T_M1_M2``, ``T_W_M1``, ``T_W_M2``; with the labels of ``dataset.images.labels`` also
+    ``depth`` (H,W) float32 [m], ``segmentation`` (H,W) uint16 (ids into
+    ``segmentation_names``), ``keypoints`` (N,3) [u, v, z], ``visibility`` (N,) uint8,
+    ``T_C_M1``, ``T_C_M2`` (4,4), ``q1_true_rad``, ``q2_true_rad``, ``q1_rad``, ``q2_rad``
+    (dof,); and ``episode``, ``session``, ``camera``, ``pose``, ``time_s``.
+    """
+
+    def __init__(self, path, cameras=None, sessions=SESSIONS, transform=None):
+        super().__init__(path)
+        self.transform = transform
+        f = self._open()
+        self.labels = tuple(x for x in _value(f.attrs.get("labels", "")).split(",") if x)
+        self.segmentation_names = None
+        self.keypoint_names = None
+        self._index = []  # (episode name, session, camera, picture)
+        for name in sorted(f["episodes"].keys()):
+            e = f["episodes"][name]
+            if _value(e.attrs["status"]) != "ok":
+                continue
+            for session in sessions:
+                if "images" not in e[session]:
+                    continue
+                g = e[session]["images"]
+                if cameras is None:
+                    cameras = [k for k in sorted(g.keys()) if k + "_K" in g]
+                if self.segmentation_names is None and "segmentation_names" in g:
+                    self.segmentation_names = [_value(x) for x in g["segmentation_names"][()]]
+                if self.keypoint_names is None and "keypoint_names" in g:
+                    self.keypoint_names = [_value(x) for x in g["keypoint_names"][()]]
+                for k in range(g["pose"].shape[0]):
+                    for camera in cameras:
+                        self._index.append((name, session, camera, k))
+        self.cameras = tuple(cameras or ())
+
+    def __len__(self):
+        return len(self._index)
+
+    def __getitem__(self, i):
+        name, session, camera, k = self._index[i]  # IndexError past the end
+        e = self._open()["episodes"][name]
+        g = e[session]["images"]
+        s = {"episode": name, "session": session, "camera": camera,
+             "pose": int(g["pose"][k]), "time_s": float(g["time_s"][k]),
+             "rgb": g[camera][k], "K": g[camera + "_K"][()], "T_W_C": g[camera + "_T_W_C"][k]}
+        for key in ("T_M1_M2", "T_W_M1", "T_W_M2"):
+            s[key] = e["truth"][key][()]
+        optional = {"depth": camera + "_depth", "segmentation": camera + "_segmentation",
+                    "keypoints": camera + "_keypoints",
+                    "visibility": camera + "_keypoint_visibility",
+                    "T_C_M1": camera + "_T_C_M1", "T_C_M2": camera + "_T_C_M2",
+                    "keypoints_W_m": "keypoints_W_m"}
+        for r in (1, 2):
+            optional["q%d_true_rad" % r] = "robot%d_q_true_rad" % r
+            optional["q%d_rad" % r] = "robot%d_q_rad" % r
+        for key, path in optional.items():
+            if path in g:
+                s[key] = g[path][k]
+        return self.transform(s) if self.transform is not None else s
+
+    def __iter__(self):
+        for i in range(len(self)):
+            yield self[i]

@@ -38,22 +38,43 @@ TEST(CliDataset, TheFileIsTheSameWhateverJobsIs) {
   EXPECT_NE(again.output.find("nothing to do"), std::string::npos) << again.output;
 }
 
+// Runs `base` (a dataset command without --jobs and --out) with --jobs 1 and --jobs 2 into dir
+// and returns the first file's bytes, or "" (with a failure) when they differ.
+std::string SameBytesWhateverJobs(const std::string& base, const std::string& dir) {
+  const RunResult one = RunCli(base + " --jobs 1 --out " + dir + "/j1.h5");
+  EXPECT_EQ(one.exit_code, 0) << one.output;
+  const RunResult two = RunCli(base + " --jobs 2 --out " + dir + "/j2.h5");
+  EXPECT_EQ(two.exit_code, 0) << two.output;
+  const std::string bytes = ReadFile(dir + "/j1.h5");
+  if (bytes == ReadFile(dir + "/j2.h5")) return bytes;
+  ADD_FAILURE() << base << ": --jobs 1 and 2 give different bytes";
+  return "";
+}
+
 TEST(CliDataset, PicturesAreTheSameWhateverJobsIs) {
 #ifndef KINECAL_TEST_HAVE_RENDER
   GTEST_SKIP() << "built without rendering";
 #endif
   const std::string dir = FreshTempDir("cli_dataset_images");
-  const std::string base = "dataset " + Scenario() + " --episodes 2 --images --quiet";
-  const RunResult one = RunCli(base + " --jobs 1 --out " + dir + "/j1.h5");
-  ASSERT_EQ(one.exit_code, 0) << one.output;
-  const RunResult two = RunCli(base + " --jobs 2 --out " + dir + "/j2.h5");
-  ASSERT_EQ(two.exit_code, 0) << two.output;
-  const std::string with = ReadFile(dir + "/j1.h5");
-  EXPECT_TRUE(with == ReadFile(dir + "/j2.h5")) << "--images: --jobs 1 and 2 give different bytes";
+  const std::string with =
+      SameBytesWhateverJobs("dataset " + Scenario() + " --episodes 2 --images --quiet", dir);
   // The pictures are in the file: it is larger than the same dataset without them.
   const RunResult plain = RunCli("dataset " + Scenario() + " --episodes 2 --quiet --out " + dir + "/p.h5");
   ASSERT_EQ(plain.exit_code, 0) << plain.output;
   EXPECT_GT(with.size(), ReadFile(dir + "/p.h5").size() + 50000);
+}
+
+// Depth, segmentation and keypoints (scenarios/dataset_ur10_vision.yaml: two cameras) do not
+// depend on --jobs either.
+TEST(CliDataset, LabelsAreTheSameWhateverJobsIs) {
+#ifndef KINECAL_TEST_HAVE_RENDER
+  GTEST_SKIP() << "built without rendering";
+#endif
+  const std::string with = SameBytesWhateverJobs(
+      "dataset " + SourcePath("scenarios/dataset_ur10_vision.yaml") + " --episodes 3 --images --quiet",
+      FreshTempDir("cli_dataset_labels"));
+  EXPECT_NE(with.find("front_segmentation"), std::string::npos);
+  EXPECT_NE(with.find("oblique_keypoint_visibility"), std::string::npos);
 }
 
 TEST(CliDataset, AStoppedRunExitsSixAndTheSameCommandFinishesIt) {

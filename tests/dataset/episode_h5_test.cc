@@ -197,6 +197,76 @@ TEST_F(EpisodeH5Test, TruthParametersPipelineAndImages) {
       1.5) << "picture-major, then row-major 4x4";
 }
 
+// Labels beside the pictures: only those asked for, with the documented shapes and types.
+TEST(WriteEpisode, LabelsHaveTheDocumentedShapesAndTypes) {
+  Episode ep = MakeEpisode(20);
+  ep.image_spec.depth = ep.image_spec.segmentation = ep.image_spec.keypoints = true;
+  for (EpisodeSession& s : ep.sessions) {
+    SessionImages& im = s.images;
+    im.depth_m = {std::vector<float>(2 * 3 * 4, 2.5f)};
+    im.segmentation = {std::vector<std::uint16_t>(2 * 3 * 4, 300)};
+    im.segment_names = {"background", "robot1/base"};
+    im.keypoint_names = {"robot1/base", "robot1/flange", "robot2/flange"};
+    im.keypoints_W_m.assign(2 * 3 * 3, 0.5);
+    im.keypoints_uvz = {std::vector<double>(2 * 3 * 3, 1.25)};
+    im.keypoint_visibility = {std::vector<std::uint8_t>{2, 1, 0, 2, 2, 0}};
+    im.T_C_M1 = {{Pose(), Pose()}};
+    im.T_C_M2 = {{Pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.1, 0.2, 3.0)), Pose()}};
+    for (int r = 0; r < 2; ++r) {
+      im.q_true_rad[r].assign(2 * 6, 0.25);
+      im.q_rad[r].assign(2 * 6, 0.5);
+      im.sample_index[r] = {7, 19};
+    }
+  }
+  const std::string path = TempPath("labels.h5");
+  {
+    Handle f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, "create");
+    WriteEpisode(f.get(), "000003", ep);
+  }
+  Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open");
+  const std::string g = "000003/evaluation/images/";
+  const Info depth = DatasetInfo(f.get(), g + "front_depth");
+  EXPECT_EQ(depth.dims, (std::vector<hsize_t>{2, 3, 4}));
+  EXPECT_EQ(depth.type_class, H5T_FLOAT);
+  EXPECT_EQ(depth.type_size, 4u) << "float32";
+  EXPECT_TRUE(depth.chunked);
+  EXPECT_EQ(ReadAll<float>(f.get(), g + "front_depth", H5T_NATIVE_FLOAT)[5], 2.5f);
+  const Info seg = DatasetInfo(f.get(), g + "front_segmentation");
+  EXPECT_EQ(seg.dims, (std::vector<hsize_t>{2, 3, 4}));
+  EXPECT_EQ(seg.type_size, 2u);
+  EXPECT_FALSE(seg.is_signed) << "uint16";
+  EXPECT_EQ(ReadAll<std::uint16_t>(f.get(), g + "front_segmentation", H5T_NATIVE_UINT16)[23], 300);
+  EXPECT_EQ(DatasetInfo(f.get(), g + "segmentation_names").type_class, H5T_STRING);
+  EXPECT_EQ(DatasetInfo(f.get(), g + "segmentation_names").dims, (std::vector<hsize_t>{2}));
+  EXPECT_EQ(DatasetInfo(f.get(), g + "keypoint_names").dims, (std::vector<hsize_t>{3}));
+  EXPECT_EQ(DatasetInfo(f.get(), g + "keypoints_W_m").dims, (std::vector<hsize_t>{2, 3, 3}));
+  EXPECT_EQ(DatasetInfo(f.get(), g + "front_keypoints").dims, (std::vector<hsize_t>{2, 3, 3}));
+  const Info vis = DatasetInfo(f.get(), g + "front_keypoint_visibility");
+  EXPECT_EQ(vis.dims, (std::vector<hsize_t>{2, 3}));
+  EXPECT_EQ(vis.type_size, 1u);
+  EXPECT_EQ(ReadAll<std::uint8_t>(f.get(), g + "front_keypoint_visibility", H5T_NATIVE_UINT8),
+            (std::vector<std::uint8_t>{2, 1, 0, 2, 2, 0}));
+  EXPECT_EQ(DatasetInfo(f.get(), g + "front_T_C_M2").dims, (std::vector<hsize_t>{2, 4, 4}));
+  EXPECT_EQ(ReadAll<double>(f.get(), g + "front_T_C_M2", H5T_NATIVE_DOUBLE)[11], 3.0);
+  EXPECT_EQ(DatasetInfo(f.get(), g + "robot2_q_true_rad").dims, (std::vector<hsize_t>{2, 6}));
+  EXPECT_EQ(DatasetInfo(f.get(), g + "robot1_q_rad").dims, (std::vector<hsize_t>{2, 6}));
+  EXPECT_EQ(ReadAll<int>(f.get(), g + "robot1_sample_index", H5T_NATIVE_INT),
+            (std::vector<int>{7, 19}));
+  // The unlabelled episode of the fixture has none of them.
+  const std::string plain = TempPath("plain.h5");
+  {
+    Handle p(H5Fcreate(plain.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, "create");
+    WriteEpisode(p.get(), "000003", MakeEpisode(20));
+  }
+  Handle p(H5Fopen(plain.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open");
+  Handle images(H5Gopen2(p.get(), "000003/evaluation/images", H5P_DEFAULT), H5Gclose, "images");
+  H5G_info_t info;
+  H5Gget_info(images.get(), &info);
+  EXPECT_EQ(info.nlinks, 5u) << "pose, time_s, front, front_K, front_T_W_C";
+  std::remove(path.c_str());
+  std::remove(plain.c_str());
+}
+
 TEST(WriteEpisode, AFailedSimulationKeepsItsStatusAndTruthOnly) {
   Episode ep = MakeEpisode(10);
   ep.sim.status = sim::SimStatus::kDiverged;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 #include "kinecal_testing.h"
@@ -33,6 +34,27 @@ TEST(LabelPackets, MarksSamplesInsideTheTrueIntervals) {
   }
   // Labels follow the true sample time, not the arrival time (5.0 arrives at 5.005).
   EXPECT_EQ(t.stationary[50], 0);
+}
+
+// The logged joint values at a picture: the last packet that had arrived by its time.
+TEST(LogAtPictures, TakesTheLastPacketArrivedByThePicturesTime) {
+  sim::SessionResult session;
+  for (int r = 0; r < 2; ++r) {
+    for (int i = 0; i < 10; ++i) {
+      sim::Packet p = PacketAt(0.1 * i + 0.01 * r);  // arrives at 0.1 i + 0.005 (+ 0.01 robot 2)
+      p.q = Eigen::VectorXd::Constant(6, 10 * r + i);
+      session.packets[r].push_back(p);
+    }
+  }
+  SessionImages images;
+  images.time_s = {0.0, 0.11, 0.2049, 0.52};
+  LogAtPictures(session, &images);
+  EXPECT_EQ(images.sample_index[0], (std::vector<int>{-1, 1, 1, 5}));
+  EXPECT_EQ(images.sample_index[1], (std::vector<int>{-1, 0, 1, 5}));
+  ASSERT_EQ(images.q_rad[0].size(), 4u * 6u);
+  EXPECT_TRUE(std::isnan(images.q_rad[0][0])) << "nothing logged yet";
+  EXPECT_EQ(images.q_rad[0][6], 1.0);
+  EXPECT_EQ(images.q_rad[1][18], 15.0);
 }
 
 class EpisodeTest : public ::testing::Test {
@@ -164,6 +186,82 @@ TEST_F(EpisodeTest, PicturesOfEveryStationaryPose) {
       EXPECT_EQ(T_W_C.matrix()(3, 3), 1.0);
     }
   }
+}
+
+// The labels of scenarios/dataset_ur10_vision.yaml's pictures: sizes, keypoints on their own
+// robot's pixels with a depth not behind them, the bases in the camera, the logged joints.
+TEST(RunEpisode, LabelsBesideEveryPicture) {
+  if (!ImagesSupported()) GTEST_SKIP() << "built without rendering";
+  const sim::Scenario s =
+      sim::LoadScenario(testing::SourcePath("scenarios/dataset_ur10_vision.yaml"));
+  const DatasetSpec spec = ParseDatasetSpec(s);
+  const Episode ep = RunEpisode(s, spec, 0, true);
+  ASSERT_EQ(ep.sim.status, sim::SimStatus::kOk) << ep.sim.message;
+  const int w = spec.images.width, h = spec.images.height;
+  const std::size_t pixels = static_cast<std::size_t>(w) * h;
+  const sim::SessionResult* results[2] = {&ep.sim.calibration, &ep.sim.evaluation};
+  int visible = 0, occluded = 0;
+  for (int si = 0; si < 2; ++si) {
+    const SessionImages& im = ep.sessions[si].images;
+    const std::size_t k = im.pose.size(), n = im.keypoint_names.size();
+    ASSERT_GT(k, 0u);
+    ASSERT_EQ(n, 16u);
+    ASSERT_EQ(im.segment_names.size(), 16u);
+    ASSERT_EQ(im.keypoints_W_m.size(), k * n * 3);
+    for (int r = 0; r < 2; ++r) {
+      ASSERT_EQ(im.q_true_rad[r].size(), k * 6);
+      ASSERT_EQ(im.sample_index[r].size(), k);
+      for (std::size_t p = 0; p < k; ++p) {
+        const int i = im.sample_index[r][p];
+        ASSERT_GE(i, 0);
+        const std::vector<sim::Packet>& packets = results[si]->packets[r];
+        EXPECT_LE(packets[i].arrival_s, im.time_s[p]);
+        if (i + 1 < static_cast<int>(packets.size())) {
+          EXPECT_GT(packets[i + 1].arrival_s, im.time_s[p]);
+        }
+        for (int j = 0; j < 6; ++j) {  // at rest: the reading is the truth but for its noise
+          EXPECT_NEAR(im.q_rad[r][p * 6 + j], im.q_true_rad[r][p * 6 + j], 1e-3);
+        }
+      }
+    }
+    for (std::size_t c = 0; c < spec.images.cameras.size(); ++c) {
+      ASSERT_EQ(im.depth_m[c].size(), k * pixels);
+      ASSERT_EQ(im.segmentation[c].size(), k * pixels);
+      ASSERT_EQ(im.keypoints_uvz[c].size(), k * n * 3);
+      ASSERT_EQ(im.keypoint_visibility[c].size(), k * n);
+      for (std::size_t p = 0; p < k; ++p) {
+        const Pose T_W_M1 = im.T_W_C[c][p] * im.T_C_M1[c][p];
+        const Pose T_W_M2 = im.T_W_C[c][p] * im.T_C_M2[c][p];
+        EXPECT_LT((T_W_M1.matrix() - ep.sim.scenario.robots[0].T_W_M.matrix()).norm(), 1e-9);
+        EXPECT_LT((T_W_M2.matrix() - ep.sim.scenario.robots[1].T_W_M.matrix()).norm(), 1e-9);
+        for (std::size_t q = 0; q < n; ++q) {
+          const double* uvz = &im.keypoints_uvz[c][(p * n + q) * 3];
+          const int vis = im.keypoint_visibility[c][p * n + q];
+          if (vis == 1) ++occluded;
+          if (vis != 2) continue;
+          ++visible;
+          const int col = static_cast<int>(std::floor(uvz[0] + 0.5));
+          const int row = static_cast<int>(std::floor(uvz[1] + 0.5));
+          const std::size_t at = p * pixels + static_cast<std::size_t>(row) * w + col;
+          const std::string& part = im.segment_names.at(im.segmentation[c][at]);
+          // (Visible means its pixel shows a part of its own; this checks that the stored
+          // segmentation and keypoints are the ones that decided it.)
+          const std::string robot = im.keypoint_names[q].substr(0, 7);  // "robotN/"
+          EXPECT_TRUE(part.rfind(robot, 0) == 0 || part == "coupler")
+              << im.keypoint_names[q] << " shows " << part;
+          EXPECT_LE(im.depth_m[c][at], uvz[2] + 1e-3) << im.keypoint_names[q];
+          EXPECT_GT(im.depth_m[c][at], uvz[2] - 0.2) << im.keypoint_names[q];
+          // Its world position projects to its pixel.
+          const Eigen::Vector3d p_W(&im.keypoints_W_m[(p * n + q) * 3]);
+          const Eigen::Vector3d p_C = im.T_W_C[c][p].inverse() * p_W;
+          EXPECT_NEAR(p_C.z(), uvz[2], 1e-9);
+          EXPECT_NEAR((im.K[c] * p_C / p_C.z()).x(), uvz[0], 1e-9);
+        }
+      }
+    }
+  }
+  EXPECT_GT(visible, 50);
+  EXPECT_GT(occluded, 0) << "some joints hide behind the arms in these views";
 }
 
 TEST(RunEpisode, TheSameIndexGivesTheSameEpisode) {

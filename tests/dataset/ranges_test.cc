@@ -99,6 +99,15 @@ TEST(ParseDatasetSpec, BadRangesNameFileLineAndField) {
       {"dataset:\n  range: {}\n", "dataset.range", "unknown key"},
       {"dataset:\n  images: {size: [0, 120]}\n", "dataset.images.size", "1..4096"},
       {"dataset:\n  images: {camera: [front]}\n", "dataset.images.camera", "unknown key"},
+      {"dataset:\n  images: {labels: [depth, normals]}\n", "dataset.images.labels",
+       "unknown label 'normals'"},
+      {"dataset:\n  images: {labels: [depth, depth]}\n", "dataset.images.labels", "twice"},
+      {"dataset:\n  images: {labels: []}\n", "dataset.images.labels", "non-empty list"},
+      {"dataset:\n  images: {labels: depth}\n", "dataset.images.labels", "non-empty list"},
+      {"dataset:\n  images: {size: [641, 480], labels: [depth]}\n", "dataset.images.size",
+       "at most 640x480"},
+      {"dataset:\n  images: {labels: [keypoints], size: [640, 481]}\n", "dataset.images.size",
+       "at most 640x480"},
       // Inputs that crashed fuzz/dataset_ranges_fuzz (fuzz/regressions/dataset_ranges/): keys
       // that are lists escaped as YAML::BadConversion, a huge index as std::out_of_range.
       {"dataset:\n  ranges:\n    [a]: {uniform: [0, 1]}\n", "dataset.ranges", "a key must be a name"},
@@ -117,6 +126,24 @@ TEST(ParseDatasetSpec, BadRangesNameFileLineAndField) {
     EXPECT_EQ(e.field(), c.field) << c.section;
     EXPECT_NE(std::string(e.what()).find(c.words), std::string::npos) << e.what();
   }
+}
+
+TEST(ParseDatasetSpec, ReadsTheLabels) {
+  EXPECT_FALSE(ParseDatasetSpec(sim::LoadScenario(ScenarioPath())).images.AnyLabel());
+  const ImageSpec all =
+      ParseDatasetSpec(sim::LoadScenario(testing::SourcePath("scenarios/dataset_ur10_vision.yaml")))
+          .images;
+  EXPECT_TRUE(all.depth && all.segmentation && all.keypoints);
+  EXPECT_EQ(all.cameras, (std::vector<std::string>{"front", "oblique"}));
+  const ImageSpec some =
+      ParseDatasetSpec(WithSection("dataset:\n  images: {size: [640, 480], labels: [segmentation]}\n"))
+          .images;
+  EXPECT_TRUE(some.segmentation);
+  EXPECT_FALSE(some.depth || some.keypoints);
+  EXPECT_EQ(some.width, 640);
+  // Without labels, pictures may still be larger.
+  EXPECT_EQ(ParseDatasetSpec(WithSection("dataset:\n  images: {size: [1024, 768]}\n")).images.width,
+            1024);
 }
 
 TEST(ParseDatasetSpec, TheScenarioParserAcceptsTheSection) {

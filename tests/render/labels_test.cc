@@ -117,6 +117,18 @@ TEST(ViewKeypoint, ProjectsAndTestsTheDepth) {
   k.p_W = Eigen::Vector3d(0, 0, -1.0);  // behind the camera
   EXPECT_EQ(ViewKeypoint(cam, k, depth, w, h).visibility, kOutsidePicture);
   EXPECT_THROW(ViewKeypoint(cam, k, std::vector<float>(5), w, h), std::invalid_argument);
+  // With a segmentation, its pixel must also show one of its parts.
+  k.p_W = Eigen::Vector3d(0.01, -0.02, 2.0);
+  k.segments = {3, 4};
+  depth[pixel] = 1.95f;
+  std::vector<std::uint16_t> segment(w * h, 0);
+  EXPECT_EQ(ViewKeypoint(cam, k, depth, w, h, &segment).visibility, kOccluded) << "shows 0";
+  segment[pixel] = 4;
+  EXPECT_EQ(ViewKeypoint(cam, k, depth, w, h, &segment).visibility, kVisible);
+  depth[pixel] = 1.5f;
+  EXPECT_EQ(ViewKeypoint(cam, k, depth, w, h, &segment).visibility, kOccluded) << "too far in front";
+  segment.pop_back();
+  EXPECT_THROW(ViewKeypoint(cam, k, depth, w, h, &segment), std::invalid_argument);
   int c = 0, r = 0;
   EXPECT_TRUE(PixelAt(-0.5, 5.49, w, h, &c, &r)) << "pixel 0 covers [-0.5, 0.5)";
   EXPECT_EQ(c, 0);
@@ -135,7 +147,7 @@ TEST(RenderLabelled, DepthOfTheFloorIsItsKnownDistance) {
     CameraSpec cam = Above(Eigen::Vector3d(0.7, -2.0, 0.0), 1.2);
     cam.azimuth_rad = -90.0 * kDegToRad;  // looking along -y, away from the arms
     cam.elevation_rad = elevation_deg * kDegToRad;
-    const LabelledPicture p = c.renderer->RenderLabelled(cam, true);
+    const LabelledPicture p = c.renderer->RenderLabelled(cam);
     const CameraModel model = c.renderer->Camera(cam);
     ASSERT_EQ(p.depth_m.size(), static_cast<std::size_t>(kTestWidth * kTestHeight));
     EXPECT_NEAR(p.znear_m, 0.01 * 4.0, 1e-6) << "znear x the decorated scene's extent";
@@ -164,6 +176,23 @@ TEST(RenderLabelled, DepthOfTheFloorIsItsKnownDistance) {
   }
 }
 
+// Looking up from near the floor: the sky (and only the sky) has no depth.
+TEST(RenderLabelled, TheSkyHasNoDepth) {
+  LabelCell c;
+  CameraSpec cam = Above(Eigen::Vector3d(0.7, -2.5, 0.3), 0.5);
+  cam.azimuth_rad = -90.0 * kDegToRad;  // away from the arms
+  cam.elevation_rad = 5.0 * kDegToRad;
+  const LabelledPicture p = c.renderer->RenderLabelled(cam);
+  std::size_t sky = 0;
+  for (int col = 0; col < p.width; ++col) {
+    EXPECT_EQ(DepthAt(p, col, 0), 0.0f) << "top row: sky";
+    EXPECT_GT(DepthAt(p, col, p.height - 1), 0.0f) << "bottom row: floor";
+  }
+  for (const float z : p.depth_m) sky += z == 0.0f;
+  EXPECT_GT(sky, p.depth_m.size() / 3);
+  EXPECT_LT(sky, p.depth_m.size());
+}
+
 // Straight above robot 1's shoulder: the pixel of the shoulder pan joint's origin shows the flat
 // top of its housing, a known distance above the joint.
 TEST(RenderLabelled, DepthOfTheShoulderTopIsItsKnownDistance) {
@@ -173,7 +202,7 @@ TEST(RenderLabelled, DepthOfTheShoulderTopIsItsKnownDistance) {
   const Keypoint& shoulder = c.Find(keypoints, "robot1/shoulder_pan_joint");
   const double distance = 1.0;
   const CameraSpec cam = Above(shoulder.p_W, distance);
-  const LabelledPicture p = c.renderer->RenderLabelled(cam, true);
+  const LabelledPicture p = c.renderer->RenderLabelled(cam);
   const KeypointView view =
       ViewKeypoint(c.renderer->Camera(cam), shoulder, p.depth_m, p.width, p.height);
   EXPECT_NEAR(view.z, distance, 1e-9);
@@ -195,10 +224,12 @@ TEST(RenderLabelled, ABaseHiddenUnderTheShoulderIsOccluded) {
   EXPECT_NEAR((base.p_W - c.renderer->BasePose(0).translation()).norm(), 0.0, 1e-12);
   EXPECT_LT(base.margin_m, 0.2) << "the base plate alone is smaller than the shoulder's height";
   const CameraSpec cam = Above(base.p_W, 1.5);
-  const LabelledPicture p = c.renderer->RenderLabelled(cam, false);
+  const LabelledPicture p = c.renderer->RenderLabelled(cam);
   const CameraModel model = c.renderer->Camera(cam);
   const KeypointView hidden = ViewKeypoint(model, base, p.depth_m, p.width, p.height);
   EXPECT_EQ(hidden.visibility, kOccluded);
+  EXPECT_EQ(ViewKeypoint(model, base, p.depth_m, p.width, p.height, &p.segment).visibility,
+            kOccluded);
   int col = 0, row = 0;
   ASSERT_TRUE(PixelAt(hidden.u, hidden.v, p.width, p.height, &col, &row));
   // What is seen is the shoulder's top (the true robot's shoulder height, ~0.1273 m, above it).
@@ -210,7 +241,7 @@ TEST(RenderLabelled, ABaseHiddenUnderTheShoulderIsOccluded) {
   EXPECT_EQ(seen.visibility, kVisible);
   // From the front, the same base is in view.
   const CameraSpec front = FindCamera(ScenarioCameras(c.scenario), "front");
-  const LabelledPicture q = c.renderer->RenderLabelled(front, false);
+  const LabelledPicture q = c.renderer->RenderLabelled(front);
   EXPECT_EQ(ViewKeypoint(c.renderer->Camera(front), base, q.depth_m, q.width, q.height).visibility,
             kVisible);
 }
@@ -260,10 +291,12 @@ TEST(RenderLabelled, KeypointsLandInTheirPartsAndTheDepthAgrees) {
   for (const char* camera_name : {"front", "default", "top"}) {
     SCOPED_TRACE(camera_name);
     const CameraSpec cam = FindCamera(ScenarioCameras(c.scenario), camera_name);
-    const LabelledPicture p = c.renderer->RenderLabelled(cam, true);
+    const LabelledPicture p = c.renderer->RenderLabelled(cam);
     const CameraModel model = c.renderer->Camera(cam);
     std::map<int, int> visible;  // per robot
     for (const Keypoint& k : c.renderer->Keypoints()) {
+      // Visible by the depth alone: with the segmentation too, the check below would hold by
+      // construction.
       const KeypointView view = ViewKeypoint(model, k, p.depth_m, p.width, p.height);
       if (view.visibility != kVisible) continue;
       int col = 0, row = 0;
@@ -300,18 +333,17 @@ TEST(RenderLabelled, TheColourPictureIsRendersPicture) {
   LabelCell c;
   const CameraSpec cam = FindCamera(ScenarioCameras(c.scenario), "front");
   const Image before = c.renderer->Render(cam);
-  const LabelledPicture p = c.renderer->RenderLabelled(cam, true);
+  const LabelledPicture p = c.renderer->RenderLabelled(cam);
   EXPECT_TRUE(p.rgb.rgb == before.rgb);
   EXPECT_TRUE(c.renderer->Render(cam).rgb == before.rgb);
-  const LabelledPicture again = c.renderer->RenderLabelled(cam, true);
+  const LabelledPicture again = c.renderer->RenderLabelled(cam);
   EXPECT_TRUE(again.depth_m == p.depth_m);
   EXPECT_TRUE(again.segment == p.segment);
-  EXPECT_TRUE(c.renderer->RenderLabelled(cam, false).segment.empty());
 }
 
 TEST(RenderLabelled, AMultisampledRendererRefuses) {
   testing::PaperCell c;  // 4x multisampling
-  EXPECT_THROW(c.renderer->RenderLabelled(DefaultCamera(c.scenario), true), RenderError);
+  EXPECT_THROW(c.renderer->RenderLabelled(DefaultCamera(c.scenario)), RenderError);
   EXPECT_THROW(c.renderer->BasePose(2), std::invalid_argument);
 }
 

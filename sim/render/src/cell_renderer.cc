@@ -526,7 +526,7 @@ struct CellRenderer::Impl {
     return image;
   }
 
-  LabelledPicture DrawLabelled(const CameraSpec& camera, bool segmentation) {
+  LabelledPicture DrawLabelled(const CameraSpec& camera) {
     const RenderOptions& options = cell->options;
     if (options.samples > 0) {
       throw RenderError(RenderErrorKind::kContext,
@@ -545,9 +545,16 @@ struct CellRenderer::Impl {
     out.width = w;
     out.height = h;
     out.rgb = Image(w, h);
-    std::vector<float> buffer(static_cast<std::size_t>(w) * h);
-    mjr_readPixels(out.rgb.rgb.data(), buffer.data(), viewport, con);
+    mjr_readPixels(out.rgb.rgb.data(), nullptr, viewport, con);
     FlipRows(&out.rgb);
+    // The same scene again in segment colours, without the sky (whose box MuJoCo draws into
+    // the depth buffer, ~0.7 zfar away): its depth buffer holds the cell's surfaces alone.
+    SetSegmentFlags(true);
+    mjr_render(viewport, scn, con);
+    Image ids(w, h);
+    std::vector<float> buffer(static_cast<std::size_t>(w) * h);
+    mjr_readPixels(ids.rgb.data(), buffer.data(), viewport, con);
+    FlipRows(&ids);
     // The clip planes mjv_updateScene gave this view (the model's znear, zfar times its extent).
     out.znear_m = scn->camera[0].frustum_near;
     out.zfar_m = scn->camera[0].frustum_far;
@@ -560,12 +567,6 @@ struct CellRenderer::Impl {
                                 : static_cast<float>(LinearDepth(from[c], out.znear_m, out.zfar_m));
       }
     }
-    if (!segmentation) return out;
-    SetSegmentFlags(true);  // the same scene, every shape in the colour of its segid
-    mjr_render(viewport, scn, con);
-    Image ids(w, h);
-    mjr_readPixels(ids.rgb.data(), nullptr, viewport, con);
-    FlipRows(&ids);
     out.segment.resize(buffer.size());
     const std::vector<std::uint16_t>& table = cell->segid_segment;
     for (std::size_t p = 0; p < out.segment.size(); ++p) {
@@ -661,8 +662,8 @@ Image CellRenderer::RenderSilhouette(const CameraSpec& camera) {
   return impl_->Draw(camera, true, "");
 }
 
-LabelledPicture CellRenderer::RenderLabelled(const CameraSpec& camera, bool segmentation) {
-  return impl_->DrawLabelled(camera, segmentation);
+LabelledPicture CellRenderer::RenderLabelled(const CameraSpec& camera) {
+  return impl_->DrawLabelled(camera);
 }
 
 const std::vector<std::string>& CellRenderer::SegmentNames() const {

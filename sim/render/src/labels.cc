@@ -1,5 +1,6 @@
 #include "kinecal/render/labels.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -31,11 +32,15 @@ bool PixelAt(double u, double v, int width, int height, int* column, int* row) {
 }
 
 KeypointView ViewKeypoint(const CameraModel& camera, const Keypoint& k,
-                          const std::vector<float>& depth_m, int width, int height) {
-  if (depth_m.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) {
-    throw std::invalid_argument("ViewKeypoint: the depth image has " +
-                                std::to_string(depth_m.size()) + " pixels, not " +
-                                std::to_string(width) + "x" + std::to_string(height));
+                          const std::vector<float>& depth_m, int width, int height,
+                          const std::vector<std::uint16_t>* segment) {
+  const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  for (const std::size_t size : {depth_m.size(), segment ? segment->size() : pixels}) {
+    if (size != pixels) {
+      throw std::invalid_argument("ViewKeypoint: an image has " + std::to_string(size) +
+                                  " pixels, not " + std::to_string(width) + "x" +
+                                  std::to_string(height));
+    }
   }
   const Eigen::Vector3d p_C = camera.T_W_C.inverse() * k.p_W;
   KeypointView view;
@@ -49,9 +54,13 @@ KeypointView ViewKeypoint(const CameraModel& camera, const Keypoint& k,
   view.v = uvw.y() / uvw.z();
   int column = 0, row = 0;
   if (!PixelAt(view.u, view.v, width, height, &column, &row)) return view;
-  const float seen = depth_m[static_cast<std::size_t>(row) * width + column];
+  const std::size_t at = static_cast<std::size_t>(row) * width + column;
+  const float seen = depth_m[at];
   const bool nothing_in_front = seen <= 0.0f || seen >= view.z - k.margin_m;
-  view.visibility = nothing_in_front ? kVisible : kOccluded;
+  const bool own_part =
+      segment == nullptr ||
+      std::find(k.segments.begin(), k.segments.end(), (*segment)[at]) != k.segments.end();
+  view.visibility = nothing_in_front && own_part ? kVisible : kOccluded;
   return view;
 }
 

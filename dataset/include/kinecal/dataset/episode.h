@@ -42,6 +42,22 @@ struct SessionImages {
   /// with it).
   std::vector<Eigen::Matrix3d> K;
   std::vector<std::vector<Pose>> T_W_C;
+
+  // Labels (ImageSpec: dataset.images.labels), per camera unless said otherwise; pixels
+  // row-major, rows top-down, pose.size() pictures after each other.
+  std::vector<std::vector<float>> depth_m;                ///< depth: camera z [m], 0 = none
+  std::vector<std::vector<std::uint16_t>> segmentation;   ///< segmentation: segment ids
+  std::vector<std::string> segment_names;                 ///< segmentation: id -> name
+  std::vector<std::string> keypoint_names;                ///< keypoints: N names
+  std::vector<double> keypoints_W_m;                      ///< keypoints: (K, N, 3), all cameras
+  std::vector<std::vector<double>> keypoints_uvz;         ///< keypoints: (K, N, 3) u, v [px], z [m]
+  std::vector<std::vector<std::uint8_t>> keypoint_visibility;  ///< keypoints: (K, N) 0, 1, 2
+  std::vector<std::vector<Pose>> T_C_M1, T_C_M2;          ///< keypoints: the bases in the camera
+  /// keypoints, per robot: the true joint values drawn, (K, dof) row after row, and the last
+  /// logged packet at the picture's time (its row in the robot's arrays, -1 if none yet) with
+  /// its measured joint values.
+  std::array<std::vector<double>, 2> q_true_rad, q_rad;
+  std::array<std::vector<int>, 2> sample_index;
 };
 
 struct EpisodeSession {
@@ -60,6 +76,11 @@ struct Episode {
   bool with_images = false;
   ImageSpec image_spec;
 };
+
+/// Fills images->sample_index and images->q_rad from `session`'s logs: for each picture time,
+/// the last packet of each robot that had arrived by then (arrival time <= the picture's time),
+/// NaN joint values and index -1 before the first.
+void LogAtPictures(const sim::SessionResult& session, SessionImages* images);
 
 /// True when this build can take pictures (kinecal::render with OSMesa).
 bool ImagesSupported();

@@ -6,7 +6,7 @@
 //       robots.1.base.translation_m: {uniform: [[1.35, -0.05, 0], [1.45, 0.05, 0]]}
 //       robots.*.sampling.latency_s: {uniform: [0.002, 0.012]}
 //       operator.calibration: {choice: [20, 37]}
-//     images: {cameras: [front], size: [160, 120]}
+//     images: {cameras: [front], size: [160, 120], labels: [depth, segmentation, keypoints]}
 //
 // uniform: [lo, hi] draws a number in [lo, hi); [[lo...], [hi...]] draws each component of a
 // list. choice: [a, b, ...] picks one of the values (any YAML) with equal probability.
@@ -30,9 +30,20 @@ struct Range {
   int line = 0;                       ///< of the key in the scenario file
 };
 
+/// Largest picture with labels (dataset.images.labels): an episode keeps its pictures in
+/// memory until its part is written, 640 x 480 x (3 + 4 + 2) bytes = 2.8 MB per picture and camera.
+inline constexpr int kMaxLabelledWidth = 640;
+inline constexpr int kMaxLabelledHeight = 480;
+
 struct ImageSpec {
   std::vector<std::string> cameras{"default"};  ///< names from the scenario's `cameras:`
   int width = 160, height = 120;                ///< pixels
+  /// dataset.images.labels: what is written beside each colour picture (docs/dataset.md).
+  bool depth = false;         ///< `depth`: camera z per pixel [m], float32
+  bool segmentation = false;  ///< `segmentation`: part per pixel, uint16, with the names table
+  bool keypoints = false;     ///< `keypoints`: joints and flanges projected, the bases in the
+                              ///< camera, the joint values true and logged
+  bool AnyLabel() const { return depth || segmentation || keypoints; }
 };
 
 struct DatasetSpec {

@@ -123,13 +123,13 @@ class CellRenderer {
   /// view without floor, axes, lights or overlay, through MuJoCo's segmentation rendering.
   Image RenderSilhouette(const CameraSpec& camera);
 
-  /// The picture Render draws (without overlay) with its depth image and, if `segmentation`,
-  /// which part each pixel shows (MuJoCo's segmentation rendering: a second pass with the same
-  /// geometry, every shape in a colour that encodes it). The depth is MuJoCo's depth buffer
+  /// The picture Render draws (without overlay) with its depth image and which part each pixel
+  /// shows (segment ids of SegmentNames()). Both come from a second pass of the same geometry in MuJoCo's
+  /// segmentation rendering (every shape in a colour that encodes it, no sky): its depth buffer
   /// linearised with the scene's clip planes (the model's znear and zfar times its extent).
   /// Throws RenderError(kContext) when the renderer draws with multisampling (samples > 0:
   /// segment colours would be blended), RenderError(kModel) like Render.
-  LabelledPicture RenderLabelled(const CameraSpec& camera, bool segmentation);
+  LabelledPicture RenderLabelled(const CameraSpec& camera);
 
   /// The names of the segment ids of RenderLabelled, indexed by id: "background" (0), then each
   /// link of robot 1 with a visual shape ("robot1/base", "robot1/shoulder_link", ...), the same

@@ -34,7 +34,7 @@ struct LabelledPicture {
   /// along the ray); 0 where nothing was drawn (the sky).
   std::vector<float> depth_m;
   /// Index into CellRenderer::SegmentNames() of the part each pixel shows; kBackgroundSegment
-  /// for the floor and the sky. Empty unless asked for.
+  /// for the floor and the sky.
   std::vector<std::uint16_t> segment;
   int width = 0, height = 0;
   double znear_m = 0.0, zfar_m = 0.0;  ///< the clip planes the picture was drawn with
@@ -58,7 +58,7 @@ struct Keypoint {
 /// COCO's visibility flags.
 enum KeypointVisibility : std::uint8_t {
   kOutsidePicture = 0,  ///< behind the camera or its pixel is outside the picture
-  kOccluded = 1,        ///< in the picture, behind another surface (the depth test)
+  kOccluded = 1,        ///< in the picture, behind another surface
   kVisible = 2,
 };
 
@@ -75,10 +75,13 @@ bool PixelAt(double u, double v, int width, int height, int* column, int* row);
 
 /// Projects `k` with `camera` and tests its depth against `depth_m` (width x height, rows
 /// top-down): visible when the surface at its pixel is no more than k.margin_m in front of it
-/// (or nothing was drawn there), occluded when it is further in front, outside when the point is
-/// not in front of the camera or its pixel is not in the picture. Throws std::invalid_argument
-/// if depth_m is not width x height.
+/// (or nothing was drawn there) and, given a segmentation `segment` (the same size; nullptr:
+/// none), that pixel shows one of k.segments; occluded otherwise; outside when the point is not
+/// in front of the camera or its pixel is not in the picture. (The segment test catches what
+/// the depth alone cannot: the other arm's flange right behind the coupler, within the margin.)
+/// Throws std::invalid_argument if depth_m or segment is not width x height.
 KeypointView ViewKeypoint(const CameraModel& camera, const Keypoint& k,
-                          const std::vector<float>& depth_m, int width, int height);
+                          const std::vector<float>& depth_m, int width, int height,
+                          const std::vector<std::uint16_t>* segment = nullptr);
 
 }  // namespace kinecal::render
