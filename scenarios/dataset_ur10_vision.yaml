@@ -1,7 +1,7 @@
 # dataset_ur10_pair.yaml with labels for vision beside every picture (docs/dataset.md, "Labels"):
-# depth, per-link segmentation and the keypoints of both arms, from two cameras. For learning to
-# find the robots' bases in a picture (markerless camera-to-robot pose estimation) and the
-# base-to-base transform from one image.
+# depth, per-link segmentation and the keypoints of both arms, from two cameras whose poses and
+# fields of view are drawn per episode. For learning to find the robots' bases in a picture
+# (markerless camera-to-robot pose estimation) and the base-to-base transform from one image.
 name: dataset_ur10_vision
 seed: 7
 # The paper's cell: `kinecal run` prints and writes its Table 1 beside this one's.
@@ -53,6 +53,15 @@ cameras:
   oblique: {lookat_m: [0.7, 0, 0.4], distance_m: 2.8, azimuth_deg: 130, elevation_deg: -30}
 dataset:
   ranges:
+    # The cameras' poses and fields of view vary per episode (domain randomisation of the
+    # view), within bounds that keep both arms in the picture.
+    cameras.front.lookat_m: {uniform: [[0.6, -0.1, 0.4], [0.8, 0.1, 0.6]]}
+    cameras.front.azimuth_deg: {uniform: [70, 110]}
+    cameras.front.elevation_deg: {uniform: [-25, -5]}
+    cameras.front.distance_m: {uniform: [2.3, 2.9]}
+    cameras.front.fovy_deg: {uniform: [40, 50]}
+    cameras.oblique.azimuth_deg: {uniform: [115, 150]}
+    cameras.oblique.elevation_deg: {uniform: [-40, -20]}
     # Per component: robot 2's base moves +-5 cm in x and y about the paper's 1.4 m.
     robots.1.base.translation_m: {uniform: [[1.35, -0.05, 0], [1.45, 0.05, 0]]}
     robots.1.base.rpy_deg: {uniform: [[0, 0, 177], [0, 0, 183]]}

@@ -33,6 +33,9 @@ Only h5py (Debian's python3-h5py) and numpy are needed; the compiled module is n
 
 import json
 import os
+import re
+import struct
+import zlib
 
 import numpy as np
 
@@ -232,3 +235,145 @@ class Pictures(_File):
     def __iter__(self):
         for i in range(len(self)):
             yield self[i]
+
+
+# --- COCO export -----------------------------------------------------------------------------
+
+_PLAIN_NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]*$")
+
+
+def _plain_name(name, what):
+    """`name` if it can be part of a file name (no directory, no '..'); ValueError otherwise."""
+    if not _PLAIN_NAME.match(name) or ".." in name:
+        raise ValueError("%s %r cannot be part of a file name" % (what, name))
+    return name
+
+
+def write_png(path, rgb):
+    """Writes an (H,W,3) uint8 array as an 8-bit RGB PNG (zlib only, no filters)."""
+    rgb = np.ascontiguousarray(rgb, dtype=np.uint8)
+    h, w, c = rgb.shape
+    if c != 3:
+        raise ValueError("write_png: expected (H,W,3), got %s" % (rgb.shape,))
+    raw = b"".join(b"\x00" + rgb[r].tobytes() for r in range(h))
+
+    def chunk(kind, data):
+        return (struct.pack(">I", len(data)) + kind + data
+                + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF))
+
+    png = (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
+           + chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b""))
+    with open(path, "wb") as f:
+        f.write(png)
+
+
+def rle_encode(mask):
+    """COCO's uncompressed run-length encoding of a (H,W) boolean mask: {"size": [H, W],
+    "counts": [...]}, runs in column-major order, starting with a run of zeros (maybe empty)."""
+    mask = np.asarray(mask, dtype=bool)
+    flat = mask.ravel(order="F").astype(np.int8)
+    change = np.flatnonzero(np.diff(flat)) + 1
+    counts = np.diff(np.concatenate([[0], change, [flat.size]])).tolist()
+    if flat.size and flat[0]:
+        counts = [0] + counts
+    return {"size": [int(mask.shape[0]), int(mask.shape[1])], "counts": [int(c) for c in counts]}
+
+
+def rle_decode(rle):
+    """The (H,W) boolean mask of an uncompressed COCO run-length encoding."""
+    h, w = rle["size"]
+    flat = np.zeros(h * w, dtype=bool)
+    at, value = 0, False
+    for n in rle["counts"]:
+        flat[at:at + n] = value
+        at += n
+        value = not value
+    if at != h * w:
+        raise ValueError("RLE counts sum to %d, not %d x %d" % (at, h, w))
+    return flat.reshape((w, h)).T
+
+
+def _robot_part(names, robot):
+    prefix = "robot%d/" % robot
+    return [i for i, n in enumerate(names) if n.startswith(prefix)], prefix
+
+
+def export_coco(path, out_dir, cameras=None, sessions=SESSIONS):
+    """Writes the pictures of a dataset made with ``--images`` and the labels ``segmentation``
+    and ``keypoints`` as COCO keypoints + masks: ``out_dir/images/*.png`` and
+    ``out_dir/annotations.json`` (written to a temporary name and renamed). One image per picture
+    and camera, one annotation per robot: its keypoints as [u, v, visibility] triples (COCO's
+    0 = outside the picture, then u = v = 0; 1 = occluded; 2 = visible; u, v are OpenCV pixel
+    coordinates, the top-left pixel's centre at (0, 0)), its mask (every link of that robot) as
+    uncompressed RLE with area and bbox, and the truth ``T_C_M`` (the robot's base in the camera).
+    One category per distinct keypoint list ("robot" when both arms have the same), with the
+    chain base -> joints -> flange as skeleton. Returns the annotation dict."""
+    pics = Pictures(path, cameras=cameras, sessions=sessions)
+    missing = [x for x in ("segmentation", "keypoints") if x not in pics.labels]
+    if missing:
+        raise ValueError("%s: has no %s labels (dataset.images.labels)" % (path, " or ".join(missing)))
+    out_dir = os.fspath(out_dir)
+    os.makedirs(os.path.join(out_dir, "images"), exist_ok=True)
+    kp_names, seg_names = pics.keypoint_names, pics.segmentation_names
+    robots = {}
+    for r in (1, 2):
+        kp_index, prefix = _robot_part(kp_names, r)
+        seg_ids, _ = _robot_part(seg_names, r)
+        robots[r] = (kp_index, [kp_names[i][len(prefix):] for i in kp_index], seg_ids)
+    categories = []
+    category_of = {}
+    for r in (1, 2):
+        names = robots[r][1]
+        for c in categories:
+            if c["keypoints"] == names:
+                category_of[r] = c["id"]
+                break
+        else:
+            cid = len(categories) + 1
+            categories.append({"id": cid, "name": "robot%d" % r, "supercategory": "robot",
+                               "keypoints": names,
+                               "skeleton": [[i + 1, i + 2] for i in range(len(names) - 1)]})
+            category_of[r] = cid
+    if len(categories) == 1:
+        categories[0]["name"] = "robot"
+    images, annotations = [], []
+    for i in range(len(pics)):
+        s = pics[i]
+        h, w = s["segmentation"].shape
+        file_name = "images/%s_%s_%02d_%s.png" % (
+            _plain_name(s["episode"], "episode"), _plain_name(s["session"], "session"), s["pose"],
+            _plain_name(s["camera"], "camera"))
+        write_png(os.path.join(out_dir, file_name), s["rgb"])
+        image_id = i + 1
+        images.append({"id": image_id, "file_name": file_name, "width": int(w), "height": int(h),
+                       "episode": s["episode"], "session": s["session"], "camera": s["camera"],
+                       "pose": s["pose"], "time_s": s["time_s"], "K": s["K"].tolist(),
+                       "T_W_C": s["T_W_C"].tolist()})
+        for r in (1, 2):
+            kp_index, _, seg_ids = robots[r]
+            triples = []
+            for k in kp_index:
+                v = int(s["visibility"][k])
+                u, vv = (float(s["keypoints"][k][0]), float(s["keypoints"][k][1])) if v else (0.0, 0.0)
+                triples += [u, vv, v]
+            mask = np.isin(s["segmentation"], seg_ids)
+            rows, cols = np.nonzero(mask)
+            bbox = ([int(cols.min()), int(rows.min()), int(cols.max() - cols.min() + 1),
+                     int(rows.max() - rows.min() + 1)] if rows.size else [0, 0, 0, 0])
+            annotations.append({
+                "id": len(annotations) + 1, "image_id": image_id, "category_id": category_of[r],
+                "robot": r, "keypoints": triples,
+                "num_keypoints": int(sum(1 for t in triples[2::3] if t > 0)),
+                "segmentation": rle_encode(mask), "area": int(mask.sum()), "bbox": bbox,
+                "iscrowd": 0, "T_C_M": s["T_C_M%d" % r].tolist()})
+    coco = {"info": {"description": "kinecal dataset %s" % os.path.basename(pics.path),
+                     "version": "1.0"},
+            "licenses": [], "images": images, "annotations": annotations,
+            "categories": categories}
+    target = os.path.join(out_dir, "annotations.json")
+    tmp = target + ".tmp-%d" % os.getpid()
+    with open(tmp, "w") as f:
+        json.dump(coco, f)
+    os.replace(tmp, target)
+    pics.close()
+    return coco

@@ -197,6 +197,11 @@ TEST(RunEpisode, LabelsBesideEveryPicture) {
   const DatasetSpec spec = ParseDatasetSpec(s);
   const Episode ep = RunEpisode(s, spec, 0, true);
   ASSERT_EQ(ep.sim.status, sim::SimStatus::kOk) << ep.sim.message;
+  const Episode other = RunEpisode(s, spec, 1, true);
+  ASSERT_EQ(other.sim.status, sim::SimStatus::kOk) << other.sim.message;
+  EXPECT_GT((other.sessions[0].images.T_W_C[0][0].translation() -
+             ep.sessions[0].images.T_W_C[0][0].translation()).norm(), 0.01)
+      << "each episode draws its camera poses";
   const int w = spec.images.width, h = spec.images.height;
   const std::size_t pixels = static_cast<std::size_t>(w) * h;
   const sim::SessionResult* results[2] = {&ep.sim.calibration, &ep.sim.evaluation};
@@ -234,6 +239,14 @@ TEST(RunEpisode, LabelsBesideEveryPicture) {
         const Pose T_W_M2 = im.T_W_C[c][p] * im.T_C_M2[c][p];
         EXPECT_LT((T_W_M1.matrix() - ep.sim.scenario.robots[0].T_W_M.matrix()).norm(), 1e-9);
         EXPECT_LT((T_W_M2.matrix() - ep.sim.scenario.robots[1].T_W_M.matrix()).norm(), 1e-9);
+        // The drawn camera poses keep both arms in the picture.
+        std::size_t arm[2] = {0, 0};
+        for (std::size_t i = 0; i < pixels; ++i) {
+          const std::string& part = im.segment_names.at(im.segmentation[c][p * pixels + i]);
+          for (int r = 0; r < 2; ++r) arm[r] += part.rfind("robot" + std::to_string(r + 1), 0) == 0;
+        }
+        EXPECT_GT(arm[0], pixels / 100) << "robot 1, camera " << c << ", picture " << p;
+        EXPECT_GT(arm[1], pixels / 100) << "robot 2, camera " << c << ", picture " << p;
         for (std::size_t q = 0; q < n; ++q) {
           const double* uvz = &im.keypoints_uvz[c][(p * n + q) * 3];
           const int vis = im.keypoint_visibility[c][p * n + q];
