@@ -238,6 +238,35 @@ void BM_FollowSolveOnAllPoses(benchmark::State& state) {
   state.counters["std_mm"] = u.T_M1_M2_mm;
 }
 
+// The same 125 Hz pipeline (refined) with the clock alignment off (arg 0, the baseline), with
+// pipeline.timing: estimate (1), and with the moving samples added as well (2), side by side:
+//   taskset -c 0 build/bench/pipeline_bench --benchmark_filter=PipelineTiming --benchmark_repetitions=3
+void BM_PipelineTiming(benchmark::State& state) {
+  const LogFiles& f = Files(125);
+  PipelineConfig config;
+  if (state.range(0) >= 1) config.timing.mode = TimingMode::kEstimate;
+  if (state.range(0) >= 2) config.moving.enabled = true;
+  const JointLog log1 = ReadRtdeLog(f.log1);
+  const JointLog log2 = ReadRtdeLog(f.log2);
+  CalibrationReport report;
+  for (auto _ : state) {
+    report = RunCalibration(log1, log2, Ur10(), Ur10(), config, Method::kRefined);
+    benchmark::DoNotOptimize(report);
+  }
+  if (!report.ok()) {
+    state.SkipWithError(report.message().c_str());
+    return;
+  }
+  const PoseError e = PoseDistance(report.T_M1_M2(), kt::TrueT_M1_M2());
+  state.counters["samples1"] = report.counts.raw_robot1;
+  state.counters["poses"] = report.counts.used;
+  state.counters["moving"] = std::max(0, report.counts.moving);
+  state.counters["offset_ms"] = report.timing.applied.offset_s * 1e3;
+  state.counters["err_mm"] = e.translation_m * 1e3;
+}
+
+BENCHMARK(BM_PipelineTiming)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
 BENCHMARK(BM_LiveAppendOnePose)->Args({1, 30})->Args({0, 30})->Args({1, 5})->Args({0, 5})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BatchExtractPoses30Minutes)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FollowSolveOnAllPoses)->Unit(benchmark::kMillisecond);

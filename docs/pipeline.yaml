@@ -3,11 +3,23 @@
 merge:
   timeline: robot1          # robot1 | robot2: whose sample times form the merged timeline
   max_gap_s: 0.05           # never interpolate across a longer gap of the other robot [s]
+timing:                     # robot 2's timestamps onto robot 1's clock before the merge
+  mode: none                # none | given | estimate (or the mode alone: `timing: estimate`)
+  # offset_s: 0.0           # given (and estimate's starting point): t2 = (1 + drift) t1 + offset [s]
+  # drift_ppm: 0.0          # [ppm]
+  max_offset_s: 0.5         # estimate: search the offset within +- this of the given one [s]
+  max_drift_ppm: 200.0      # estimate: drifts up to this [ppm]
+  window_s: 20.0            # estimate: one offset per window of about this length [s]
+  min_motion_s: 2.0         # estimate: less flange rotation than this in all: degenerate [s]
 stationary:
   enabled: true             # false: keep every sample (diagnosis only)
   velocity_window_s: 0.2    # window of the local linear regression per joint [s]
   max_speed_rad_s: 0.01     # epsilon of Eq. (13): ||(theta1_dot, theta2_dot)|| below this [rad/s]
   min_dwell_s: 1.0          # keep stationary runs at least this long [s]
+moving:                     # samples taken while the pair moves, as weighted poses (docs/continuous.md)
+  enabled: false            # true: add them to the stationary poses
+  every_s: 0.1              # at most one per this interval [s]
+  time_sigma_s: 0.001       # std of the relative timing when it is not estimated [s]
 clustering:
   radius_rad: 0.005         # joint-space (12-vector) distance joining a sample to a subset [rad]
   merge_returns: true       # a return to an earlier pose joins that pose's subset

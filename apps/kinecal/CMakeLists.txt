@@ -2,7 +2,7 @@ set(KINECAL_CLI_SOURCES main.cc common.cc cmd_solve.cc cmd_fk.cc cmd_calibrate.c
     cmd_advise.cc session_args.cc ros_args.cc)
 if(KINECAL_BUILD_SIM)
   list(APPEND KINECAL_CLI_SOURCES cmd_simulate.cc cmd_run.cc cmd_init.cc cmd_render.cc render_args.cc
-       cmd_montecarlo.cc cmd_dataset.cc cmd_deviations.cc cmd_enough_data.cc)
+       cmd_montecarlo.cc cmd_dataset.cc cmd_deviations.cc cmd_enough_data.cc cmd_timing_study.cc)
 endif()
 add_executable(kinecal ${KINECAL_CLI_SOURCES})
 target_link_libraries(kinecal PRIVATE kinecal::core CLI11::CLI11 kinecal_warnings)

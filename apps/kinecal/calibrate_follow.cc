@@ -166,7 +166,8 @@ int RunCalibrateFollow(const FollowOptions& options, const RobotModel& r1, const
       live.Append2(finish(tail2));
       const State s = Calibrate(live.Finish(), r1, r2, config, method, options);
       std::cout << "no growth for " << options.idle_s << " s: the end of the logs\n"
-                << DescribeCounts(s.report.counts) << Line(s) << std::endl;
+                << DescribeTiming(s.report.timing) << DescribeCounts(s.report.counts) << Line(s)
+                << std::endl;
       WriteResult(options, s);
       if (s.met) return kExitOk;
       std::cerr << "kinecal calibrate: the logs ended before the target was met"

@@ -112,6 +112,14 @@ RunFn AddCalibrateCommand(CLI::App& app) {
                "finished logs");
       }
       if (args->log1.empty()) refuse("needs the logs being recorded: --log1 F --log2 F");
+      if (config.timing.mode == TimingMode::kEstimate) {
+        refuse("cannot estimate the clocks of logs still being recorded (pipeline.timing.mode: "
+               "estimate needs the whole logs): use timing.mode given with offset_s / drift_ppm, "
+               "or none, or run calibrate on the finished logs");
+      }
+      if (config.moving.enabled) {
+        refuse("does not add moving samples (moving.enabled): run calibrate on the finished logs");
+      }
       if (!args->ros.file.empty()) {
         refuse("does not write the ROS output: run calibrate with --ros on the finished logs");
       }
@@ -134,12 +142,19 @@ RunFn AddCalibrateCommand(CLI::App& app) {
     }
     const SessionLogs held_out =
         ReadSession(args->eval_log1, args->eval_log2, args->eval_log, "evaluation session");
+    if (config.timing.mode != TimingMode::kNone && (calib.merged || held_out.merged)) {
+      throw InputError(calib.merged ? "--log" : "--eval-log", 0, "",
+                       "pipeline.timing.mode: " + TimingModeName(config.timing.mode) +
+                           " needs the two controllers' logs (--log1/--log2): a merged log has "
+                           "one timeline");
+    }
 
     const CalibrationReport report =
         calib.merged ? RunCalibration(*calib.merged, r1, r2, config, method)
                      : RunCalibration(*calib.log1, *calib.log2, r1, r2, config, method);
     std::cout << "calibration session:\n"
-              << DescribeCounts(report.counts) << DescribeSolveResult(report.solve)
+              << DescribeTiming(report.timing) << DescribeCounts(report.counts)
+              << DescribeSolveResult(report.solve)
               << "solver: " << report.solve.summary.BriefReport() << "\n";
     if (report.model == CalibrationModel::kKinematic && report.estimate) {
       std::cout << DescribeKinematicResult(*report.estimate)
@@ -167,7 +182,8 @@ RunFn AddCalibrateCommand(CLI::App& app) {
           held_out.merged ? Evaluate(*held_out.merged, m1, m2, config, T_M1_M2)
                           : Evaluate(*held_out.log1, *held_out.log2, m1, m2, config, T_M1_M2);
       std::cout << "evaluation session:\n"
-                << DescribeCounts(evaluation.counts) << DescribeTable1(evaluation.stats);
+                << DescribeTiming(evaluation.timing) << DescribeCounts(evaluation.counts)
+                << DescribeTable1(evaluation.stats);
       j["evaluation"] = ToJson(evaluation);
       for (const std::string& w : evaluation.warnings) {
         std::cerr << "kinecal calibrate: warning: evaluation session: " << w << "\n";

@@ -64,6 +64,7 @@ RunFn AddRenderCommand(CLI::App& app);
 RunFn AddDatasetCommand(CLI::App& app);
 RunFn AddDeviationsCommand(CLI::App& app);
 RunFn AddEnoughDataCommand(CLI::App& app);
+RunFn AddTimingStudyCommand(CLI::App& app);
 #endif
 
 }  // namespace kinecal::cli

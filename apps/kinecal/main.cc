@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   add(AddDatasetCommand(app));
   add(AddDeviationsCommand(app));
   add(AddEnoughDataCommand(app));
+  add(AddTimingStudyCommand(app));
 #endif
   // An unknown first word: CLI11 would only say "A subcommand is required".
   if (argc > 1 && argv[1][0] != '-') {

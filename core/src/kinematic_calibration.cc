@@ -114,6 +114,14 @@ Matrix6d ClosureWhitening(const KinematicModel& k1, const KinematicModel& k2,
   const double var_q =
       options.joint_noise_rad * options.joint_noise_rad / std::max(1, pose.samples);
   Matrix6d cov = var_q * (A1 * A1.transpose() + J2q * J2q.transpose());
+  // A moving sample (moving_samples.h): robot 2's angles at robot 1's instant are off by
+  // qdot2 * (timing error), one error along the motion, and by the interpolation's, per joint.
+  if (pose.time_sigma_s > 0.0 || pose.interpolation_sigma_rad.any()) {
+    const Eigen::VectorXd along = J2q * pose.qdot2;
+    const Eigen::VectorXd e2 = pose.interpolation_sigma_rad.cwiseAbs2();
+    cov += pose.time_sigma_s * pose.time_sigma_s * along * along.transpose() +
+           J2q * e2.asDiagonal() * J2q.transpose();
+  }
   for (int i = 0; i < 3; ++i) cov(i, i) += options.floor_sigma_m * options.floor_sigma_m;
   for (int i = 3; i < 6; ++i) cov(i, i) += options.floor_sigma_rad * options.floor_sigma_rad;
   const Eigen::LLT<Matrix6d> llt(cov);

@@ -1,5 +1,7 @@
 #include "kinecal/live_pipeline.h"
 
+#include "kinecal/input_error.h"
+
 #include <stdexcept>
 #include <string>
 
@@ -110,11 +112,39 @@ SessionPoses PoseExtractor::PosesWithLabels(const MergedLog& merged,
   return out;
 }
 
+namespace {
+
+SessionTiming GivenTiming(const PipelineConfig& config) {
+  const TimingOptions& options = config.timing;
+  if (config.moving.enabled) {
+    throw InputError("pipeline.moving", 0, "enabled",
+                     "moving samples are added to whole logs only, not to a live recording");
+  }
+  if (options.mode == TimingMode::kEstimate) {
+    throw InputError("pipeline.timing", 0, "mode",
+                     "estimate needs the whole logs, not a live recording: use given (offset_s, "
+                     "drift_ppm) or none, or calibrate the finished logs");
+  }
+  SessionTiming timing;
+  timing.mode = options.mode;
+  if (options.mode == TimingMode::kGiven) timing.applied = options.Given();
+  return timing;
+}
+
+}  // namespace
+
 LivePipeline::LivePipeline(const RobotModel& r1, const RobotModel& r2, const PipelineConfig& config)
-    : config_(config), extractor_(r1, r2, config) {}
+    : config_(config), timing_(GivenTiming(config)), extractor_(r1, r2, config) {}
+
+SessionPoses LivePipeline::Poses() const {
+  SessionPoses poses = extractor_.Poses();
+  poses.timing = timing_;
+  return poses;
+}
 
 void LivePipeline::Add(double t, const Vector6d& q, int robot) {
   if (finished_) throw std::logic_error("LivePipeline: rows appended after Finish()");
+  if (robot == 2 && timing_.mode == TimingMode::kGiven) t = timing_.applied.ToRobot1(t);
   JointLog& log = robot == 1 ? log1_ : log2_;
   if (log.size() > 0 && !(t > log.t.back())) {
     throw std::invalid_argument("LivePipeline: robot " + std::to_string(robot) + "'s time " +
@@ -149,7 +179,9 @@ SessionPoses LivePipeline::Finish() {
   if (!finished_) extractor_.Advance(log1_, log2_, true);
   finished_ = true;
   const JointLog& timeline = config_.merge.timeline == MergeTimeline::kRobot1 ? log1_ : log2_;
-  return extractor_.PosesWithLabels(extractor_.merged(), &timeline);
+  SessionPoses poses = extractor_.PosesWithLabels(extractor_.merged(), &timeline);
+  poses.timing = timing_;
+  return poses;
 }
 
 }  // namespace kinecal

@@ -11,6 +11,7 @@
 #include "kinecal/input_error.h"
 #include "kinecal/live_pipeline.h"
 #include "kinecal/log_merge.h"
+#include "kinecal/moving_samples.h"
 #include "kinecal/result_json.h"
 
 namespace kinecal {
@@ -124,9 +125,12 @@ CalibrationReport CalibrateFromPoses(SessionPoses poses, const RobotModel& r1,
   report.robot1 = r1;
   report.robot2 = r2;
   report.counts = poses.counts;
-  report.warnings = DroppedDataWarnings(report.counts, config);
+  report.timing = poses.timing;
+  report.warnings = TimingWarnings(report.timing);
+  for (std::string& w : DroppedDataWarnings(report.counts, config)) report.warnings.push_back(std::move(w));
   report.subsets = std::move(poses.subsets);
   report.pairs = std::move(poses.pairs);
+  report.weighted_answer = report.counts.moving > 0;
   if (static_cast<int>(report.pairs.size()) < config.solve.min_samples) {
     report.solve.method = method;
     report.solve.status = SolveStatus::kDegenerate;
@@ -147,19 +151,109 @@ CalibrationReport CalibrateFromPoses(SessionPoses poses, const RobotModel& r1,
   return report;
 }
 
+std::vector<std::string> TimingWarnings(const SessionTiming& timing) {
+  if (timing.mode != TimingMode::kEstimate || timing.estimate.ok()) return {};
+  return {"pipeline.timing.mode: estimate could not align the clocks (" + timing.estimate.message +
+          "); robot 2's timestamps were merged with the given mapping only (timing.offset_s, "
+          "timing.drift_ppm)"};
+}
+
+SessionTiming AlignSessionClocks(const JointLog& log1, const JointLog& log2, const RobotModel& r1,
+                                 const RobotModel& r2, const TimingOptions& options,
+                                 JointLog* log2_on_robot1) {
+  SessionTiming timing;
+  timing.mode = options.mode;
+  if (options.mode == TimingMode::kNone) return timing;
+  const ClockMapping given = options.Given();
+  timing.applied = given;
+  if (options.mode == TimingMode::kEstimate) {
+    CheckPipelineJoints(r1);
+    CheckPipelineJoints(r2);
+    timing.estimate =
+        EstimateTimeAlignment(log1, MapToRobot1Clock(log2, given), r1, r2, options.estimate);
+    if (timing.estimate.ok()) {
+      // Robot 2's clock = given(estimated(t1)), as one mapping about the estimate's t_ref.
+      const ClockMapping& e = timing.estimate.mapping;
+      const double t_ref = e.reference_time_s;
+      timing.applied.reference_time_s = t_ref;
+      timing.applied.offset_s = given.ToRobot2(e.ToRobot2(t_ref)) - t_ref;
+      timing.applied.drift = (1.0 + given.drift) * (1.0 + e.drift) - 1.0;
+    }
+  }
+  *log2_on_robot1 = MapToRobot1Clock(log2, timing.applied);
+  return timing;
+}
+
+namespace {
+
+double MedianStep(const JointLog& log) {
+  if (log.size() < 2) return 0.0;
+  std::vector<double> steps(log.size() - 1);
+  for (std::size_t i = 1; i < log.size(); ++i) steps[i - 1] = log.t[i] - log.t[i - 1];
+  std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2), steps.end());
+  return steps[steps.size() / 2];
+}
+
+// The moving stage (config.moving): decimated moving samples after the stationary poses, with
+// their FK and labels.
+void AddMovingPoses(const MergedLog& merged, const RobotModel& r1, const RobotModel& r2,
+                    const PipelineConfig& config, const TimingUncertainty& timing,
+                    double robot2_step_s, SessionPoses* poses) {
+  if (!config.moving.enabled) return;
+  std::vector<std::size_t> index;
+  const std::vector<PoseSubset> moving =
+      MovingPoses(merged, poses->labels.stationary, config.moving, config.merge.max_gap_s, timing,
+                  robot2_step_s, &index);
+  for (std::size_t k = 0; k < moving.size(); ++k) {
+    poses->labels.pose[index[k]] = static_cast<int>(poses->subsets.size());
+    poses->subsets.push_back(moving[k]);
+    poses->pairs.push_back({r1.Fk(moving[k].q1), r2.Fk(moving[k].q2)});
+  }
+  poses->counts.moving = static_cast<int>(moving.size());
+}
+
+}  // namespace
+
 SessionPoses ExtractPoses(const JointLog& log1, const JointLog& log2, const RobotModel& r1,
                           const RobotModel& r2, const PipelineConfig& config) {
+  JointLog mapped;
+  const SessionTiming timing = AlignSessionClocks(log1, log2, r1, r2, config.timing, &mapped);
+  const JointLog& log2_used = timing.mode == TimingMode::kNone ? log2 : mapped;
   PoseExtractor extractor(r1, r2, config);
-  extractor.Advance(log1, log2, true);
-  const JointLog& timeline = config.merge.timeline == MergeTimeline::kRobot1 ? log1 : log2;
-  return extractor.PosesWithLabels(extractor.merged(), &timeline);
+  extractor.Advance(log1, log2_used, true);
+  const JointLog& timeline = config.merge.timeline == MergeTimeline::kRobot1 ? log1 : log2_used;
+  SessionPoses poses = extractor.PosesWithLabels(extractor.merged(), &timeline);
+  poses.timing = timing;
+  if (config.moving.enabled) {
+    TimingUncertainty u;
+    u.offset_std_s = config.moving.time_sigma_s;
+    if (timing.mode == TimingMode::kEstimate && timing.estimate.ok()) {
+      u.offset_std_s = timing.estimate.offset_std_s;
+      u.drift_std = timing.estimate.drift_std;
+      u.reference_time_s = timing.estimate.mapping.reference_time_s;
+    }
+    u.jitter1_s = TimestampJitter(log1);
+    u.jitter2_s = TimestampJitter(log2);
+    AddMovingPoses(extractor.merged(), r1, r2, config, u, MedianStep(log2), &poses);
+  }
+  return poses;
 }
 
 SessionPoses ExtractPoses(const MergedLog& merged, const RobotModel& r1, const RobotModel& r2,
                           const PipelineConfig& config) {
+  if (config.timing.mode != TimingMode::kNone) {
+    throw InputError("pipeline.timing", 0, "mode",
+                     TimingModeName(config.timing.mode) +
+                         " needs the two controllers' logs: a merged log has one timeline");
+  }
   PoseExtractor extractor(r1, r2, config);
   extractor.Advance(merged, true);
-  return extractor.PosesWithLabels(merged, nullptr);
+  SessionPoses poses = extractor.PosesWithLabels(merged, nullptr);
+  // One timeline: only the configured timing std; robot 2 was not interpolated.
+  TimingUncertainty u;
+  u.offset_std_s = config.moving.time_sigma_s;
+  AddMovingPoses(merged, r1, r2, config, u, 0.0, &poses);
+  return poses;
 }
 
 CalibrationReport RunCalibration(const JointLog& calib1, const JointLog& calib2,
@@ -177,26 +271,67 @@ CalibrationReport RunCalibration(const MergedLog& calib, const RobotModel& r1,
 Evaluation Evaluate(const JointLog& eval1, const JointLog& eval2, const RobotModel& r1,
                     const RobotModel& r2, const PipelineConfig& config, const Pose& T_M1_M2) {
   SessionPoses poses = ExtractPoses(eval1, eval2, r1, r2, config);
-  std::vector<std::string> warnings = DroppedDataWarnings(poses.counts, config);
-  return {poses.counts, EvaluateCoupler(poses.pairs, T_M1_M2), std::move(poses.subsets),
-          std::move(warnings)};
+  std::vector<std::string> warnings = TimingWarnings(poses.timing);
+  for (std::string& w : DroppedDataWarnings(poses.counts, config)) warnings.push_back(std::move(w));
+  return {poses.timing, poses.counts, EvaluateCoupler(poses.pairs, T_M1_M2),
+          std::move(poses.subsets), std::move(warnings)};
 }
 
 Evaluation Evaluate(const MergedLog& eval, const RobotModel& r1, const RobotModel& r2,
                     const PipelineConfig& config, const Pose& T_M1_M2) {
   SessionPoses poses = ExtractPoses(eval, r1, r2, config);
   std::vector<std::string> warnings = DroppedDataWarnings(poses.counts, config);
-  return {poses.counts, EvaluateCoupler(poses.pairs, T_M1_M2), std::move(poses.subsets),
-          std::move(warnings)};
+  return {poses.timing, poses.counts, EvaluateCoupler(poses.pairs, T_M1_M2),
+          std::move(poses.subsets), std::move(warnings)};
 }
 
 nlohmann::json ToJson(const StageCounts& n) {
-  return {{"raw_robot1", n.raw_robot1},       {"raw_robot2", n.raw_robot2},
-          {"merged", n.merged},               {"dropped_gap", n.dropped_gap},
-          {"dropped_outside", n.dropped_outside}, {"stationary", n.stationary},
-          {"dwells", n.dwells},               {"short_dwells", n.short_dwells},
-          {"dwell_samples", n.dwell_samples}, {"subsets", n.subsets},
-          {"small_subsets", n.small_subsets}, {"used", n.used}};
+  nlohmann::json j = {{"raw_robot1", n.raw_robot1},       {"raw_robot2", n.raw_robot2},
+                      {"merged", n.merged},               {"dropped_gap", n.dropped_gap},
+                      {"dropped_outside", n.dropped_outside}, {"stationary", n.stationary},
+                      {"dwells", n.dwells},               {"short_dwells", n.short_dwells},
+                      {"dwell_samples", n.dwell_samples}, {"subsets", n.subsets},
+                      {"small_subsets", n.small_subsets}, {"used", n.used}};
+  if (n.moving >= 0) j["moving"] = n.moving;
+  return j;
+}
+
+nlohmann::json ToJson(const SessionTiming& timing) {
+  constexpr double kPpm = 1e-6;
+  nlohmann::json j = {{"mode", TimingModeName(timing.mode)},
+                      {"offset_s", timing.applied.offset_s},
+                      {"drift_ppm", timing.applied.drift / kPpm},
+                      {"reference_time_s", timing.applied.reference_time_s}};
+  if (timing.mode == TimingMode::kEstimate) {
+    const TimeAlignmentResult& e = timing.estimate;
+    const auto used = std::count_if(e.windows.begin(), e.windows.end(),
+                                    [](const WindowOffset& w) { return w.used; });
+    j["estimate"] = {{"status", StatusName(e.status)},
+                     {"message", e.message},
+                     {"offset_std_s", e.offset_std_s},
+                     {"drift_std_ppm", e.drift_std / kPpm},
+                     {"drift_estimated", e.drift_estimated},
+                     {"coarse_offset_s", e.coarse_offset_s},
+                     {"peak_correlation", e.peak_correlation},
+                     {"motion_s", e.motion_s},
+                     {"windows", e.windows.size()},
+                     {"windows_used", used}};
+  }
+  return j;
+}
+
+std::string DescribeTiming(const SessionTiming& timing) {
+  if (timing.mode == TimingMode::kNone) return "";
+  std::ostringstream out;
+  out.precision(4);
+  out << "  timing           " << TimingModeName(timing.mode) << ": ";
+  if (timing.mode == TimingMode::kEstimate) {
+    out << (timing.estimate.ok() ? "" : "degenerate: ") << timing.estimate.message << "; ";
+  }
+  out << "robot 2's timestamps mapped by offset " << 1e3 * timing.applied.offset_s << " ms, drift "
+      << 1e6 * timing.applied.drift << " ppm (at t = " << timing.applied.reference_time_s
+      << " s)\n";
+  return out.str();
 }
 
 nlohmann::json ToJson(const CouplerComponents& c) {
@@ -204,40 +339,47 @@ nlohmann::json ToJson(const CouplerComponents& c) {
           {"rx_deg", c.rx_deg}, {"ry_deg", c.ry_deg}, {"rz_deg", c.rz_deg}};
 }
 
+bool CalibrationReport::answer_is_estimate() const {
+  return estimate && solve.ok() && (model == CalibrationModel::kKinematic || weighted_answer);
+}
+
 SolveStatus CalibrationReport::status() const {
-  if (model == CalibrationModel::kKinematic && solve.ok() && estimate) return estimate->status;
-  return solve.status;
+  return answer_is_estimate() ? estimate->status : solve.status;
 }
 
 std::string CalibrationReport::message() const {
-  if (model == CalibrationModel::kKinematic && solve.ok() && estimate) return estimate->message;
-  return solve.message;
+  return answer_is_estimate() ? estimate->message : solve.message;
 }
 
 const Pose& CalibrationReport::T_M1_M2() const {
-  return model == CalibrationModel::kKinematic && estimate ? estimate->T_M1_M2 : solve.T_M1_M2;
+  return answer_is_estimate() ? estimate->T_M1_M2 : solve.T_M1_M2;
 }
 
 const Pose& CalibrationReport::T_E1_E2() const {
-  return model == CalibrationModel::kKinematic && estimate ? estimate->T_E1_E2 : solve.T_E1_E2;
+  return answer_is_estimate() ? estimate->T_E1_E2 : solve.T_E1_E2;
 }
 
 nlohmann::json ToJson(const CalibrationReport& report) {
   nlohmann::json j = SolveResultToJson(report.solve);
   j["pipeline"] = ToJson(report.counts);
+  if (report.timing.mode != TimingMode::kNone) j["timing"] = ToJson(report.timing);
   j["model"] = CalibrationModelName(report.model);
   if (report.estimate) {
     nlohmann::json e = ToJson(*report.estimate);
-    if (report.model == CalibrationModel::kKinematic) {
+    if (report.answer_is_estimate()) {
       j["rigid_start"] = {{"method", MethodName(report.solve.method)},
                           {"T_M1_M2", j["T_M1_M2"]},
                           {"T_E1_E2", j["T_E1_E2"]},
                           {"residuals", j["residuals"]}};
-      for (const char* key : {"status", "message", "T_M1_M2", "T_E1_E2", "kinematics",
-                              "unobservable", "correlations", "warnings", "downweighted_poses"}) {
+      for (const char* key : {"status", "message", "T_M1_M2", "T_E1_E2", "residuals"}) {
         j[key] = e[key];
       }
-      j["residuals"] = e["residuals"];
+    }
+    if (report.model == CalibrationModel::kKinematic) {
+      for (const char* key :
+           {"kinematics", "unobservable", "correlations", "warnings", "downweighted_poses"}) {
+        j[key] = e[key];
+      }
       j["kinematic_summary"] = e["summary"];
     }
     // The rigid model's covariance is that of its weighted least-squares refit.
@@ -257,6 +399,7 @@ nlohmann::json ToJson(const Evaluation& evaluation) {
                       {"mean", ToJson(evaluation.stats.mean)},
                       {"std", ToJson(evaluation.stats.std)},
                       {"pipeline", ToJson(evaluation.counts)}};
+  if (evaluation.timing.mode != TimingMode::kNone) j["timing"] = ToJson(evaluation.timing);
   if (!evaluation.stats.ok()) j["message"] = evaluation.stats.message;
   j["warnings"] = evaluation.warnings;
   return j;
@@ -272,6 +415,7 @@ std::string DescribeCounts(const StageCounts& n) {
       << n.short_dwells << " too short)\n"
       << "  subsets          " << n.subsets << " (" << n.small_subsets << " with too few samples)\n"
       << "  used             " << n.used << "\n";
+  if (n.moving >= 0) out << "  moving           " << n.moving << " (moving samples added as poses)\n";
   return out.str();
 }
 

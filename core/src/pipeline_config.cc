@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,12 +54,33 @@ std::string DirectoryOf(const std::string& path) {
 
 PipelineConfig::PipelineConfig() { solve.min_samples = kDefaultMinPoses; }
 
+std::string TimingModeName(TimingMode mode) {
+  switch (mode) {
+    case TimingMode::kGiven: return "given";
+    case TimingMode::kEstimate: return "estimate";
+    case TimingMode::kNone: break;
+  }
+  return "none";
+}
+
+bool ParseTimingMode(const std::string& name, TimingMode* mode) {
+  for (const TimingMode m : {TimingMode::kNone, TimingMode::kGiven, TimingMode::kEstimate}) {
+    if (name == TimingModeName(m)) {
+      *mode = m;
+      return true;
+    }
+  }
+  return false;
+}
+
 PipelineConfig PipelineConfigFromYaml(const YAML::Node& node, const yaml::Reader& reader,
                                       const std::string& path) {
   PipelineConfig c;
   const MapReader top(reader, path);
   const MapReader merge = top.Section("merge");
   const MapReader stationary = top.Section("stationary");
+  const MapReader timing = top.Section("timing");
+  const MapReader moving = top.Section("moving");
   const MapReader clustering = top.Section("clustering");
   const MapReader solve = top.Section("solve");
   const MapReader robot1 = top.Section("robot1");
@@ -85,6 +107,49 @@ PipelineConfig PipelineConfigFromYaml(const YAML::Node& node, const yaml::Reader
              {"max_gap_s", [&](V x, F f) { c.merge.max_gap_s = r.Number(x, f, positive); }},
          });
        }},
+      {"timing", [&](V v, F f) {
+         // `timing: estimate` or a map with mode and its parameters.
+         auto mode = [&](V x, F g) {
+           const std::string s = r.String(x, g);
+           if (!ParseTimingMode(s, &c.timing.mode)) {
+             r.Fail(x, g, "must be none, given or estimate, got '" + s + "'");
+           }
+         };
+         if (v.IsScalar()) {
+           mode(v, f);
+           return;
+         }
+         // offset_s / drift_ppm need a mode that uses them: the first one given is named.
+         std::optional<YAML::Node> clock;  // (a copy names the same node; assignment would not)
+         std::string clock_field;
+         auto clock_key = [&](V x, F g) {
+           if (!clock) {
+             clock.emplace(x);
+             clock_field = g;
+           }
+         };
+         TimeAlignmentOptions& e = c.timing.estimate;
+         timing.Read(v, {
+             {"mode", mode},
+             {"offset_s", [&](V x, F g) {
+                c.timing.offset_s = r.Number(x, g);
+                clock_key(x, g);
+              }},
+             {"drift_ppm", [&](V x, F g) {
+                c.timing.drift_ppm = r.Number(x, g, yaml::Bounds::Within(-1e5, 1e5));
+                clock_key(x, g);
+              }},
+             {"max_offset_s", [&](V x, F g) { e.max_offset_s = r.Number(x, g, positive); }},
+             {"max_drift_ppm", [&](V x, F g) {
+                e.max_drift_ppm = r.Number(x, g, yaml::Bounds::Within(0.0, 1e5));
+              }},
+             {"window_s", [&](V x, F g) { e.window_s = r.Number(x, g, positive); }},
+             {"min_motion_s", [&](V x, F g) { e.min_motion_s = r.Number(x, g, positive); }},
+         });
+         if (clock && c.timing.mode == TimingMode::kNone) {
+           r.Fail(*clock, clock_field, "needs timing.mode given or estimate (mode is none)");
+         }
+       }},
       {"stationary", [&](V v, F) {
          stationary.Read(v, {
              {"enabled", [&](V x, F f) { c.stationary.enabled = r.Bool(x, f); }},
@@ -95,6 +160,13 @@ PipelineConfig PipelineConfigFromYaml(const YAML::Node& node, const yaml::Reader
                 c.stationary.max_speed_rad_s = r.Number(x, f, positive);
               }},
              {"min_dwell_s", [&](V x, F f) { c.stationary.min_dwell_s = r.Number(x, f, non_negative); }},
+         });
+       }},
+      {"moving", [&](V v, F) {
+         moving.Read(v, {
+             {"enabled", [&](V x, F f) { c.moving.enabled = r.Bool(x, f); }},
+             {"every_s", [&](V x, F f) { c.moving.every_s = r.Number(x, f, positive); }},
+             {"time_sigma_s", [&](V x, F f) { c.moving.time_sigma_s = r.Number(x, f, non_negative); }},
          });
        }},
       {"clustering", [&](V v, F) {
@@ -178,6 +250,7 @@ PipelineConfig PipelineConfigFromYaml(const YAML::Node& node, const yaml::Reader
        }},
   });
   c.stationary.max_gap_s = c.merge.max_gap_s;
+  c.timing.estimate.max_gap_s = c.merge.max_gap_s;
   return c;
 }
 

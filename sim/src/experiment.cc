@@ -205,7 +205,7 @@ std::string DescribeExperiment(const ExperimentReport& r) {
   if (r.status == ExperimentStatus::kBadScenario || r.status == ExperimentStatus::kDiverged) {
     return out + r.message + "\n";
   }
-  out += DescribeCounts(r.calibration.counts);
+  out += DescribeTiming(r.calibration.timing) + DescribeCounts(r.calibration.counts);
   if (!r.calibration.ok()) return out + "calibration: " + r.message + "\n";
   out += "Method " + MethodName(r.method) + ", model " + CalibrationModelName(r.calibration.model) +
          "\n";

@@ -298,7 +298,7 @@ OperatorSpec ReadOperator(const Reader& r, const YAML::Node& n, const std::strin
   }
   o.move_s = r.Number(n, "move_s", path, o.move_s, Bounds::Within(0.05, 60.0));
   o.hold_s = r.Number(n, "hold_s", path, o.hold_s, Bounds::Within(0.0, 60.0));
-  o.dwell_s = r.Number(n, "dwell_s", path, o.dwell_s, Bounds::Within(0.05, 60.0));
+  o.dwell_s = r.Number(n, "dwell_s", path, o.dwell_s, Bounds::Within(0.0, 60.0));
   o.joint_limit_margin_rad =
       kDegToRad * r.Number(n, "joint_limit_margin_deg", path, 8.6, Bounds::Within(0.0, 90.0));
   const YAML::Node hand = n["hand"];

@@ -216,6 +216,49 @@ TEST(CliCalibrateTest, MergedLogsAndAConfigFile) {
   EXPECT_TRUE(testing::PoseNear(PoseOf(j["T_M1_M2"]), testing::TrueT_M1_M2(), 1e-4, 5e-5));
 }
 
+// pipeline.timing: estimate finds robot 2's clock 40 ms ahead (the session's 8 ms lag and 32 ms
+// more) and reports it beside the counts and in result.json; the options it cannot go with exit 2.
+TEST(CliCalibrateTest, TimingEstimateIsReportedBesideTheCountsAndInTheJson) {
+  testing::SyntheticSession s = Session(kCalibrationSeed);
+  for (double& t : s.log2.t) t += 0.032;
+  const std::string logs = WriteRtdePair(s, "skewed", "");
+  const std::string config = testing::Tmp("timing.yaml");
+  Write(config, "timing: estimate\n");
+  const std::string out = testing::Tmp("timing.json");
+  std::remove(out.c_str());
+  const testing::RunResult r =
+      testing::RunCli("calibrate" + Robots() + logs + " --config " + config + " --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("  timing           estimate: robot 2's clock is 40"), std::string::npos)
+      << r.output;
+  const nlohmann::json j = ReadJson(out);
+  EXPECT_EQ(j["timing"]["mode"], "estimate");
+  EXPECT_NEAR(j["timing"]["offset_s"].get<double>(), 0.040, 0.5e-3);
+  EXPECT_EQ(j["timing"]["estimate"]["status"], "ok");
+
+  Write(testing::Tmp("timing_merged.txt"),
+        testing::ToMergedText(MergeLogs(s.log1, s.log2, MergeOptions()).log));
+  std::remove(out.c_str());
+  const testing::RunResult merged = testing::RunCli("calibrate" + Robots() + " --log " +
+                                                    testing::Tmp("timing_merged.txt") +
+                                                    " --config " + config + " --out " + out);
+  EXPECT_EQ(merged.exit_code, 2) << merged.output;
+  EXPECT_NE(merged.output.find("needs the two controllers' logs"), std::string::npos) << merged.output;
+  const testing::RunResult follow =
+      testing::RunCli("calibrate" + Robots() + logs + " --follow --config " + config + " --out " + out);
+  EXPECT_EQ(follow.exit_code, 2) << follow.output;
+  EXPECT_NE(follow.output.find("cannot estimate the clocks of logs still being recorded"),
+            std::string::npos)
+      << follow.output;
+  EXPECT_FALSE(testing::Exists(out));
+  Write(config, "merge: {max_gap_s: 0.05}\ntiming:\n  mode: given\n  drift_ppm: fast\n");
+  const testing::RunResult bad =
+      testing::RunCli("calibrate" + Robots() + logs + " --config " + config + " --out " + out);
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find(config + ":4: field 'timing.drift_ppm'"), std::string::npos) << bad.output;
+  EXPECT_FALSE(testing::Exists(out));
+}
+
 // Each class of bad input: exit 2, "file:line:" on stderr, and no output file.
 TEST(CliCalibrateTest, BadInputExitsTwoWithFileLineAndNoOutput) {
   const std::string good = WriteRtdePair(Session(kCalibrationSeed), "good", "");

@@ -93,6 +93,9 @@ void ExpectCountsEqual(const StageCounts& a, const StageCounts& b) {
 // Bit-equal: the same loops ran over the same samples in the same order.
 void ExpectPosesEqual(const SessionPoses& live, const SessionPoses& batch) {
   ExpectCountsEqual(live.counts, batch.counts);
+  EXPECT_EQ(live.timing.mode, batch.timing.mode);
+  EXPECT_EQ(live.timing.applied.offset_s, batch.timing.applied.offset_s);
+  EXPECT_EQ(live.timing.applied.drift, batch.timing.applied.drift);
   ASSERT_EQ(live.subsets.size(), batch.subsets.size());
   for (std::size_t k = 0; k < batch.subsets.size(); ++k) {
     EXPECT_TRUE(live.subsets[k].q1 == batch.subsets[k].q1) << "subset " << k;
@@ -119,6 +122,13 @@ const Variant kVariants[] = {
     {"robot2_timeline", [](PipelineConfig* c) { c->merge.timeline = MergeTimeline::kRobot2; }},
     {"no_merge_returns", [](PipelineConfig* c) { c->clustering.merge_returns = false; }},
     {"filter_disabled", [](PipelineConfig* c) { c->stationary.enabled = false; }},
+    // Robot 2's rows mapped onto robot 1's clock one by one, as the batch maps its whole log.
+    {"timing_given",
+     [](PipelineConfig* c) {
+       c->timing.mode = TimingMode::kGiven;
+       c->timing.offset_s = 0.008;
+       c->timing.drift_ppm = 50.0;
+     }},
     {"long_window_short_gap",
      [](PipelineConfig* c) {
        c->stationary.velocity_window_s = 0.5;
@@ -140,6 +150,21 @@ TEST(LivePipelineTest, LogsFedInRandomChunksGiveExactlyTheBatchPoses) {
       ExpectPosesEqual(feed.final_poses, batch);
     }
   }
+}
+
+TEST(LivePipelineTest, RefusesToEstimateTheClocksOfALiveRecording) {
+  PipelineConfig config;
+  config.timing.mode = TimingMode::kEstimate;
+  try {
+    LivePipeline live(Ur10(), Ur10(), config);
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "pipeline.timing");
+    EXPECT_NE(std::string(e.what()).find("needs the whole logs"), std::string::npos) << e.what();
+  }
+  PipelineConfig moving;
+  moving.moving.enabled = true;
+  EXPECT_THROW(LivePipeline(Ur10(), Ur10(), moving), InputError);
 }
 
 TEST(LivePipelineTest, PosesAppearWhileTheLogsGrowNotOnlyAtTheEnd) {

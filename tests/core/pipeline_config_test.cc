@@ -28,6 +28,17 @@ void ExpectConfigError(const std::string& yaml, int line, const std::string& fie
 void ExpectSameConfig(const PipelineConfig& c, const PipelineConfig& d) {
   EXPECT_EQ(c.merge.timeline, d.merge.timeline);
   EXPECT_EQ(c.merge.max_gap_s, d.merge.max_gap_s);
+  EXPECT_EQ(c.timing.mode, d.timing.mode);
+  EXPECT_EQ(c.timing.offset_s, d.timing.offset_s);
+  EXPECT_EQ(c.timing.drift_ppm, d.timing.drift_ppm);
+  EXPECT_EQ(c.timing.estimate.max_offset_s, d.timing.estimate.max_offset_s);
+  EXPECT_EQ(c.timing.estimate.max_drift_ppm, d.timing.estimate.max_drift_ppm);
+  EXPECT_EQ(c.timing.estimate.window_s, d.timing.estimate.window_s);
+  EXPECT_EQ(c.timing.estimate.min_motion_s, d.timing.estimate.min_motion_s);
+  EXPECT_EQ(c.timing.estimate.max_gap_s, d.timing.estimate.max_gap_s);
+  EXPECT_EQ(c.moving.enabled, d.moving.enabled);
+  EXPECT_EQ(c.moving.every_s, d.moving.every_s);
+  EXPECT_EQ(c.moving.time_sigma_s, d.moving.time_sigma_s);
   EXPECT_EQ(c.stationary.enabled, d.stationary.enabled);
   EXPECT_EQ(c.stationary.velocity_window_s, d.stationary.velocity_window_s);
   EXPECT_EQ(c.stationary.max_speed_rad_s, d.stationary.max_speed_rad_s);
@@ -180,6 +191,52 @@ TEST(PipelineConfigTest, EmbeddedSectionNamesKeysWithItsPrefix) {
     EXPECT_EQ(e.line(), 4);
     EXPECT_EQ(e.field(), "pipeline.stationary.min_dwel_s");
   }
+}
+
+TEST(PipelineConfigTest, ReadsTheTimingSection) {
+  EXPECT_EQ(PipelineConfig().timing.mode, TimingMode::kNone);
+  EXPECT_EQ(ParsePipelineConfig("timing: estimate\n", "c.yaml").timing.mode, TimingMode::kEstimate);
+  const PipelineConfig c = ParsePipelineConfig(
+      "merge: {max_gap_s: 0.03}\ntiming:\n  mode: given\n  offset_s: -0.008\n  drift_ppm: 40\n"
+      "  max_offset_s: 0.2\n  max_drift_ppm: 50\n  window_s: 10\n  min_motion_s: 3\n",
+      "c.yaml");
+  EXPECT_EQ(c.timing.mode, TimingMode::kGiven);
+  EXPECT_EQ(c.timing.offset_s, -0.008);
+  EXPECT_EQ(c.timing.drift_ppm, 40.0);
+  EXPECT_NEAR(c.timing.Given().drift, 40e-6, 1e-18);
+  EXPECT_EQ(c.timing.Given().reference_time_s, 0.0);
+  EXPECT_EQ(c.timing.estimate.max_offset_s, 0.2);
+  EXPECT_EQ(c.timing.estimate.max_drift_ppm, 50.0);
+  EXPECT_EQ(c.timing.estimate.window_s, 10.0);
+  EXPECT_EQ(c.timing.estimate.min_motion_s, 3.0);
+  EXPECT_EQ(c.timing.estimate.max_gap_s, 0.03);
+  for (const TimingMode m : {TimingMode::kNone, TimingMode::kGiven, TimingMode::kEstimate}) {
+    TimingMode back = TimingMode::kNone;
+    ASSERT_TRUE(ParseTimingMode(TimingModeName(m), &back));
+    EXPECT_EQ(back, m);
+  }
+}
+
+TEST(PipelineConfigTest, ReadsTheMovingSection) {
+  EXPECT_FALSE(PipelineConfig().moving.enabled);
+  const PipelineConfig c = ParsePipelineConfig(
+      "moving:\n  enabled: true\n  every_s: 0.25\n  time_sigma_s: 0.002\n", "c.yaml");
+  EXPECT_TRUE(c.moving.enabled);
+  EXPECT_EQ(c.moving.every_s, 0.25);
+  EXPECT_EQ(c.moving.time_sigma_s, 0.002);
+  ExpectConfigError("moving:\n  every_s: 0\n", 2, "moving.every_s", "must be > 0");
+  ExpectConfigError("moving:\n  enabled: maybe\n", 2, "moving.enabled", "");
+}
+
+TEST(PipelineConfigBadInputTest, BadTimingValues) {
+  ExpectConfigError("timing: sometimes\n", 1, "timing", "must be none, given or estimate");
+  ExpectConfigError("timing:\n  mode: later\n", 2, "timing.mode", "must be none, given or estimate");
+  ExpectConfigError("timing:\n  mode: given\n  offset_s: x\n", 3, "timing.offset_s", "number");
+  ExpectConfigError("timing:\n  drift_ppm: 5\n", 2, "timing.drift_ppm", "needs timing.mode given");
+  ExpectConfigError("timing:\n  mode: estimate\n  max_offset_s: 0\n", 3, "timing.max_offset_s",
+                    "must be > 0");
+  ExpectConfigError("timing:\n  mode: estimate\n  windows: 3\n", 3, "timing.windows", "unknown key");
+  ExpectConfigError("timing:\n  mode: given\n  drift_ppm: 1e6\n", 3, "timing.drift_ppm", "outside");
 }
 
 TEST(PipelineConfigBadInputTest, UnknownTopLevelKey) {

@@ -116,6 +116,132 @@ TEST(PipelineTest, WithoutTheStationaryFilterTheLaggedMovesRuinTheResult) {
   }
 }
 
+// The same session with every sample used: with robot 2's clock estimated (its 8 ms lag) the
+// moving samples agree with the stationary ones; with the lag given wrong by 8 ms (0 instead of
+// 8 ms, what pipeline.timing: none assumes) they do not.
+TEST(PipelineTest, EstimatedClocksMakeTheMovingSamplesAgree) {
+  const testing::SyntheticSession s = Session(2e-5, kCalibrationSeed);
+  PipelineConfig config;
+  config.stationary.enabled = false;
+  config.clustering.min_samples = 1;
+  config.timing.mode = TimingMode::kEstimate;
+  const CalibrationReport estimated = RunCalibration(s.log1, s.log2, Ur10(), Ur10(), config, DefaultMethod());
+  ASSERT_TRUE(estimated.ok()) << estimated.solve.message;
+  ASSERT_TRUE(estimated.timing.estimate.ok()) << estimated.timing.estimate.message;
+  const testing::SessionSpec spec;
+  EXPECT_NEAR(estimated.timing.applied.offset_s, spec.lag2_s, 0.5e-3);
+  EXPECT_TRUE(estimated.warnings.empty());
+  config.timing.mode = TimingMode::kGiven;
+  config.timing.offset_s = spec.lag2_s - 0.008;  // mis-given by 8 ms
+  const CalibrationReport wrong = RunCalibration(s.log1, s.log2, Ur10(), Ur10(), config, DefaultMethod());
+  ASSERT_TRUE(wrong.ok()) << wrong.solve.message;
+  const Errors e = ErrorsOf(estimated.solve, Truth());
+  const Errors w = ErrorsOf(wrong.solve, Truth());
+  std::printf("every sample used: T_M1_M2 off by %.4f mm / %.5f deg with the clocks estimated "
+              "(%s), %.3f mm / %.4f deg with the offset mis-given by 8 ms\n",
+              e.x_mm, e.x_deg, estimated.timing.estimate.message.c_str(), w.x_mm, w.x_deg);
+  EXPECT_LT(e.x_mm, 0.05);
+  EXPECT_GT(w.x_mm, 2.0);
+  EXPECT_GT(w.x_mm, 100 * e.x_mm);
+  EXPECT_GT(w.x_deg, 100 * e.x_deg);
+}
+
+// Continuous guidance: rests of 0.3 s, shorter than stationary.min_dwell_s, so no stationary pose
+// at all; the moving samples (moving.enabled) with the clocks estimated calibrate, weighted. With
+// robot 2's 8 ms lag left (timing none) and the timing trusted as the estimate's (20 us) they do
+// not. Trusted only to 1 ms (the default moving.time_sigma_s) they still do: a timing error
+// moves robot 2's angles along its velocity only, and the weights (a rank-one covariance along
+// J2 qdot2) leave that direction of each moving pose's residual out.
+TEST(PipelineTest, ContinuousGuidanceCalibratesFromMovingSamplesOnceTheClocksAreEstimated) {
+  testing::SessionSpec spec;
+  spec.distinct_poses = 30;
+  spec.dwell_s = 0.3;
+  const testing::SyntheticSession s = Session(2e-5, kCalibrationSeed, spec);
+  PipelineConfig config;
+  config.moving.enabled = true;
+  config.timing.mode = TimingMode::kEstimate;
+  const CalibrationReport report = RunCalibration(s.log1, s.log2, Ur10(), Ur10(), config, DefaultMethod());
+  ASSERT_TRUE(report.ok()) << report.message();
+  EXPECT_EQ(report.counts.used, 0);
+  EXPECT_GT(report.counts.moving, 200);
+  EXPECT_TRUE(report.weighted_answer);
+  EXPECT_TRUE(report.answer_is_estimate());
+  const nlohmann::json j = ToJson(report);
+  EXPECT_EQ(j["pipeline"]["moving"], report.counts.moving);
+  EXPECT_TRUE(j.contains("rigid_start"));
+  EXPECT_NE(DescribeCounts(report.counts).find("moving"), std::string::npos);
+  config.timing.mode = TimingMode::kNone;
+  const CalibrationReport loose = RunCalibration(s.log1, s.log2, Ur10(), Ur10(), config, DefaultMethod());
+  config.moving.time_sigma_s = 2e-5;
+  const CalibrationReport trusted = RunCalibration(s.log1, s.log2, Ur10(), Ur10(), config, DefaultMethod());
+  ASSERT_TRUE(loose.ok()) << loose.message();
+  ASSERT_TRUE(trusted.ok()) << trusted.message();
+  const double e = kMetresToMm * PoseDistance(report.T_M1_M2(), Truth().T_M1_M2).translation_m;
+  const double l = kMetresToMm * PoseDistance(loose.T_M1_M2(), Truth().T_M1_M2).translation_m;
+  const double t = kMetresToMm * PoseDistance(trusted.T_M1_M2(), Truth().T_M1_M2).translation_m;
+  std::printf("continuous guidance (%d moving poses): T_M1_M2 off by %.4f mm with the clocks "
+              "estimated; with the 8 ms lag left %.4f mm (timing trusted to 1 ms), %.3f mm "
+              "(trusted to 20 us)\n",
+              report.counts.moving, e, l, t);
+  EXPECT_LT(e, 0.05);
+  EXPECT_LT(l, 0.05);
+  EXPECT_GT(t, 0.2);
+  EXPECT_GT(t, 50 * e);
+  // Without moving samples the same session has no pose: degenerate, as the paper's pipeline.
+  config.moving.enabled = false;
+  EXPECT_EQ(RunCalibration(s.log1, s.log2, Ur10(), Ur10(), config, DefaultMethod()).status(),
+            SolveStatus::kDegenerate);
+}
+
+TEST(PipelineTest, TimingIsReportedInTheJsonOnlyWhenAsked) {
+  const testing::SyntheticSession s = Session(2e-5, kCalibrationSeed);
+  const CalibrationReport none =
+      RunCalibration(s.log1, s.log2, Ur10(), Ur10(), PipelineConfig(), DefaultMethod());
+  EXPECT_FALSE(ToJson(none).contains("timing"));
+  EXPECT_EQ(DescribeTiming(none.timing), "");
+  PipelineConfig config;
+  config.timing.mode = TimingMode::kEstimate;
+  const CalibrationReport report = RunCalibration(s.log1, s.log2, Ur10(), Ur10(), config, DefaultMethod());
+  ASSERT_TRUE(report.ok());
+  const nlohmann::json j = ToJson(report)["timing"];
+  EXPECT_EQ(j["mode"], "estimate");
+  EXPECT_NEAR(j["offset_s"].get<double>(), 0.008, 0.5e-3);
+  EXPECT_EQ(j["estimate"]["status"], "ok");
+  EXPECT_GT(j["estimate"]["offset_std_s"].get<double>(), 0.0);
+  EXPECT_GE(j["estimate"]["windows_used"].get<int>(), 1);
+  EXPECT_NE(DescribeTiming(report.timing).find("estimate: robot 2's clock is"), std::string::npos)
+      << DescribeTiming(report.timing);
+  // The stationary poses are the same as without the mapping (8 ms moves no dwell's middle).
+  EXPECT_EQ(report.counts.used, none.counts.used);
+  const Evaluation ev = Evaluate(s.log1, s.log2, Ur10(), Ur10(), config, report.T_M1_M2());
+  EXPECT_EQ(ToJson(ev)["timing"]["mode"], "estimate");
+}
+
+TEST(PipelineTest, AnEstimateThatCannotAlignWarnsAndKeepsTheGivenMapping) {
+  // Asking for more motion than the session has: nothing to align, the stationary calibration
+  // stands.
+  const testing::SyntheticSession s = Session(2e-5, kCalibrationSeed);
+  PipelineConfig config;
+  config.timing.mode = TimingMode::kEstimate;
+  config.timing.estimate.min_motion_s = 1e4;  // more motion than the session has
+  const CalibrationReport report = RunCalibration(s.log1, s.log2, Ur10(), Ur10(), config, DefaultMethod());
+  EXPECT_EQ(report.timing.estimate.status, TimeAlignmentStatus::kDegenerate);
+  EXPECT_EQ(report.timing.applied.offset_s, 0.0);
+  ASSERT_FALSE(report.warnings.empty());
+  EXPECT_NE(report.warnings[0].find("could not align the clocks (too little motion"), std::string::npos)
+      << report.warnings[0];
+  EXPECT_EQ(ToJson(report)["timing"]["estimate"]["status"], "degenerate");
+  EXPECT_TRUE(report.ok()) << report.solve.message;
+}
+
+TEST(PipelineTest, TimingNeedsTwoLogs) {
+  const testing::SyntheticSession s = Session(2e-5, kCalibrationSeed);
+  const MergeResult merged = MergeLogs(s.log1, s.log2, MergeOptions());
+  PipelineConfig config;
+  config.timing.mode = TimingMode::kGiven;
+  EXPECT_THROW(ExtractPoses(merged.log, Ur10(), Ur10(), config), InputError);
+}
+
 TEST(PipelineTest, HeldOutEvaluationGivesTheCouplerWithSmallSpread) {
   constexpr double kNoise = 1e-4;
   const testing::SyntheticSession calib = Session(kNoise, kCalibrationSeed);

@@ -16,6 +16,36 @@ Scenario EndToEnd(const std::string& name, int calib, int eval) {
   return s;
 }
 
+// Continuous guidance (scenarios/continuous_ur10_pair.yaml, no hold, no dwell): no stationary
+// pose, the moving samples with robot 2's 8 ms later stream estimated calibrate. The arms' DH
+// deviations are left out here so that the truth error shows the timing: with the 8 ms left and
+// the timing trusted as if estimated (moving.time_sigma_s 20 us) the error is far larger.
+TEST(Experiment, ContinuousGuidanceCalibratesFromTheMovingSamples) {
+  Scenario s = testing::ShortScenario("continuous_ur10_pair", 12, 4);
+  s.op.hold_s = 0.0;
+  s.op.dwell_s = 0.0;
+  for (RobotSpec& robot : s.robots) robot.deviations = DeviationSpec();
+  const ExperimentReport r = RunExperiment(s, {});
+  ASSERT_EQ(r.status, ExperimentStatus::kOk) << r.message;
+  EXPECT_EQ(r.calibration.counts.used, 0);
+  EXPECT_GT(r.calibration.counts.moving, 50);
+  ASSERT_TRUE(r.calibration.timing.estimate.ok()) << r.calibration.timing.estimate.message;
+  EXPECT_NEAR(r.calibration.timing.applied.offset_s, 0.008, 1e-3);
+  EXPECT_NE(DescribeExperiment(r).find("timing           estimate"), std::string::npos);
+  Scenario lagged = s;
+  lagged.pipeline.timing.mode = TimingMode::kNone;
+  lagged.pipeline.moving.time_sigma_s = 2e-5;
+  const ExperimentReport l = RunExperiment(lagged, {});
+  ASSERT_EQ(l.status, ExperimentStatus::kOk) << l.message;
+  std::printf("continuous guidance, %d moving poses: T_M1_M2 off by %.4f mm / %.5f deg with the "
+              "clocks estimated, %.3f mm / %.4f deg with the 8 ms left\n",
+              r.calibration.counts.moving, r.error_T_M1_M2.translation_mm,
+              r.error_T_M1_M2.rotation_deg, l.error_T_M1_M2.translation_mm,
+              l.error_T_M1_M2.rotation_deg);
+  EXPECT_LT(r.error_T_M1_M2.translation_mm, 0.5);
+  EXPECT_GT(l.error_T_M1_M2.translation_mm, 3.0 * r.error_T_M1_M2.translation_mm);
+}
+
 // Issue floor: ideal.yaml recovers T_M1_M2 within 0.01 mm / 0.001 deg.
 TEST(Experiment, IdealRecoversTheTruthWithinFloors) {
   const Scenario s = EndToEnd("ideal", 10, 6);

@@ -37,6 +37,17 @@ TEST(Scenario, EveryShippedFileLoads) {
   EXPECT_GE(count, 10);
 }
 
+// The continuous-guidance scenario: no hold, no dwell (0 is allowed), the clocks estimated and
+// the moving samples used.
+TEST(Scenario, ContinuousGuidanceScenarioNeverStops) {
+  const Scenario s = LoadScenario(testing::ScenarioPath("continuous_ur10_pair"));
+  EXPECT_EQ(s.op.dwell_s, 0.0);
+  EXPECT_EQ(s.op.hold_s, 0.0);
+  EXPECT_EQ(s.pipeline.timing.mode, TimingMode::kEstimate);
+  EXPECT_TRUE(s.pipeline.moving.enabled);
+  EXPECT_NEAR(s.robots[1].sampling.latency_s - s.robots[0].sampling.latency_s, 0.008, 1e-12);
+}
+
 // The pipeline:, method: and cameras: sections are read with the file, into types: a bad entry
 // in any of them fails the load, whatever the command, with the file's line.
 TEST(Scenario, PipelineMethodAndCamerasAreReadWithTheFile) {

@@ -1,6 +1,6 @@
 # study tests: one file per study/src file, label `montecarlo`. Trials use a short scenario
 # variant (study_testing.h) so the label runs in well under a minute.
-foreach(name trial_table summary budget compare progress report shard enough_data)
+foreach(name trial_table summary budget compare progress report shard enough_data timing_study)
   kinecal_test(${name}_test ${name}_test.cc LIBS kinecal::study LABELS montecarlo)
   target_include_directories(${name}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()

@@ -69,7 +69,9 @@ class PoseExtractor {
 /// at the end of input, equals ExtractPoses on the complete logs.
 class LivePipeline {
  public:
-  /// Throws InputError if a robot model does not have kLogJoints joints (as ExtractPoses).
+  /// Throws InputError if a robot model does not have kLogJoints joints (as ExtractPoses), and
+  /// for config.timing.mode kEstimate (the estimate needs the whole logs; kGiven maps each of
+  /// robot 2's rows as it comes, as ExtractPoses maps the whole log) and config.moving.enabled.
   LivePipeline(const RobotModel& r1, const RobotModel& r2, const PipelineConfig& config);
 
   /// Appends rows of robot 1 / robot 2 (timestamps increasing, after the rows appended before;
@@ -80,7 +82,7 @@ class LivePipeline {
   void Append2(double t, const Vector6d& q);
 
   /// The poses so far: counts, averaged subsets and their FK (no labels). O(the subsets).
-  SessionPoses Poses() const { return extractor_.Poses(); }
+  SessionPoses Poses() const;
   /// Ends the input: the samples that waited for more data are decided as at the end of a log.
   /// Returns ExtractPoses(log1, log2, r1, r2, config) of all rows appended, labels included.
   /// Nothing may be appended afterwards.
@@ -88,12 +90,14 @@ class LivePipeline {
   bool finished() const { return finished_; }
 
   const JointLog& log1() const { return log1_; }
+  /// Robot 2's rows on robot 1's clock (as appended for timing mode none).
   const JointLog& log2() const { return log2_; }
 
  private:
   void Add(double t, const Vector6d& q, int robot);
 
   PipelineConfig config_;
+  SessionTiming timing_;
   JointLog log1_, log2_;
   PoseExtractor extractor_;
   bool finished_ = false;

@@ -18,6 +18,7 @@
 #include "kinecal/pose_clustering.h"
 #include "kinecal/robot_model.h"
 #include "kinecal/solver.h"
+#include "kinecal/time_alignment.h"
 
 namespace kinecal {
 
@@ -34,7 +35,10 @@ struct StageCounts {
   int dwell_samples = 0;    ///< samples in the kept dwells
   int subsets = 0;          ///< subsets (poses) found
   int small_subsets = 0;    ///< subsets dropped for having too few samples
-  int used = 0;             ///< averaged poses given to the solver / evaluation
+  int used = 0;             ///< averaged (stationary) poses given to the solver / evaluation
+  /// Moving poses added after them (moving.enabled, moving_samples.h); -1: the stage is off (then
+  /// ToJson and DescribeCounts leave it out).
+  int moving = -1;
   /// The length of each dropped short dwell [s] and the samples of each dropped small subset
   /// (short_dwells / small_subsets entries; for DroppedDataWarnings, not written by ToJson).
   std::vector<double> short_dwell_s;
@@ -64,8 +68,29 @@ struct SampleLabels {
   std::vector<int> pose;                 ///< index into SessionPoses::subsets; -1: none
 };
 
+/// How a session's robot 2 timestamps were put on robot 1's clock (PipelineConfig::timing).
+struct SessionTiming {
+  TimingMode mode = TimingMode::kNone;
+  /// The mapping applied to robot 2's timestamps before the merge: none, the given one, or the
+  /// given one composed with the estimate (reference time: the estimate's). A degenerate
+  /// estimate leaves the given mapping (and a warning).
+  ClockMapping applied;
+  /// mode kEstimate: what the estimate found (on robot 2's log with the given mapping applied).
+  TimeAlignmentResult estimate;
+};
+
+/// What the timing stage says went wrong (a degenerate estimate), for the report's warnings.
+std::vector<std::string> TimingWarnings(const SessionTiming& timing);
+
+/// The timing stage of ExtractPoses: estimates or takes robot 2's clock (config.timing) and
+/// returns it with robot 2's log on robot 1's clock in *log2_on_robot1 (untouched for kNone).
+SessionTiming AlignSessionClocks(const JointLog& log1, const JointLog& log2, const RobotModel& r1,
+                                 const RobotModel& r2, const TimingOptions& timing,
+                                 JointLog* log2_on_robot1);
+
 /// The poses a session yields: the averaged subsets and their forward kinematics.
 struct SessionPoses {
+  SessionTiming timing;
   StageCounts counts;
   SampleLabels labels;
   std::vector<PoseSubset> subsets;
@@ -76,16 +101,18 @@ struct SessionPoses {
 /// Throws InputError (naming the URDF) unless `robot` has kLogJoints moving joints.
 void CheckPipelineJoints(const RobotModel& robot);
 
-/// Runs merge, filter, clustering and forward kinematics on one session (the loops of
-/// live_pipeline.h, once over the whole logs). Throws InputError if a
-/// robot model does not have kLogJoints joints (naming the URDF).
+/// Runs the timing stage (config.timing), then merge, filter, clustering and forward kinematics
+/// on one session (the loops of live_pipeline.h, once over the whole logs). Throws InputError if
+/// a robot model does not have kLogJoints joints (naming the URDF).
 SessionPoses ExtractPoses(const JointLog& log1, const JointLog& log2, const RobotModel& r1,
                           const RobotModel& r2, const PipelineConfig& config);
-/// The same for a session already on one timeline (A_Raw); the merge stage is skipped.
+/// The same for a session already on one timeline (A_Raw); the merge stage is skipped. Throws
+/// InputError (field `pipeline.timing`) unless config.timing.mode is kNone: one log has one clock.
 SessionPoses ExtractPoses(const MergedLog& merged, const RobotModel& r1, const RobotModel& r2,
                           const PipelineConfig& config);
 
 struct CalibrationReport {
+  SessionTiming timing;  ///< of the calibration session (ToJson: `timing`, unless mode none)
   StageCounts counts;
   /// The averaged poses that were given to the solver.
   std::vector<PoseSubset> subsets;
@@ -100,12 +127,19 @@ struct CalibrationReport {
   /// answer stays the method's.
   CalibrationModel model = CalibrationModel::kRigid;
   std::optional<KinematicCalibrationResult> estimate;
+  /// With moving poses the rigid model's answer is its weighted refit (estimate), not the
+  /// method's unweighted solve (kept as `rigid_start` in the JSON): the moving poses' errors
+  /// differ by orders of magnitude. Set by CalibrateFromPoses.
+  bool weighted_answer = false;
   /// The models the answer goes with: the given ones, or the kinematic model's corrected ones.
   RobotModel robot1, robot2;
   /// DroppedDataWarnings of the session (ToJson writes them first in `warnings`).
   std::vector<std::string> warnings;
 
   bool ok() const { return status() == SolveStatus::kOk; }
+  /// The answer is the estimate's (the kinematic model, or a weighted rigid answer), not the
+  /// method's.
+  bool answer_is_estimate() const;
   SolveStatus status() const;
   std::string message() const;
   const Pose& T_M1_M2() const;
@@ -129,6 +163,7 @@ CalibrationReport RunCalibration(const MergedLog& calib, const RobotModel& r1,
 
 /// The evaluation of a calibration on a held-out session.
 struct Evaluation {
+  SessionTiming timing;  ///< of the evaluation session (its own estimate)
   StageCounts counts;  ///< of the evaluation session
   CouplerStats stats;  ///< T_E1_E2 over the evaluation poses (Table 1)
   /// The averaged evaluation poses (joint angles as logged; they do not depend on the models).
@@ -154,6 +189,11 @@ Evaluation Evaluate(const MergedLog& eval, const RobotModel& r1, const RobotMode
 /// Evaluation: {samples, mean, std, pipeline, warnings}, mean and std with keys x_mm, y_mm, z_mm, rx_deg,
 /// ry_deg, rz_deg.
 nlohmann::json ToJson(const StageCounts& counts);
+/// {mode, offset_s, drift_ppm, reference_time_s} of the applied mapping, and for an estimate
+/// `estimate`: {status, message, offset_std_s, drift_std_ppm, drift_estimated, coarse_offset_s,
+/// peak_correlation, motion_s, windows, windows_used}. ToJson(CalibrationReport) and
+/// ToJson(Evaluation) write it as `timing` unless the mode is none.
+nlohmann::json ToJson(const SessionTiming& timing);
 nlohmann::json ToJson(const CouplerComponents& c);
 nlohmann::json ToJson(const CalibrationReport& report);
 nlohmann::json ToJson(const Evaluation& evaluation);
@@ -161,6 +201,8 @@ nlohmann::json ToJson(const Evaluation& evaluation);
 /// Human-readable summaries for the CLI: the counts at every stage, one per line, and the
 /// evaluation in the layout of the paper's Table 1.
 std::string DescribeCounts(const StageCounts& counts);
+/// One line for the timing stage ("  timing           estimate: ...\n"); empty for mode none.
+std::string DescribeTiming(const SessionTiming& timing);
 std::string DescribeTable1(const CouplerStats& stats);
 
 /// Loads a robot model (the chain `root_link` -> tool0) from a URDF and, if `ur_calibration` is

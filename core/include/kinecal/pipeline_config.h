@@ -7,15 +7,44 @@
 
 #include "kinecal/kinematic_calibration.h"
 #include "kinecal/log_merge.h"
+#include "kinecal/moving_samples.h"
 #include "kinecal/pose_clustering.h"
 #include "kinecal/solver.h"
 #include "kinecal/stationary_filter.h"
+#include "kinecal/time_alignment.h"
 
 namespace kinecal {
 
+/// How robot 2's timestamps are put on robot 1's clock before the merge (YAML `timing`).
+enum class TimingMode {
+  kNone,      ///< as recorded (the logs are on one clock; the paper's assumption)
+  kGiven,     ///< the mapping of TimingOptions::offset_s / drift_ppm
+  kEstimate,  ///< estimated from the logs (EstimateTimeAlignment), after the given mapping
+};
+/// "none", "given", "estimate".
+std::string TimingModeName(TimingMode mode);
+/// The mode of a name (TimingModeName); false for another name.
+bool ParseTimingMode(const std::string& name, TimingMode* mode);
+
+/// YAML section `timing` (a mode alone, `timing: estimate`, or a map with `mode`).
+struct TimingOptions {
+  TimingMode mode = TimingMode::kNone;
+  /// Robot 2's clock against robot 1's, t2 = (1 + drift) t1 + offset (time_alignment.h with
+  /// t_ref = 0): the mapping of `given`, and with `estimate` the mapping applied first, around
+  /// which the estimate searches (its max_offset_s). [s], [ppm]
+  double offset_s = 0.0;
+  double drift_ppm = 0.0;
+  /// `estimate`: max_offset_s, max_drift_ppm, window_s, min_motion_s from YAML; max_gap_s is
+  /// merge.max_gap_s.
+  TimeAlignmentOptions estimate;
+  ClockMapping Given() const { return {offset_s, 1e-6 * drift_ppm, 0.0}; }
+};
+
 struct PipelineConfig {
   MergeOptions merge;            ///< YAML section `merge`
+  TimingOptions timing;          ///< YAML section `timing` (default none)
   StationaryOptions stationary;  ///< YAML section `stationary` (max_gap_s comes from merge)
+  MovingOptions moving;          ///< YAML section `moving` (default: off)
   ClusterOptions clustering;     ///< YAML section `clustering`
   /// YAML section `solve`: min_poses (-> min_samples), min_axis_spread, min_rotation_deg.
   SolveOptions solve;

@@ -29,6 +29,13 @@ struct PoseSubset {
   int samples = 0;                 ///< merged samples averaged
   int visits = 0;                  ///< contiguous pieces (visits) merged into this subset
   double t_first = 0.0;            ///< time of the first sample [s]
+  /// A moving sample (moving_samples.h; zero for a stationary pose): robot 2's joint velocity
+  /// [rad/s] and the std of the two robots' relative timing [s], whose product is the error of
+  /// robot 2's angles at robot 1's instant, and the std of each of robot 2's interpolated
+  /// angles [rad] (linear interpolation of a curved motion).
+  Vector6d qdot2 = Vector6d::Zero();
+  double time_sigma_s = 0.0;
+  Vector6d interpolation_sigma_rad = Vector6d::Zero();
 };
 
 struct ClusterResult {

@@ -115,7 +115,8 @@ struct OperatorSpec {
   /// Released, at rest. The default leaves the pipeline's default stationary.min_dwell_s
   /// (1.0 s) a wide margin: the velocity window (stationary.velocity_window_s, 0.2 s) blurs
   /// about 0.1 s at each end of a rest, so hold_s + dwell_s = 1.7 s gives runs of about 1.5 s.
-  /// (0.8 s gave runs of about 0.8 s, which the default filter dropped.)
+  /// (0.8 s gave runs of about 0.8 s, which the default filter dropped.) 0 (with hold_s 0):
+  /// never released, continuous guidance (scenarios/continuous_ur10_pair.yaml).
   double dwell_s = kDefaultDwellS;
   double stiffness_n_per_m = 6000, damping_n_s_per_m = 300;
   double stiffness_nm_per_rad = 400, damping_nm_s_per_rad = 15;
