@@ -56,8 +56,18 @@ inline RunResult RunCliWithFileSizeLimit(const std::string& args, std::size_t ma
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
-/// A path in the test's temporary directory.
-inline std::string Tmp(const std::string& name) { return ::testing::TempDir() + "/" + name; }
+/// A path in the tests' temporary directory, private to the running test: its name starts with
+/// the test's (`Suite.Test.name`), since ctest runs the tests of one file in parallel processes
+/// that share the directory (two tests writing "ros.txt" at once failed each other).
+inline std::string Tmp(const std::string& name) {
+  const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string prefix =
+      test ? std::string(test->test_suite_name()) + "." + test->name() + "." : std::string();
+  for (char& c : prefix) {
+    if (c == '/') c = '_';  // parameterised tests: "Suite/Instance.Test/0"
+  }
+  return ::testing::TempDir() + "/" + prefix + name;
+}
 
 inline bool Exists(const std::string& path) { return std::ifstream(path).good(); }
 
