@@ -33,7 +33,7 @@ RunFn AddTimingStudyCommand(CLI::App& app) {
   sub->add_option("--skews-ms", args->options.skews_ms, "robot 2's clock skews [ms]")
       ->delimiter(',')
       ->capture_default_str()
-      ->check(CLI::Range(-400.0, 400.0));
+      ->check(FiniteRange(-400.0, 400.0));
   sub->add_option("--clock", args->clock,
                   "controller: the logs carry each controller's clock (robot 2 skewed and "
                   "drifting); arrival: the PC's arrival stamps (robot 2's latency skewed)")
@@ -42,10 +42,11 @@ RunFn AddTimingStudyCommand(CLI::App& app) {
   sub->add_option("--drift-ppm", args->options.drift_ppm,
                   "--clock controller: robot 2's drift against robot 1, +- by seed [ppm]")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 1000.0));
+      ->check(FiniteRange(0.0, 1000.0));
   sub->add_option("--misgiven-ms", args->options.misgiven_ms,
                   "the closed chain's error is also shown with the offset this far off [ms]")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(FiniteRange(-400.0, 400.0));
   sub->add_option("--jobs", args->jobs, "worker threads (0: one per core); results do not depend on it")
       ->capture_default_str();
   AddSeedOption(sub, &args->seed, "the study's seed (overrides the scenario's)");

@@ -47,6 +47,9 @@ void AddSeedOption(CLI::App* sub, std::optional<std::uint64_t>* seed, const std:
 /// The worker threads a `--jobs` value asks for: 0 (the default) means the number of cores;
 /// throws InputError("--jobs", ...) for a negative value.
 int JobsFromArg(int jobs);
+/// A CLI11 check for a real number in [lo, hi]: unlike CLI::Range, it also refuses nan (which
+/// compares false both ways) and anything that is not a whole number token.
+CLI::Validator FiniteRange(double lo, double hi);
 
 RunFn AddSolveCommand(CLI::App& app);
 RunFn AddFkCommand(CLI::App& app);

@@ -6,9 +6,11 @@
 #include <cstdlib>
 #include <exception>
 #include <iostream>
+#include <sstream>
 #include <thread>
 
 #include "kinecal/input_error.h"
+#include "kinecal/text.h"
 
 namespace kinecal::cli {
 
@@ -41,6 +43,20 @@ int RunMappingErrors(const RunFn& run, std::string* error) {
     std::cerr << message << "\n";
   }
   return code;
+}
+
+CLI::Validator FiniteRange(double lo, double hi) {
+  std::ostringstream description;
+  description << "a finite number in [" << lo << ", " << hi << "]";
+  return CLI::Validator(
+      [lo, hi, what = description.str()](std::string& input) -> std::string {
+        double value = 0.0;
+        if (!ParseFiniteDouble(input, &value) || value < lo || value > hi) {
+          return "expected " + what + ", got '" + input + "'";
+        }
+        return {};
+      },
+      description.str());
 }
 
 int JobsFromArg(int jobs) {

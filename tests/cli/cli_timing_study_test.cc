@@ -34,6 +34,13 @@ TEST(CliTimingStudy, BadOptionsExitTwo) {
   EXPECT_EQ(RunCli("timing-study " + scenario + " --clock sundial").exit_code, 2);
   EXPECT_EQ(RunCli("timing-study " + scenario + " --seeds 0").exit_code, 2);
   EXPECT_EQ(RunCli("timing-study " + scenario + " --skews-ms 8,x").exit_code, 2);
+  EXPECT_EQ(RunCli("timing-study " + scenario + " --skews-ms 8,nan").exit_code, 2);
+  EXPECT_EQ(RunCli("timing-study " + scenario + " --drift-ppm nan").exit_code, 2);
+  for (const char* misgiven : {"nan", "inf", "1e9", "-500", "8ms"}) {
+    const RunResult r = RunCli("timing-study " + scenario + " --misgiven-ms " + misgiven);
+    EXPECT_EQ(r.exit_code, 2) << misgiven << ": " << r.output;
+    EXPECT_NE(r.output.find("--misgiven-ms"), std::string::npos) << r.output;
+  }
   const RunResult missing = RunCli("timing-study " + SourcePath("scenarios/none.yaml"));
   EXPECT_EQ(missing.exit_code, 2) << missing.output;
 }
