@@ -87,7 +87,10 @@ RunFn AddInitCommand(CLI::App& app) {
     WriteFileAtomic(args->out, cell.yaml);
     std::cout << "wrote " << args->out << ": home at (" << cell.T_W_E1_home.translation().x()
               << ", " << cell.T_W_E1_home.translation().y() << ", "
-              << cell.T_W_E1_home.translation().z() << ") m; run it with: kinecal run "
+              << cell.T_W_E1_home.translation().z() << ") m; " << cell.survey.valid << " of "
+              << cell.survey.draws << " targets drawn around it reachable";
+    if (cell.range_scale < 1.0) std::cout << " (the operator's ranges scaled by " << cell.range_scale << ")";
+    std::cout << "; run it with: kinecal run "
               << args->out << " --out DIR\n";
     return int{kExitOk};
   };

@@ -3,13 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include <Eigen/Geometry>
 
 #include "kinecal/input_error.h"
 #include "kinecal/robot_model.h"
 #include "kinecal/sim/home.h"
+#include "kinecal/sim/random.h"
 #include "kinecal/sim/scenario.h"
+#include "kinecal/sim/simulate.h"
 
 namespace kinecal::sim {
 namespace {
@@ -23,6 +26,11 @@ constexpr int kRolls[] = {0, 1, 3, 2};
 constexpr double kMinBaseDistanceM = 0.2;
 // The operator's ranges around home (those of the shipped scenarios).
 constexpr double kMaxRotationDeg = 35, kMinRotationDeg = 10, kMaxTranslationM = 0.12;
+// The operator's ranges tried at each home, as fractions of those, largest first.
+constexpr double kRangeScales[] = {1.0, 0.75, 0.5};
+// Targets drawn around home to size the ranges, and the share of them that must be reachable.
+constexpr int kSurveyDraws = 100;
+constexpr double kMinReachableShare = 0.6;
 // The evaluation session's size relative to the calibration's (the paper: 21 of 37).
 constexpr int kEvaluationOf37 = 21, kMinEvaluationPoses = 4;
 // operator.joint_limit_margin_deg's default, and the home search's extra margin beyond it as
@@ -52,7 +60,8 @@ std::string PoseYaml(const Pose& T, bool mm) {
 // The text of the scenario; without `q` the robots get no q_seed_deg (the probe that reads the
 // coupler's halves).
 std::string ScenarioText(const CellPlacement& p, const Pose& T_E1_E2, const Pose& home,
-                         const std::array<Eigen::VectorXd, 2>* q, double height_m) {
+                         const std::array<Eigen::VectorXd, 2>* q, double height_m,
+                         double range_scale = 1.0, const TargetSurvey* survey = nullptr) {
   const int evaluation = std::max(kMinEvaluationPoses, (p.poses * kEvaluationOf37 + 36) / 37);
   std::string y;
   y += "# A scenario for this cell, written by `kinecal init`: run it with\n"
@@ -82,9 +91,19 @@ std::string ScenarioText(const CellPlacement& p, const Pose& T_E1_E2, const Pose
   y += "  evaluation: " + std::to_string(evaluation) + "\n";
   y += "  # Targets: rotations of min..max degrees about random axes and offsets up to\n"
        "  # max_translation_m per axis from home; unreachable ones are redrawn.\n";
-  y += "  max_rotation_deg: " + Num(kMaxRotationDeg) + "\n";
-  y += "  min_rotation_deg: " + Num(kMinRotationDeg) + "\n";
-  y += "  max_translation_m: " + Num(kMaxTranslationM) + "\n";
+  if (survey) {
+    y += "  # Of " + std::to_string(survey->draws) + " targets drawn with these ranges, " +
+         std::to_string(survey->valid) + " are reachable from home (both arms, within the\n"
+         "  # limits, not singular, no collision)" +
+         (range_scale < 1.0 ? "; the usual ranges (" + Num(kMaxRotationDeg) + " deg, " +
+                                  Num(kMaxTranslationM) + " m) are scaled by " + Num(range_scale) +
+                                  " here"
+                            : std::string()) +
+         ".\n";
+  }
+  y += "  max_rotation_deg: " + Num(kMaxRotationDeg * range_scale) + "\n";
+  y += "  min_rotation_deg: " + Num(kMinRotationDeg * range_scale) + "\n";
+  y += "  max_translation_m: " + Num(kMaxTranslationM * range_scale) + "\n";
   y += "  # dwell_s (default 1.5 s) stays longer than the pipeline's stationary.min_dwell_s\n"
        "  # (default 1 s): the pipeline's defaults need no section of their own here.\n";
   return y;
@@ -129,6 +148,22 @@ CellInit InitScenario(const CellPlacement& p) {
   const double coupler_z = out.T_E1_E2.translation().z();
   HomeSearchOptions options;
   options.limit_margin_rad = kTargetMarginRad + kHomeExtraMarginRad;
+  // The best home and ranges so far (the most reachable targets), in case none reaches the share.
+  struct Candidate {
+    Pose home;
+    std::array<Eigen::VectorXd, 2> q;
+    double height_m = 0.0, range_scale = 1.0;
+    TargetSurvey survey;
+  };
+  std::optional<Candidate> best;
+  auto finish = [&](const Candidate& c) {
+    out.T_W_E1_home = c.home;
+    out.q_home = c.q;
+    out.range_scale = c.range_scale;
+    out.survey = c.survey;
+    out.yaml = ScenarioText(p, out.T_E1_E2, c.home, &c.q, c.height_m, c.range_scale, &c.survey);
+    return out;
+  };
   std::string why;
   for (const double h : kHomeHeightsM) {
     for (const int roll : kRolls) {
@@ -146,16 +181,38 @@ CellInit InitScenario(const CellPlacement& p) {
         if (!ok && why.empty()) why = "robot " + std::to_string(i + 1) + ": " + found.message;
       }
       if (!ok) continue;
-      out.T_W_E1_home = home;
-      out.q_home = q;
-      out.yaml = ScenarioText(p, out.T_E1_E2, home, &q, h);
-      return out;
+      // The cell as the simulation builds it: no collision at home, and the operator's ranges
+      // sized by how many of the targets drawn in them are reachable.
+      const Scenario s = ParseScenario(ScenarioText(resolved, out.T_E1_E2, home, &q, h),
+                                       "kinecal init", ".");
+      const Cell cell = BuildCell(s);
+      const CollisionReport contact = cell.sim->Collisions(cell.home.q1, cell.home.q2);
+      if (contact.contacts > 0) {
+        if (why.empty()) why = "collision at home (" + contact.first_pair + ")";
+        continue;
+      }
+      for (const double scale : kRangeScales) {
+        OperatorSpec op = s.op;
+        op.max_rotation_rad *= scale;
+        op.min_rotation_rad *= scale;
+        op.max_translation_m *= scale;
+        Rng rng(s.seed, "init/targets");
+        Candidate c{home, q, h, scale,
+                    SurveyTargets(MakePlanningCell(cell, s), op, cell.home, rng, kSurveyDraws)};
+        if (c.survey.fraction() >= kMinReachableShare) return finish(c);
+        if (!best || c.survey.valid > best->survey.valid) best = c;
+      }
     }
+  }
+  if (best && best->survey.valid > 0) return finish(*best);
+  if (best) {
+    why = "no target drawn around any reachable home is reachable from it (mostly: " +
+          best->survey.commonest_failure + ")";
   }
   throw InputError("--base2", 0, "",
                    "no coupled pose between the bases is reachable by both arms (tried flange 1 "
-                   "0.2-0.8 m above the bases, pointing at robot 2, in four rolls; at 0.5 m " +
-                       why + "); bring the bases closer or change their heights");
+                   "0.2-0.8 m above the bases, pointing at robot 2, in four rolls; " + why +
+                       "); bring the bases closer or change their heights");
 }
 
 }  // namespace kinecal::sim

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "kinecal/next_pose.h"
 
@@ -134,6 +135,30 @@ bool SolvePair(const PlanningCell& cell, const Pose& T_W_E1, const Eigen::Vector
   *q1 = r1.q;
   *q2 = r2.q;
   return true;
+}
+
+TargetSurvey SurveyTargets(const PlanningCell& cell, const OperatorSpec& op,
+                           const PlannedTarget& home, Rng& rng, int draws) {
+  TargetSurvey survey;
+  std::map<std::string, int> failures;
+  for (int n = 0; n < draws; ++n) {
+    PlannedTarget to;
+    const std::string why = CheckMove(cell, op, home, DrawTarget(op, home.T_W_E1, rng), &to);
+    ++survey.draws;
+    if (why.empty()) {
+      ++survey.valid;
+    } else {
+      ++failures[why.rfind("collision", 0) == 0 ? std::string("collision") : why];
+    }
+  }
+  int most = 0;
+  for (const auto& [kind, count] : failures) {
+    if (count > most) {
+      most = count;
+      survey.commonest_failure = kind;
+    }
+  }
+  return survey;
 }
 
 PlanResult PlanSession(const PlanningCell& cell, const OperatorSpec& op, const SessionSpec& session,

@@ -4,7 +4,9 @@
 
 #include "kinecal/input_error.h"
 #include "kinecal/robot_model.h"
+#include "kinecal/sim/random.h"
 #include "kinecal/sim/scenario.h"
+#include "kinecal/sim/simulate.h"
 #include "sim_testing.h"
 
 namespace kinecal::sim {
@@ -48,7 +50,43 @@ TEST(CellInit, WritesALoadableScenarioWhoseHomeBothArmsReach) {
       const Pose T_W_E = i == 0 ? s.op.T_W_E1_home : s.op.T_W_E1_home * s.coupler.T_E1_E2;
       EXPECT_TRUE(PoseNear(s.robots[i].T_W_M * model.Fk(s.robots[i].q_seed), T_W_E, 1e-5, 1e-5));
     }
+    // The ranges written are those surveyed, and the survey holds for the file as loaded: the
+    // same draws from the same stream are reachable in the cell the simulation builds from it.
+    EXPECT_EQ(cell.survey.draws, 100);
+    EXPECT_GE(cell.survey.fraction(), 0.6) << cell.survey.commonest_failure;
+    EXPECT_NEAR(s.op.max_translation_m, 0.12 * cell.range_scale, 1e-12);
+    EXPECT_NEAR(s.op.max_rotation_rad, 35 * M_PI / 180 * cell.range_scale, 1e-12);
+    EXPECT_NE(cell.yaml.find(std::to_string(cell.survey.valid) + " are reachable from home"),
+              std::string::npos);
+    const Cell built = BuildCell(s);
+    EXPECT_EQ(built.sim->Collisions(built.home.q1, built.home.q2).contacts, 0);
+    Rng rng(s.seed, "init/targets");
+    EXPECT_EQ(SurveyTargets(MakePlanningCell(built, s), s.op, built.home, rng, 100).valid,
+              cell.survey.valid);
   }
+}
+
+// Two UR-10s 0.7 m apart: the usual ranges reach out of the joined workspace at every home, so
+// init shrinks them until most targets are reachable, and says so in the file.
+TEST(CellInit, RangesShrinkWhereTheUsualOnesLeaveTheWorkspace) {
+  const CellInit cell = InitScenario(Placement(Base(0.7, 0, 180)));
+  EXPECT_LT(cell.range_scale, 1.0);
+  EXPECT_GE(cell.survey.fraction(), 0.6);
+  EXPECT_NE(cell.yaml.find("are scaled by"), std::string::npos);
+  const Scenario s = ParseScenario(cell.yaml, "init.yaml", ".");
+  EXPECT_NEAR(s.op.max_translation_m, 0.12 * cell.range_scale, 1e-12);
+  const Cell built = BuildCell(s);
+  // The usual ranges at the home chosen leave most targets out of reach.
+  OperatorSpec usual = s.op;
+  usual.max_rotation_rad = 35 * M_PI / 180;
+  usual.min_rotation_rad = 10 * M_PI / 180;
+  usual.max_translation_m = 0.12;
+  Rng rng(s.seed, "init/targets");
+  const TargetSurvey at_usual =
+      SurveyTargets(MakePlanningCell(built, s), usual, built.home, rng, 100);
+  EXPECT_LT(at_usual.fraction(), 0.6);
+  EXPECT_LT(at_usual.valid, cell.survey.valid);
+  EXPECT_FALSE(at_usual.commonest_failure.empty());
 }
 
 TEST(CellInit, NoReachableCoupledPoseSaysWhy) {

@@ -96,6 +96,26 @@ TEST(PlanSession, TargetsAreReachableWithinLimitsCollisionFreeAndSpread) {
   EXPECT_GT(sv[2] / sv[0], 0.3) << "rotation axes not spread: " << sv.transpose();
 }
 
+// The survey counts the draws PlanSession would accept from home: the paper cell's ranges are
+// mostly reachable, ranges far beyond the arms' reach are not, and the failures are named.
+TEST(SurveyTargets, CountsTheDrawsThatPassThePlanningChecks) {
+  const Scenario s = testing::ShortScenario("paper_ur10_pair", 37, 21);
+  const Cell cell = BuildCell(s);
+  Rng rng(s.seed, "survey");
+  const TargetSurvey paper = SurveyTargets(MakePlanningCell(cell, s), s.op, cell.home, rng, 60);
+  EXPECT_EQ(paper.draws, 60);
+  EXPECT_GE(paper.fraction(), 0.5) << paper.commonest_failure;
+  OperatorSpec wide = s.op;
+  wide.max_translation_m = 2.0;
+  Rng rng_wide(s.seed, "survey");
+  const TargetSurvey far = SurveyTargets(MakePlanningCell(cell, s), wide, cell.home, rng_wide, 60);
+  EXPECT_LT(far.fraction(), 0.2);
+  EXPECT_FALSE(far.commonest_failure.empty());
+  // The same stream gives the same count.
+  Rng again(s.seed, "survey");
+  EXPECT_EQ(SurveyTargets(MakePlanningCell(cell, s), s.op, cell.home, again, 60).valid, paper.valid);
+}
+
 TEST(PlanSession, SingleAxisScriptIsDegenerate) {
   const Scenario s = testing::ShortScenario("degenerate_planar", 8, 4);
   const Cell cell = BuildCell(s);

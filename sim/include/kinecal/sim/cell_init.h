@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "kinecal/se3.h"
+#include "kinecal/sim/operator.h"
 
 namespace kinecal::sim {
 
@@ -33,12 +34,20 @@ struct CellInit {
   Pose T_W_E1_home;
   Pose T_E1_E2;
   std::array<Eigen::VectorXd, 2> q_home;
+  /// The operator's ranges written, as a fraction of the shipped scenarios' (35 deg, 0.12 m), and
+  /// how the targets drawn with them around home fared (SurveyTargets).
+  double range_scale = 1.0;
+  TargetSurvey survey;
 };
 
 /// The operator's home: flange 1 between the bases, at a reachable height (tried from 0.5 m above
 /// the bases' mean height, then lower and higher), its z axis pointing horizontally at robot 2's
 /// base, rolled about that axis in quarter turns until both arms reach it (robot 2 through the
-/// coupler) within their limits and away from singularities. Throws InputError("--base2", ...)
+/// coupler) within their limits, away from singularities and without collisions between the
+/// arms, the coupler and the floor. At each such home, targets are drawn as the operator would
+/// (SurveyTargets) with the shipped scenarios' ranges, then 3/4 and 1/2 of them, and the first
+/// ranges of which at least 60 % of the targets are reachable are written (failing that, the home
+/// and ranges with the most reachable targets). Throws InputError("--base2", ...)
 /// when no such pose exists, saying why for each arm (out of reach, joint limits, singular), and
 /// InputError naming the file for an unreadable URDF or coupler.
 CellInit InitScenario(const CellPlacement& placement);

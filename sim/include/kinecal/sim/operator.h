@@ -98,6 +98,18 @@ struct PoseAdvisor {
 bool SolvePair(const PlanningCell& cell, const Pose& T_W_E1, const Eigen::VectorXd& seed1,
                const Eigen::VectorXd& seed2, Eigen::VectorXd* q1, Eigen::VectorXd* q2);
 
+/// How the targets a session would draw around home fare: `draws` of them, each checked as a
+/// move from home with the checks PlanSession applies (reach along the path, joint limits with
+/// margin, singular configurations, collisions). `kinecal init` sizes the operator's ranges by it.
+struct TargetSurvey {
+  int draws = 0;
+  int valid = 0;
+  std::string commonest_failure;  ///< "unreachable", "joint limits", "collision", ... ("" if none)
+  double fraction() const { return draws > 0 ? static_cast<double>(valid) / draws : 0.0; }
+};
+TargetSurvey SurveyTargets(const PlanningCell& cell, const OperatorSpec& op,
+                           const PlannedTarget& home, Rng& rng, int draws);
+
 /// Checks (IK along the path from `from` with joint continuity, joint limits with margin, no
 /// singular configuration, no collisions at the target) and plans a session's targets: the
 /// explicit ones from the scenario, or generated from `rng` around the home pose. Generated
