@@ -27,6 +27,7 @@ kinecal_library(sim
     src/gravity_controller.cc
     src/operator.cc
     src/sampling.cc
+    src/clock_truth.cc
     src/random.cc
     src/simulate.cc
     src/outputs.cc

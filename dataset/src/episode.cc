@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "kinecal/input_error.h"
+#include "kinecal/sim/clock_truth.h"
 #include "kinecal/sim/experiment.h"
 
 #ifdef KINECAL_DATASET_HAVE_RENDER
@@ -287,6 +289,26 @@ SampleTruth LabelPackets(const std::vector<sim::Packet>& packets,
   return truth;
 }
 
+ClockLabels LabelClocks(const sim::SessionResult& session, const SessionTiming& timing) {
+  ClockLabels c;
+  c.timing = timing;
+  const std::vector<sim::Packet>& p1 = session.packets[0];
+  const std::vector<sim::Packet>& p2 = session.packets[1];
+  if (p1.size() < 2 || p2.size() < 2) {  // no line through the stamps (not a simulated session)
+    const double nan = std::nan("");
+    c.truth = c.controller_truth = ClockMapping{nan, nan, nan};
+    return c;
+  }
+  const double t_ref = timing.mode == TimingMode::kEstimate && timing.estimate.ok()
+                           ? timing.applied.reference_time_s
+                           : 0.5 * (p1.front().arrival_s + p1.back().arrival_s);
+  c.truth = sim::TrueClockMapping(p1, p2, sim::StampClock::kArrival, t_ref);
+  c.controller_truth =
+      sim::TrueClockMapping(p1, p2, sim::StampClock::kController,
+                            0.5 * (p1.front().controller_time_s + p1.back().controller_time_s));
+  return c;
+}
+
 Episode RunEpisode(const sim::Scenario& scenario, const DatasetSpec& spec, std::uint64_t index,
                    bool with_images, RendererPool* renderers) {
   if (with_images && !ImagesSupported()) {
@@ -333,9 +355,10 @@ Episode RunEpisode(const sim::Scenario& scenario, const DatasetSpec& spec, std::
     for (int r = 0; r < 2; ++r) {
       out.truth[r] = LabelPackets(results[s]->packets[r], results[s]->stationary);
     }
-    out.pipeline = ExtractPoses(sim::SessionLog(*results[s], 0), sim::SessionLog(*results[s], 1),
-                                r1, r2, config)
-                       .labels;
+    SessionPoses poses = ExtractPoses(sim::SessionLog(*results[s], 0),
+                                      sim::SessionLog(*results[s], 1), r1, r2, config);
+    out.pipeline = std::move(poses.labels);
+    out.clock = LabelClocks(*results[s], poses.timing);
     out.pipeline_timeline = config.merge.timeline == MergeTimeline::kRobot1 ? "robot1" : "robot2";
   }
 #ifdef KINECAL_DATASET_HAVE_RENDER

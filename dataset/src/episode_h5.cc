@@ -156,6 +156,38 @@ void WriteImages(hid_t session, const SessionImages& images, const ImageSpec& sp
   WriteLabels(g.get(), images, spec);
 }
 
+void DoubleAttribute(hid_t obj, const std::string& name, double value) {
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose, "scalar dataspace");
+  Handle attr(H5Acreate2(obj, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+              H5Aclose, "creating attribute " + name);
+  Check(H5Awrite(attr.get(), H5T_NATIVE_DOUBLE, &value), "writing attribute " + name);
+}
+
+// clock/: robot 2's clock against robot 1's, true and as the pipeline took it (docs/dataset.md).
+void WriteClock(hid_t session, const ClockLabels& c) {
+  Handle g(base::h5::CreateGroup(session, "clock"), H5Gclose, "creating clock");
+  base::h5::WriteAttribute(g.get(), "timing", TimingModeName(c.timing.mode));
+  DoubleAttribute(g.get(), "reference_time_s", c.truth.reference_time_s);
+  DoubleAttribute(g.get(), "true_offset_s", c.truth.offset_s);
+  DoubleAttribute(g.get(), "true_drift", c.truth.drift);
+  DoubleAttribute(g.get(), "controller_reference_time_s", c.controller_truth.reference_time_s);
+  DoubleAttribute(g.get(), "true_controller_offset_s", c.controller_truth.offset_s);
+  DoubleAttribute(g.get(), "true_controller_drift", c.controller_truth.drift);
+  if (c.timing.mode == TimingMode::kNone) return;
+  // The mapping applied to robot 2's stamps, at the truth's reference time.
+  const double t_ref = c.truth.reference_time_s;
+  DoubleAttribute(g.get(), "applied_offset_s", c.timing.applied.ToRobot2(t_ref) - t_ref);
+  DoubleAttribute(g.get(), "applied_drift", c.timing.applied.drift);
+  if (c.timing.mode != TimingMode::kEstimate) return;
+  const TimeAlignmentResult& e = c.timing.estimate;
+  base::h5::WriteAttribute(g.get(), "estimate_status", StatusName(e.status));
+  base::h5::WriteAttribute(g.get(), "estimate_message", e.message);
+  if (!e.ok()) return;
+  DoubleAttribute(g.get(), "estimated_offset_std_s", e.offset_std_s);
+  DoubleAttribute(g.get(), "estimated_drift_std", e.drift_std);
+  WriteIntAttribute(g.get(), "drift_estimated", e.drift_estimated ? 1 : 0);
+}
+
 void WriteSession(hid_t episode, int s, const sim::SessionResult& result,
                   const EpisodeSession& labels, const Episode& ep) {
   Handle g(base::h5::CreateGroup(episode, kSessionNames[s]), H5Gclose,
@@ -175,6 +207,7 @@ void WriteSession(hid_t episode, int s, const sim::SessionResult& result,
     const int dof = result.packets[r].empty() ? 6 : static_cast<int>(result.packets[r][0].q.size());
     WriteRobot(g.get(), r == 0 ? "robot1" : "robot2", result.packets[r], labels.truth[r], dof);
   }
+  WriteClock(g.get(), labels.clock);
   Handle p(base::h5::CreateGroup(g.get(), "pipeline"), H5Gclose, "creating pipeline");
   base::h5::WriteAttribute(p.get(), "timeline", labels.pipeline_timeline);
   Doubles(p.get(), "time_s", labels.pipeline.t);

@@ -13,8 +13,9 @@
 namespace kinecal::dataset {
 
 /// Version of the layout written (root attribute layout_version); bumped whenever the layout
-/// changes (docs/dataset.md lists what each version added). 2: the cameras' models.
-constexpr int kLayoutVersion = 2;
+/// changes (docs/dataset.md lists what each version added). 2: the cameras' models. 3: each
+/// session's clock/ labels.
+constexpr int kLayoutVersion = 3;
 
 /// Writes `episode` as group `name` of `parent` (attributes, parameters/, truth/, calibration/,
 /// evaluation/). Throws std::runtime_error when HDF5 fails.

@@ -12,6 +12,7 @@ workers (forked processes) each get their own HDF5 handle::
     r1 = e["calibration"]["robot1"]
     x, y = r1["q_rad"], r1["label_stationary"]    # (N,6) float64, (N,) uint8
     e["drawn"]                                    # the drawn parameters, key -> value
+    e["calibration"]["clock"]["true_offset_s"]    # robot 2's clock against robot 1's (layout 3)
 
 :class:`Pictures` is the same for the pictures of a dataset made with ``--images``: one sample
 per picture and camera, a dict of numpy arrays (colour, and with ``dataset.images.labels`` the
@@ -39,7 +40,7 @@ import zlib
 
 import numpy as np
 
-LAYOUT_VERSIONS = (1, 2)
+LAYOUT_VERSIONS = (1, 2, 3)
 SESSIONS = ("calibration", "evaluation")
 
 

@@ -7,6 +7,7 @@
 #include "kinecal/base/parallel.h"
 #include "kinecal/base/seed.h"
 #include "kinecal/log_merge.h"
+#include "kinecal/sim/clock_truth.h"
 #include "kinecal/sim/simulate.h"
 #include "kinecal/time_alignment.h"
 
@@ -26,22 +27,6 @@ JointLog LogOf(const sim::SessionResult& session, int robot, StudyClock clock) {
     log.q.push_back(p.q.head<kLogJoints>());
   }
   return log;
-}
-
-// The least-squares line logged = a + b * (true sample time) of one robot's packets.
-void FitClock(const std::vector<sim::Packet>& packets, StudyClock clock, double* a, double* b) {
-  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (const sim::Packet& p : packets) {
-    const double x = p.sample_time_s;
-    const double y = clock == StudyClock::kArrival ? p.arrival_s : p.controller_time_s;
-    n += 1;
-    sx += x;
-    sy += y;
-    sxx += x * x;
-    sxy += x * y;
-  }
-  *b = (n * sxy - sx * sy) / (n * sxx - sx * sx);
-  *a = (sy - *b * sx) / n;
 }
 
 double ClosureRms(const JointLog& log1, const JointLog& log2, const ClockMapping& mapping,
@@ -87,14 +72,11 @@ TimingRun RunOne(const sim::Scenario& base, const TimingStudyOptions& o, std::si
   const sim::CellModels cell = sim::DescribeCell(s);
   const TimeAlignmentResult e =
       EstimateTimeAlignment(log1, log2, cell.nominal[0], cell.nominal[1]);
-  double a1, b1, a2, b2;
-  FitClock(r.calibration.packets[0], o.clock, &a1, &b1);
-  FitClock(r.calibration.packets[1], o.clock, &a2, &b2);
   const double t_ref = e.ok() ? e.mapping.reference_time_s : 0.5 * (log1.t.front() + log1.t.back());
-  ClockMapping truth;
-  truth.reference_time_s = t_ref;
-  truth.offset_s = a2 + b2 * (t_ref - a1) / b1 - t_ref;
-  truth.drift = b2 / b1 - 1.0;
+  const ClockMapping truth = sim::TrueClockMapping(
+      r.calibration.packets[0], r.calibration.packets[1],
+      o.clock == StudyClock::kArrival ? sim::StampClock::kArrival : sim::StampClock::kController,
+      t_ref);
   run.true_offset_ms = truth.offset_s / kMs;
   run.true_drift_ppm = truth.drift / kPpm;
   if (!e.ok()) {

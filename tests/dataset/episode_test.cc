@@ -7,6 +7,8 @@
 #include <cmath>
 #include <set>
 
+#include "kinecal/base/overrides.h"
+#include "kinecal/sim/experiment.h"
 #include "kinecal_testing.h"
 
 namespace kinecal::dataset {
@@ -55,6 +57,44 @@ TEST(LogAtPictures, TakesTheLastPacketArrivedByThePicturesTime) {
   EXPECT_TRUE(std::isnan(images.q_rad[0][0])) << "nothing logged yet";
   EXPECT_EQ(images.q_rad[0][6], 1.0);
   EXPECT_EQ(images.q_rad[1][18], 15.0);
+}
+
+// The clock labels: the truth from the stamps' lines at the estimate's reference time (or the
+// middle of robot 1's log), and the pipeline's timing stage as it came.
+TEST(LabelClocks, TruthAtTheEstimatesReferenceOrTheMiddleOfRobot1sLog) {
+  sim::SessionResult session;
+  for (int i = 0; i < 1000; ++i) {
+    for (int r = 0; r < 2; ++r) {
+      sim::Packet p;
+      p.sample_time_s = 0.008 * i;
+      p.arrival_s = p.sample_time_s + (r == 0 ? 0.005 : 0.0123);  // robot 2 7.3 ms later
+      // Controller clocks: robot 2 starts 40 ms ahead and runs 100 ppm fast against robot 1.
+      p.controller_time_s = r == 0 ? p.sample_time_s : 1.0001 * p.sample_time_s + 0.04;
+      session.packets[r].push_back(p);
+    }
+  }
+  SessionTiming none;
+  const ClockLabels c = LabelClocks(session, none);
+  EXPECT_NEAR(c.truth.reference_time_s, 0.5 * (0.005 + 0.008 * 999 + 0.005), 1e-12);
+  EXPECT_NEAR(c.truth.offset_s, 0.0073, 1e-12);
+  EXPECT_NEAR(c.truth.drift, 0.0, 1e-12);
+  EXPECT_NEAR(c.controller_truth.reference_time_s, 0.5 * 0.008 * 999, 1e-12);
+  EXPECT_NEAR(c.controller_truth.offset_s, 0.04 + 1e-4 * 0.5 * 0.008 * 999, 1e-12);
+  EXPECT_NEAR(c.controller_truth.drift, 1e-4, 1e-12);
+  EXPECT_EQ(c.timing.mode, TimingMode::kNone);
+
+  SessionTiming estimated;
+  estimated.mode = TimingMode::kEstimate;
+  estimated.estimate.status = TimeAlignmentStatus::kOk;
+  estimated.applied = {0.0071, 0.0, 2.5};
+  estimated.estimate.mapping = estimated.applied;
+  const ClockLabels e = LabelClocks(session, estimated);
+  EXPECT_EQ(e.truth.reference_time_s, 2.5);
+  EXPECT_NEAR(e.truth.offset_s, 0.0073, 1e-12);
+  EXPECT_EQ(e.timing.applied.offset_s, 0.0071);
+  // A degenerate estimate has no reference time of its own.
+  estimated.estimate.status = TimeAlignmentStatus::kDegenerate;
+  EXPECT_EQ(LabelClocks(session, estimated).truth.reference_time_s, c.truth.reference_time_s);
 }
 
 class EpisodeTest : public ::testing::Test {
@@ -275,6 +315,63 @@ TEST(RunEpisode, LabelsBesideEveryPicture) {
   }
   EXPECT_GT(visible, 50);
   EXPECT_GT(occluded, 0) << "some joints hide behind the arms in these views";
+}
+
+// Robot 2's true clock against robot 1's follows the drawn latencies and clock offsets.
+TEST_F(EpisodeTest, ClockLabelsFollowTheDrawnLatenciesAndClocks) {
+  const Episode& ep = *episode_;
+  ASSERT_EQ(ep.sim.status, sim::SimStatus::kOk) << ep.sim.message;
+  const sim::SamplingSpec& a = ep.sim.scenario.robots[0].sampling;
+  const sim::SamplingSpec& b = ep.sim.scenario.robots[1].sampling;
+  ASSERT_NE(a.latency_s, b.latency_s) << "drawn";
+  for (int s = 0; s < 2; ++s) {
+    const ClockLabels& c = ep.sessions[s].clock;
+    EXPECT_EQ(c.timing.mode, TimingMode::kNone) << "the scenario's pipeline has no timing";
+    // Arrival stamps: the latencies' difference, up to their jitter averaged over the session.
+    EXPECT_NEAR(c.truth.offset_s, b.latency_s - a.latency_s, 3e-4) << "session " << s;
+    EXPECT_NEAR(c.truth.drift, 0.0, 1e-4);
+    // Controller clocks (1 + drift) t + offset: exact.
+    const double t = (c.controller_truth.reference_time_s - a.clock_offset_s) /
+                     (1 + 1e-6 * a.clock_drift_ppm);
+    EXPECT_NEAR(c.controller_truth.offset_s,
+                (1 + 1e-6 * b.clock_drift_ppm) * t + b.clock_offset_s -
+                    c.controller_truth.reference_time_s,
+                1e-9);
+    EXPECT_NEAR(c.controller_truth.drift,
+                (1 + 1e-6 * b.clock_drift_ppm) / (1 + 1e-6 * a.clock_drift_ppm) - 1, 1e-10);
+  }
+}
+
+// With pipeline.timing: estimate the labels carry the pipeline's estimate of each session: what
+// ExtractPoses finds on the session's logs, at the truth's reference time. (How close it comes
+// is not asserted here: on this scenario's 13 s sessions with jittered arrival stamps the
+// estimate is off by ~2.6 ms, median of `kinecal timing-study scenarios/dataset_ur10_pair.yaml
+// --clock arrival --seeds 6 --skews-ms 4`; docs/continuous.md.)
+TEST(RunEpisode, ClockLabelsCarryThePipelinesEstimate) {
+  const sim::Scenario base = sim::LoadScenario(testing::SourcePath("scenarios/dataset_ur10_pair.yaml"));
+  const sim::Scenario s = sim::ParseScenarioAt(
+      base::ApplyOverrides(base.text, {{"pipeline.timing", "estimate"}}), base.source);
+  const DatasetSpec spec = ParseDatasetSpec(s);
+  const Episode ep = RunEpisode(s, spec, 0, false);
+  ASSERT_EQ(ep.sim.status, sim::SimStatus::kOk) << ep.sim.message;
+  const sim::SessionResult* results[2] = {&ep.sim.calibration, &ep.sim.evaluation};
+  const RobotModel r1 = RobotModel::FromUrdfFile(ep.sim.scenario.robots[0].urdf_path);
+  const RobotModel r2 = RobotModel::FromUrdfFile(ep.sim.scenario.robots[1].urdf_path);
+  for (int k = 0; k < 2; ++k) {
+    const ClockLabels& c = ep.sessions[k].clock;
+    ASSERT_EQ(c.timing.mode, TimingMode::kEstimate);
+    ASSERT_TRUE(c.timing.estimate.ok()) << c.timing.estimate.message;
+    const SessionTiming again = ExtractPoses(sim::SessionLog(*results[k], 0),
+                                             sim::SessionLog(*results[k], 1), r1, r2,
+                                             ep.sim.scenario.pipeline)
+                                    .timing;
+    EXPECT_EQ(c.timing.applied.offset_s, again.applied.offset_s) << "session " << k;
+    EXPECT_EQ(c.timing.estimate.offset_std_s, again.estimate.offset_std_s);
+    EXPECT_EQ(c.truth.reference_time_s, c.timing.applied.reference_time_s);
+    EXPECT_GT(c.timing.estimate.offset_std_s, 0.0);
+    // An estimate of the arrival stamps' offset (the drawn latencies differ by up to 10 ms).
+    EXPECT_LT(std::abs(c.timing.applied.offset_s - c.truth.offset_s), 0.01) << "session " << k;
+  }
 }
 
 TEST(RunEpisode, TheSameIndexGivesTheSameEpisode) {

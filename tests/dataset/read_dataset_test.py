@@ -70,6 +70,22 @@ def check_robot(name, g, intervals, noise_bound):
     return stationary
 
 
+def check_clock(name, c, params):
+    """clock/: robot 2's true clock against robot 1's, from the drawn latencies and clock offsets
+    (the drifts are the scenario's: 20 and -15 ppm)."""
+    check(c["timing"] == "none" and "applied_offset_s" not in c, name + ": clock timing none")
+    latency = [params["robots.%d.sampling.latency_s" % r] for r in (0, 1)]
+    check(abs(c["true_offset_s"] - (latency[1] - latency[0])) < 3e-4 and abs(c["true_drift"]) < 1e-4,
+          name + ": clock true_offset_s %.6f is the latency difference" % c["true_offset_s"])
+    o1, o2 = (params["robots.%d.sampling.clock_offset_s" % r] for r in (0, 1))
+    r1, r2 = 1 + 20e-6, 1 - 15e-6
+    t_ref = c["controller_reference_time_s"]
+    expected = r2 * (t_ref - o1) / r1 + o2 - t_ref
+    check(abs(c["true_controller_offset_s"] - expected) < 1e-9
+          and abs(c["true_controller_drift"] - (r2 / r1 - 1)) < 1e-10,
+          name + ": clock true_controller_offset_s from the drawn clock offsets")
+
+
 def check_episode(name, e, images):
     check(e.attrs["status"] == "ok", name + ": status ok (" + e.attrs["message"] + ")")
     params = json.loads(e.attrs["parameters"])
@@ -96,6 +112,7 @@ def check_episode(name, e, images):
         bound = 8 * noise + 1e-5
         truth1 = check_robot(name + "/" + s + "/robot1", g["robot1"], intervals, bound)
         check_robot(name + "/" + s + "/robot2", g["robot2"], intervals, bound)
+        check_clock(name + "/" + s, g["clock"].attrs, params)
         p = g["pipeline"]
         check(p.attrs["timeline"] == "robot1", name + ": pipeline on robot 1's timeline")
         index = p["sample_index"][()]
@@ -170,7 +187,7 @@ def main():
         check(f.attrs["scenario"] == text, "root: scenario text")
         check(int(f.attrs["seed"]) == int(re.search(r"^seed: (\d+)", text, re.M).group(1)), "root: seed")
         check(int(f.attrs["episodes"]) == EPISODES, "root: episodes")
-        check(int(f.attrs["layout_version"]) == 2, "root: layout_version")
+        check(int(f.attrs["layout_version"]) == 3, "root: layout_version")
         check(re.match(r"\d+\.\d+\.\d+", f.attrs["kinecal_version"]) is not None, "root: kinecal_version")
         regenerate = f.attrs["regenerate"]
         check("--episode K" in regenerate, "root: regenerate command: " + regenerate)

@@ -32,7 +32,7 @@ def data(tmp_path_factory):
 
 def test_episodes_are_dicts_of_the_files_arrays(data):
     ds = Dataset(data)
-    assert len(ds) == 2 and ds.episode_count == 2 and ds.layout_version == 2
+    assert len(ds) == 2 and ds.episode_count == 2 and ds.layout_version == 3
     assert ds.seed == 7 and "dataset_ur10_pair" in ds.scenario
     with h5py.File(data, "r") as f:
         for i, e in enumerate(ds):
@@ -45,6 +45,11 @@ def test_episodes_are_dicts_of_the_files_arrays(data):
             assert r1["label_stationary"].dtype == np.uint8
             assert e["calibration"]["targets"] == g["calibration"].attrs["targets"]
             assert e["calibration"]["pipeline"]["timeline"] == "robot1"
+            clock = e["calibration"]["clock"]
+            assert clock["timing"] == "none" and "applied_offset_s" not in clock
+            assert clock["true_offset_s"] == g["calibration/clock"].attrs["true_offset_s"]
+            latency = [e["drawn"]["robots.%d.sampling.latency_s" % r] for r in (0, 1)]
+            assert abs(clock["true_offset_s"] - (latency[1] - latency[0])) < 3e-4
             assert isinstance(e["drawn"], dict) and len(e["drawn"]) > 0
             assert set(e["drawn"]) == set(e["parameters"])  # numbers as arrays, words as attributes
 

@@ -60,8 +60,24 @@ struct SessionImages {
   std::array<std::vector<int>, 2> sample_index;
 };
 
+/// Robot 2's clock against robot 1's in one session (docs/dataset.md, `clock/`): the truth and
+/// what the pipeline's timing stage (pipeline.timing) applied and estimated.
+struct ClockLabels {
+  /// The logs' timestamps (the PC's arrival stamps, what the pipeline reads), at the reference
+  /// time of the pipeline's estimate when it has one, else the middle of robot 1's log
+  /// (sim::TrueClockMapping).
+  ClockMapping truth;
+  /// The controllers' own clocks (`controller_time_s`), at the middle of robot 1's.
+  ClockMapping controller_truth;
+  SessionTiming timing;  ///< the pipeline's timing stage (mode none: nothing applied)
+};
+
+/// The clock labels of a simulated session whose pipeline timing stage gave `timing`.
+ClockLabels LabelClocks(const sim::SessionResult& session, const SessionTiming& timing);
+
 struct EpisodeSession {
   std::array<SampleTruth, 2> truth;  ///< per robot
+  ClockLabels clock;
   SampleLabels pipeline;             ///< the pipeline's labels on its merged timeline
   std::string pipeline_timeline = "robot1";  ///< whose log that timeline is (merge.timeline)
   SessionImages images;
