@@ -6,6 +6,7 @@ kinecal_library(dataset
   SOURCES
     src/ranges.cc
     src/episode.cc
+    src/sensor_noise.cc
     src/episode_h5.cc
     src/dataset.cc
     src/whole_scenario.cc

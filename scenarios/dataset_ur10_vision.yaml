@@ -1,6 +1,7 @@
 # dataset_ur10_pair.yaml with labels for vision beside every picture (docs/dataset.md, "Labels"):
 # depth, per-link segmentation and the keypoints of both arms, from two cameras whose poses and
-# fields of view are drawn per episode. For learning to find the robots' bases in a picture
+# fields of view are drawn per episode, in a cell whose look is drawn per episode too (lighting,
+# shadows, floor and link colours, sensor noise, two distractor objects: "Varied looks"). For learning to find the robots' bases in a picture
 # (markerless camera-to-robot pose estimation) and the base-to-base transform from one image.
 name: dataset_ur10_vision
 seed: 7
@@ -51,8 +52,30 @@ pipeline:
 cameras:
   front: {lookat_m: [0.7, 0, 0.5], distance_m: 2.5, azimuth_deg: 90, elevation_deg: -10}
   oblique: {lookat_m: [0.7, 0, 0.4], distance_m: 2.8, azimuth_deg: 130, elevation_deg: -30}
+# How the cell looks in the pictures (docs/dataset.md, "Varied looks"); never the physics. The
+# distractors stand further from both bases than a UR10 reaches (1.3 m).
+appearance:
+  light: {direction: [0.15, 0.45, -1], diffuse: 0.55, shadows: false}
+  floor: {rgba: [1, 1, 1, 1]}
+  links: {rgba: [0.80, 0.81, 0.82, 1]}
+  sensor: {rgb_noise_sigma: 1.0, depth_noise_sigma_m: 0.001}
+  distractors:
+    - {shape: box, size_m: [0.4, 0.3, 0.5], position_m: [0.7, 1.6, 0.25], rgba: [0.2, 0.4, 0.7, 1]}
+    - {shape: sphere, size_m: [0.12], position_m: [-0.8, -1.2, 0.12], rgba: [0.8, 0.6, 0.1, 1]}
 dataset:
   ranges:
+    # The look varies per episode (domain randomisation of lighting, colours, noise, clutter).
+    appearance.light.direction: {uniform: [[-0.6, -0.6, -1], [0.6, 0.6, -0.5]]}
+    appearance.light.diffuse: {uniform: [0.3, 0.8]}
+    appearance.light.headlight_diffuse: {uniform: [0.25, 0.6]}
+    appearance.light.headlight_ambient: {uniform: [0.15, 0.4]}
+    appearance.light.shadows: {choice: [true, false]}
+    appearance.floor.rgba: {uniform: [[0.6, 0.6, 0.6, 1], [1, 1, 1, 1]]}
+    appearance.links.rgba: {uniform: [[0.5, 0.5, 0.5, 1], [1, 1, 1, 1]]}
+    appearance.sensor.rgb_noise_sigma: {uniform: [0, 3]}
+    appearance.sensor.depth_noise_sigma_m: {uniform: [0, 0.003]}
+    appearance.distractors.0.position_m: {uniform: [[0.2, 1.5, 0.25], [1.2, 1.9, 0.25]]}
+    appearance.distractors.1.rgba: {uniform: [[0, 0, 0, 1], [1, 1, 1, 1]]}
     # The cameras' poses and fields of view vary per episode (domain randomisation of the
     # view), within bounds that keep both arms in the picture.
     cameras.front.lookat_m: {uniform: [[0.6, -0.1, 0.4], [0.8, 0.1, 0.6]]}

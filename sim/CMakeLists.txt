@@ -20,6 +20,7 @@ target_link_libraries(kinecal_sim_mujoco PUBLIC kinecal::core mujoco::mujoco
 kinecal_library(sim
   SOURCES
     src/scenario.cc
+    src/appearance.cc
     src/home.cc
     src/cell_init.cc
     src/scene.cc

@@ -6,7 +6,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "kinecal/dataset/sensor_noise.h"
 #include "kinecal/input_error.h"
+#include "kinecal/sim/appearance.h"
 #include "kinecal/sim/experiment.h"
 
 #ifdef KINECAL_DATASET_HAVE_RENDER
@@ -36,6 +38,7 @@ struct Snapshot {
 struct Pictures {
   std::vector<render::CameraSpec> cameras;
   std::optional<render::CellScene> scene;  // the episode's cell, for the run's renderer
+  sim::SensorNoiseSpec noise;              // the scenario's appearance.sensor
 };
 #endif
 
@@ -111,6 +114,7 @@ Pictures SetUpPictures(const sim::Scenario& scenario, const ImageSpec& spec,
   Pictures p;
   const std::vector<render::CameraSpec> all = render::ScenarioCameras(scenario);
   for (const std::string& name : spec.cameras) p.cameras.push_back(render::FindCamera(all, name));
+  p.noise = sim::ReadAppearance(scenario).sensor;
   const sim::CellModels cell = sim::DescribeCell(scenario);  // no simulator: only its text
   p.scene.emplace(scenario, cell, ImageOptions(spec));
   if (renderers != nullptr) {
@@ -123,20 +127,31 @@ Pictures SetUpPictures(const sim::Scenario& scenario, const ImageSpec& spec,
   return p;
 }
 
-// One picture of camera c with the labels `spec` asks for, appended to `images`.
+// The sensor noise of one picture: its seed and stream (sensor_noise.h).
+struct PictureNoise {
+  const sim::SensorNoiseSpec* spec = nullptr;
+  std::uint64_t seed = 0;
+  std::string stream;
+};
+
+// One picture of camera c with the labels `spec` asks for, appended to `images`; the labels from
+// the noiseless picture, the colour and depth stored with the sensor's noise.
 void TakePicture(render::CellRenderer& renderer, const render::CameraSpec& camera, std::size_t c,
                  const ImageSpec& spec, const std::vector<render::Keypoint>& keypoints,
-                 SessionImages* images) {
+                 const PictureNoise& noise, SessionImages* images) {
   const render::CameraModel model = renderer.Camera(camera);
   images->T_W_C[c].push_back(model.T_W_C);
   if (!spec.AnyLabel()) {
-    const render::Image image = renderer.Render(camera);
+    render::Image image = renderer.Render(camera);
+    AddSensorNoise(*noise.spec, noise.seed, noise.stream, &image.rgb, nullptr);
     images->rgb[c].insert(images->rgb[c].end(), image.rgb.begin(), image.rgb.end());
     return;
   }
-  const render::LabelledPicture p = renderer.RenderLabelled(camera);
+  render::LabelledPicture p = renderer.RenderLabelled(camera);
+  std::vector<float> depth = p.depth_m;  // the keypoints' depth test below sees the true one
+  AddSensorNoise(*noise.spec, noise.seed, noise.stream, &p.rgb.rgb, spec.depth ? &depth : nullptr);
   images->rgb[c].insert(images->rgb[c].end(), p.rgb.rgb.begin(), p.rgb.rgb.end());
-  if (spec.depth) images->depth_m[c].insert(images->depth_m[c].end(), p.depth_m.begin(), p.depth_m.end());
+  if (spec.depth) images->depth_m[c].insert(images->depth_m[c].end(), depth.begin(), depth.end());
   if (spec.segmentation) {
     images->segmentation[c].insert(images->segmentation[c].end(), p.segment.begin(), p.segment.end());
   }
@@ -155,7 +170,7 @@ void TakePicture(render::CellRenderer& renderer, const render::CameraSpec& camer
 // Draws the snapshots with the run's renderer (borrowed for the time; a new one without a pool
 // or when none could be made) loaded with the episode's scene.
 void Render(Pictures& p, const ImageSpec& spec, const std::vector<Snapshot>& snapshots,
-            RendererPool* renderers, std::array<EpisodeSession, 2>* sessions) {
+            std::uint64_t seed, RendererPool* renderers, std::array<EpisodeSession, 2>* sessions) {
   std::unique_ptr<render::CellRenderer> renderer;
   if (renderers != nullptr) renderer = renderers->impl().Borrow();
   struct GiveBack {  // also when drawing throws: other episodes wait for this renderer
@@ -209,7 +224,8 @@ void Render(Pictures& p, const ImageSpec& spec, const std::vector<Snapshot>& sna
                                   snap.q2.data() + snap.q2.size());
     }
     for (std::size_t c = 0; c < n; ++c) {
-      TakePicture(*renderer, p.cameras[c], c, spec, keypoints, &images);
+      const PictureNoise noise{&p.noise, seed, NoiseStream(snap.session, images.pose.size() - 1, c)};
+      TakePicture(*renderer, p.cameras[c], c, spec, keypoints, noise, &images);
     }
   }
 }
@@ -341,7 +357,7 @@ Episode RunEpisode(const sim::Scenario& scenario, const DatasetSpec& spec, std::
 #ifdef KINECAL_DATASET_HAVE_RENDER
   if (with_images) {
     Pictures p = pictures.get();  // rethrows a set-up error
-    Render(p, spec.images, snapshots, renderers, &ep.sessions);
+    Render(p, spec.images, snapshots, ep.seed, renderers, &ep.sessions);
     if (spec.images.keypoints) {
       for (int s = 0; s < 2; ++s) LogAtPictures(*results[s], &ep.sessions[s].images);
     }

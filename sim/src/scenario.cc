@@ -17,6 +17,8 @@
 #include "kinecal/yaml/pipeline_config.h"
 #include "kinecal/yaml/reader.h"
 
+#include "appearance_yaml.h"
+
 namespace kinecal::sim {
 namespace {
 
@@ -411,7 +413,7 @@ Scenario ParseScenario(const std::string& yaml, const std::string& source_name,
   const Reader r(source_name, base_dir);
   r.CheckKeys(root, "",
               {"name", "description", "seed", "robots", "coupler", "operator", "physics",
-               "pipeline", "method", "compare", "cameras", "dataset"});
+               "pipeline", "method", "compare", "cameras", "appearance", "dataset"});
   Scenario s;
   s.source = source_name;
   s.text = yaml;
@@ -480,6 +482,8 @@ Scenario ParseScenario(const std::string& yaml, const std::string& source_name,
     }
   }
   s.cameras = ReadCameras(r, root["cameras"]);
+  // The look of the pictures (kinecal/sim/appearance.h): read where it is used, checked here.
+  (void)AppearanceFromYaml(r, root["appearance"]);
   return s;
 }
 
@@ -700,6 +704,9 @@ std::string ScenarioToYaml(const Scenario& s, const std::array<DhDeltas, 2>& tru
   }
   // The `cameras:` section belongs to the renderer (kinecal::render); carried through unchanged.
   if (src.IsMap() && src["cameras"]) e << YAML::Key << "cameras" << YAML::Value << src["cameras"];
+  if (src.IsMap() && src["appearance"]) {
+    e << YAML::Key << "appearance" << YAML::Value << src["appearance"];
+  }
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
 }

@@ -1,6 +1,7 @@
 # dataset tests: one file per dataset/src file, label `dataset` (plus `sim` where episodes are
 # simulated). Episodes use scenarios/dataset_ur10_pair.yaml: a few poses per session.
 kinecal_test(ranges_test ranges_test.cc LIBS kinecal::dataset yaml-cpp LABELS "dataset;unit")
+kinecal_test(sensor_noise_test sensor_noise_test.cc LIBS kinecal::dataset LABELS "dataset;unit")
 kinecal_test(episode_test episode_test.cc LIBS kinecal::dataset LABELS "dataset;sim")
 # These read the HDF5 file back with base's internal helpers (kinecal_base_h5); episode_h5_test
 # tests dataset's private episode_h5.h.

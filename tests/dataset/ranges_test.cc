@@ -10,6 +10,7 @@
 
 #include "kinecal/base/seed.h"
 #include "kinecal/input_error.h"
+#include "kinecal/sim/appearance.h"
 #include "kinecal_testing.h"
 
 namespace kinecal::dataset {
@@ -96,6 +97,15 @@ TEST(ParseDatasetSpec, BadRangesNameFileLineAndField) {
        "dataset.ranges.operator.dwell_s.uniform", "lo > hi"},
       {"dataset:\n  ranges:\n    operator.dwell_s: {uniform: [-0.5, 0.9]}\n",
        "dataset.ranges.operator.dwell_s", "cannot be applied"},
+      // The look (kinecal/sim/appearance.h) is checked like any other key.
+      {"dataset:\n  ranges:\n    appearance.light.diffuse: {uniform: [0.5, 1.5]}\n",
+       "dataset.ranges.appearance.light.diffuse", "cannot be applied"},
+      {"dataset:\n  ranges:\n    appearance.floor.rgba: {uniform: [[0, 0, 0, 0.5], [1, 1, 1, 1]]}\n",
+       "dataset.ranges.appearance.floor.rgba", "alpha must be 1"},
+      {"dataset:\n  ranges:\n    appearance.light.direction: {uniform: [[0, 0, -1], [0, 0, 0.5]]}\n",
+       "dataset.ranges.appearance.light.direction", "must point down"},
+      {"dataset:\n  ranges:\n    appearance.distractors.0.position_m: {uniform: [[0, 2, 0], [1, 2, 0]]}\n",
+       "dataset.ranges.appearance.distractors.0.position_m", "cannot be applied"},
       {"dataset:\n  range: {}\n", "dataset.range", "unknown key"},
       {"dataset:\n  images: {size: [0, 120]}\n", "dataset.images.size", "1..4096"},
       {"dataset:\n  images: {camera: [front]}\n", "dataset.images.camera", "unknown key"},
@@ -198,6 +208,45 @@ TEST(DrawParameters, StaysInsideTheRangesAndRepeatsPerSeed) {
   }
   EXPECT_EQ(calibration_values, (std::set<std::string>{"5", "6", "7"}));
   EXPECT_EQ(first_values.size(), 40u) << "different episodes draw different values";
+}
+
+// scenarios/dataset_ur10_vision.yaml draws its look per episode: the drawn values are the
+// episode's appearance exactly, and two episodes look different.
+TEST(EpisodeScenario, DrawsTheLookOfTheVisionScenario) {
+  const sim::Scenario s = sim::LoadScenario(testing::SourcePath("scenarios/dataset_ur10_vision.yaml"));
+  const DatasetSpec spec = ParseDatasetSpec(s);
+  std::set<double> diffuse;
+  std::set<std::string> shadows;
+  for (std::uint64_t k = 0; k < 8; ++k) {
+    const std::uint64_t seed = EpisodeSeed(s.seed, k);
+    const std::vector<base::Override> p = DrawParameters(spec, seed);
+    const sim::AppearanceSpec a = sim::ReadAppearance(EpisodeScenario(s, p, seed));
+    int seen = 0;
+    for (const base::Override& o : p) {
+      if (o.key == "appearance.light.diffuse") {
+        EXPECT_EQ(a.light.diffuse, std::stod(o.value));
+        diffuse.insert(a.light.diffuse);
+        ++seen;
+      } else if (o.key == "appearance.light.shadows") {
+        EXPECT_EQ(a.light.shadows, o.value == "true") << o.value;
+        shadows.insert(o.value);
+        ++seen;
+      } else if (o.key == "appearance.links.rgba") {
+        ASSERT_TRUE(a.link_rgba.has_value());
+        const YAML::Node v = YAML::Load(o.value);
+        EXPECT_EQ((*a.link_rgba)[0], static_cast<float>(v[0].as<double>()));
+        EXPECT_EQ((*a.link_rgba)[3], 1.0f);  // lo = hi: fixed
+        ++seen;
+      } else if (o.key == "appearance.distractors.0.position_m") {
+        ASSERT_EQ(a.distractors.size(), 2u);
+        EXPECT_EQ(a.distractors[0].position_W.y(), YAML::Load(o.value)[1].as<double>());
+        ++seen;
+      }
+    }
+    EXPECT_EQ(seen, 4);
+  }
+  EXPECT_EQ(diffuse.size(), 8u);
+  EXPECT_EQ(shadows.size(), 2u);
 }
 
 TEST(EpisodeScenario, AppliesTheDrawnValuesAndTheEpisodeSeed) {

@@ -2,14 +2,18 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <memory>
 #include <cstdint>
 #include <set>
 
 #include <stdexcept>
 
+#include "kinecal/atomic_file.h"
 #include "kinecal/render/png_io.h"
 #include "kinecal/render/render_error.h"
+#include "kinecal/sim/appearance.h"
 #include "render_testing.h"
 
 namespace kinecal::render {
@@ -220,6 +224,183 @@ TEST(CellRenderer, OverlayDrawsTextInTheTopLeftCornerOnly) {
   EXPECT_FALSE(changed_elsewhere);
   EXPECT_EQ(OverlayText({"calibration", 3, 7.25, "front"}), "calibration  pose 3  t 7.250 s  [front]");
   EXPECT_EQ(OverlayText({}), "");
+}
+
+// The paper's cell with an `appearance:` section (kinecal/sim/appearance.h) appended, drawn as
+// kinecal dataset draws it (no anti-aliasing, no axes) from the front camera at the home pose.
+struct LookCell {
+  PaperCell plain;
+  CameraSpec front = Camera(plain, "front");
+
+  static RenderOptions Options() {
+    RenderOptions o;
+    o.width = testing::kTestWidth;
+    o.height = testing::kTestHeight;
+    o.samples = 0;
+    o.draw_frames = false;
+    return o;
+  }
+  sim::Scenario With(const std::string& appearance) const {
+    return sim::ParseScenarioAt(ReadFile(testing::PaperScenarioPath()) + appearance,
+                                testing::PaperScenarioPath());
+  }
+  std::unique_ptr<CellRenderer> Renderer(const sim::Scenario& s) const {
+    auto r = std::make_unique<CellRenderer>(s, plain.cell, Options());
+    r->SetJointPositions(plain.cell.home.q1, plain.cell.home.q2);
+    return r;
+  }
+  // One renderer loaded with each look in turn (cheaper than a renderer per look; that a loaded
+  // renderer draws what a new one does is tested below).
+  LabelledPicture Draw(const std::string& appearance) {
+    if (!shared) {
+      shared = Renderer(With(appearance));
+    } else {
+      (void)shared->Load(With(appearance), plain.cell);
+      shared->SetJointPositions(plain.cell.home.q1, plain.cell.home.q2);
+    }
+    return shared->RenderLabelled(front);
+  }
+  std::unique_ptr<CellRenderer> shared;
+};
+
+// Another light changes the colours but not which part a pixel shows, nor its depth; with an
+// empty section the pictures are the built-in look's.
+TEST(CellRendererAppearance, LightingChangesTheColoursButNotTheLabels) {
+  LookCell c;
+  const LabelledPicture base = c.Draw("");
+  EXPECT_EQ(c.Draw("appearance: {}\n").rgb.rgb, base.rgb.rgb);
+  const LabelledPicture lit = c.Draw(
+      "appearance:\n  light: {direction: [-0.6, 0.3, -1], diffuse: 0.4, specular: 0.5,\n"
+      "          headlight_diffuse: 0.1, headlight_ambient: 0.1}\n");
+  const std::size_t pixels = base.segment.size();
+  // Every lit surface (not the sky, which has no depth and no light) changes.
+  std::size_t surfaces = 0, changed = 0;
+  for (std::size_t p = 0; p < pixels; ++p) {
+    if (base.depth_m[p] == 0.0f) continue;
+    ++surfaces;
+    changed += !std::equal(&lit.rgb.rgb[3 * p], &lit.rgb.rgb[3 * p + 3], &base.rgb.rgb[3 * p]);
+  }
+  ASSERT_GT(surfaces, pixels / 4);
+  EXPECT_GT(changed, surfaces * 95 / 100);
+  EXPECT_EQ(lit.segment, base.segment);
+  EXPECT_EQ(lit.depth_m, base.depth_m);
+  // Shadows on darken some of the floor behind the arms, and only darken it.
+  const LabelledPicture shadowed = c.Draw("appearance:\n  light: {shadows: true}\n");
+  EXPECT_EQ(shadowed.segment, base.segment);
+  EXPECT_EQ(shadowed.depth_m, base.depth_m);
+  std::size_t darker = 0;
+  for (std::size_t p = 0; p < pixels; ++p) {
+    if (base.segment[p] != kBackgroundSegment) continue;
+    const int before = base.rgb.rgb[3 * p] + base.rgb.rgb[3 * p + 1] + base.rgb.rgb[3 * p + 2];
+    const int after =
+        shadowed.rgb.rgb[3 * p] + shadowed.rgb.rgb[3 * p + 1] + shadowed.rgb.rgb[3 * p + 2];
+    darker += after < before - 30;
+    EXPECT_LE(after, before + 3) << "pixel " << p;
+  }
+  EXPECT_GT(darker, pixels / 200);
+}
+
+// The links' colour paints the arms' pixels and nothing else; the floor's tint the floor's.
+TEST(CellRendererAppearance, LinkAndFloorColoursPaintTheirOwnPixels) {
+  LookCell c;
+  const LabelledPicture base = c.Draw("");
+  const LabelledPicture red =
+      c.Draw("appearance:\n  links: {rgba: [0.9, 0.1, 0.1, 1], cap_rgba: [0.9, 0.1, 0.1, 1]}\n");
+  const LabelledPicture tinted = c.Draw("appearance:\n  floor: {rgba: [0.4, 0.9, 0.4, 1]}\n");
+  const std::vector<std::string>& names = c.plain.renderer->SegmentNames();
+  std::size_t link_pixels = 0, reddened = 0, floor_pixels = 0, greened = 0;
+  for (std::size_t p = 0; p < base.segment.size(); ++p) {
+    const std::uint8_t* b = &base.rgb.rgb[3 * p];
+    const std::uint8_t* r = &red.rgb.rgb[3 * p];
+    const std::uint8_t* g = &tinted.rgb.rgb[3 * p];
+    const std::uint16_t s = base.segment[p];
+    const bool link = s != kBackgroundSegment && names[s] != "coupler";
+    if (link) {
+      ++link_pixels;
+      reddened += r[0] - r[1] > b[0] - b[1] + 40;
+      EXPECT_TRUE(std::equal(g, g + 3, b)) << "the floor's tint changed arm pixel " << p;
+    } else if (s == kBackgroundSegment) {
+      EXPECT_TRUE(std::equal(r, r + 3, b)) << "the links' colour changed background pixel " << p;
+    }
+    if (s == kBackgroundSegment && b[2] < 0.9 * b[0] + 25) {  // the floor, not the bluish sky
+      ++floor_pixels;
+      greened += g[1] - g[0] > b[1] - b[0] + 20;
+    }
+  }
+  ASSERT_GT(link_pixels, base.segment.size() / 50);
+  EXPECT_GT(reddened, link_pixels * 9 / 10);
+  ASSERT_GT(floor_pixels, base.segment.size() / 10);
+  EXPECT_GT(greened, floor_pixels * 9 / 10);
+  EXPECT_EQ(red.segment, base.segment);
+  EXPECT_EQ(tinted.segment, base.segment);
+}
+
+// A distractor is drawn where it stands, with its own segment id after the coupler's (the arms'
+// ids stay), its depth, and no part in the physics or the silhouette.
+TEST(CellRendererAppearance, ADistractorAppearsInTheMaskAndDepthWhereItIsProjected) {
+  LookCell c;
+  const Eigen::Vector3d centre(0.7, -1.2, 0.45);
+  const double half = 0.1;
+  const std::string look =
+      "appearance:\n  distractors:\n"
+      "    - {shape: box, size_m: [0.2, 0.2, 0.2], position_m: [0.7, -1.2, 0.45],\n"
+      "       rgba: [0.1, 0.6, 0.2, 1]}\n";
+  const sim::Scenario s = c.With(look);
+  EXPECT_EQ(sim::DescribeCell(s).mjcf, sim::DescribeCell(c.plain.scenario).mjcf);
+  const std::unique_ptr<CellRenderer> r = c.Renderer(s);
+  const std::vector<std::string>& plain_names = c.plain.renderer->SegmentNames();
+  std::vector<std::string> names = plain_names;
+  names.push_back("distractor/0");
+  EXPECT_EQ(r->SegmentNames(), names);
+  const std::uint16_t id = static_cast<std::uint16_t>(plain_names.size());
+
+  const LabelledPicture p = r->RenderLabelled(c.front);
+  const LabelledPicture base = c.Draw("");
+  const CameraModel cam = r->Camera(c.front);
+  const Eigen::Vector3d p_C = cam.T_W_C.inverse() * centre;
+  const Eigen::Vector3d uvw = cam.K * p_C;
+  int column = 0, row = 0;
+  ASSERT_TRUE(PixelAt(uvw.x() / uvw.z(), uvw.y() / uvw.z(), p.width, p.height, &column, &row));
+  const std::size_t at = static_cast<std::size_t>(row) * p.width + column;
+  EXPECT_EQ(p.segment[at], id);
+  EXPECT_EQ(base.segment[at], kBackgroundSegment);
+  // The ray through that pixel meets the box's near face (y = centre.y - half) first; camera z
+  // grows linearly along a ray.
+  const Eigen::Vector3d eye = cam.T_W_C.translation();
+  const double t = (centre.y() - half - eye.y()) / (centre.y() - eye.y());
+  EXPECT_NEAR(p.depth_m[at], t * p_C.z(), 0.005);
+  std::size_t shown = 0;
+  for (std::size_t q = 0; q < p.segment.size(); ++q) {
+    shown += p.segment[q] == id;
+    if (p.segment[q] != id) {
+      EXPECT_EQ(p.depth_m[q], base.depth_m[q]) << "pixel " << q;
+      EXPECT_EQ(p.segment[q], base.segment[q]) << "pixel " << q;
+    }
+  }
+  EXPECT_GT(shown, 20u);
+  EXPECT_EQ(r->RenderSilhouette(c.front).rgb, c.Renderer(c.plain.scenario)->RenderSilhouette(c.front).rgb);
+}
+
+// A renderer loaded with a cell of another look (as kinecal dataset's episodes draw their own)
+// keeps its render context and draws what a new renderer of that look draws.
+TEST(CellRendererAppearance, LoadingAnotherLookGivesThePicturesOfANewRenderer) {
+  const LookCell c;
+  const std::string look =
+      "appearance:\n  light: {direction: [0.3, -0.2, -1], diffuse: 0.7, shadows: true,"
+      " headlight_diffuse: 0.3, headlight_ambient: 0.2}\n"
+      "  links: {rgba: [0.2, 0.3, 0.8, 1]}\n  floor: {rgba: [0.9, 0.8, 0.6, 1]}\n"
+      "  distractors: [{shape: sphere, size_m: [0.15], position_m: [1.6, -1.0, 0.15],"
+      " rgba: [0.9, 0.9, 0.1, 1]}]\n";
+  const sim::Scenario s = c.With(look);
+  const LabelledPicture fresh = c.Renderer(s)->RenderLabelled(c.front);
+  const std::unique_ptr<CellRenderer> reused = c.Renderer(c.plain.scenario);
+  (void)reused->RenderLabelled(c.front);
+  EXPECT_TRUE(reused->Load(s, c.plain.cell));
+  reused->SetJointPositions(c.plain.cell.home.q1, c.plain.cell.home.q2);
+  const LabelledPicture again = reused->RenderLabelled(c.front);
+  EXPECT_EQ(again.rgb.rgb, fresh.rgb.rgb);
+  EXPECT_EQ(again.segment, fresh.segment);
+  EXPECT_EQ(again.depth_m, fresh.depth_m);
 }
 
 TEST(CellRenderer, BadInputsThrow) {

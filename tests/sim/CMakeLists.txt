@@ -1,5 +1,5 @@
 # sim tests: one file per sim/src file, label `sim`. Short scenario variants keep the suite fast.
-foreach(name random scenario home cell_init scene pair_simulator gravity_controller operator sampling
+foreach(name random scenario appearance home cell_init scene pair_simulator gravity_controller operator sampling
         simulate outputs experiment)
   kinecal_test(${name}_test ${name}_test.cc LIBS kinecal::sim LABELS sim)
 endforeach()

@@ -14,6 +14,7 @@
 #include "gl_resources.h"
 #include "kinecal/input_error.h"
 #include "kinecal/render/render_error.h"
+#include "kinecal/sim/appearance.h"
 #include "mj_convert.h"
 #include "osmesa_context.h"
 #include "scene_decor.h"
@@ -38,6 +39,8 @@ constexpr float kShapeSpecular = 0.35f;
 constexpr float kShapeShininess = 0.5f;
 // A keypoint on the surface of a shape's bounding sphere counts as inside it.
 constexpr double kOnShape_m = 1e-9;
+// The key light's shadow camera looks at the middle of the bases this high [m].
+constexpr double kLightTargetHeight_m = 0.5;
 
 // MuJoCo reports fatal errors through mju_error, which exits the process unless a handler is
 // installed. While this guard lives, an error becomes RenderError (thrown from the handler; the
@@ -166,9 +169,11 @@ struct CellScene::Data {
   std::array<int, 2> base_body{}, flange_body{};
   std::vector<std::string> segment_names{"background"};
   std::vector<std::uint16_t> body_segment;   // per body of the model
+  std::vector<std::uint16_t> geom_segment;   // per geom of the model (its body's, or its own)
   std::vector<int> body_robot;               // per body: 0, 1, or -1 for the world's
   std::vector<std::uint16_t> segid_segment;  // per segid of the scene as last filled
   std::vector<KeypointDef> keypoints;
+  sim::AppearanceSpec appearance;  // the scenario's look
 
   Data(const sim::Scenario& scenario, const sim::CellModels& cell, const RenderOptions& o)
       : options(o) {
@@ -177,6 +182,11 @@ struct CellScene::Data {
     decor.width = o.width;
     decor.height = o.height;
     decor.samples = o.samples;
+    appearance = sim::ReadAppearance(scenario);
+    decor.appearance = appearance;
+    const Eigen::Vector3d middle =
+        0.5 * (scenario.robots[0].T_W_M.translation() + scenario.robots[1].T_W_M.translation());
+    decor.light_target_W = Eigen::Vector3d(middle.x(), middle.y(), kLightTargetHeight_m);
     try {
       model = sim::LoadMjcfFromString(DecorateMjcf(cell.mjcf, decor), "kinecal_render.xml");
     } catch (const std::exception& e) {
@@ -192,6 +202,15 @@ struct CellScene::Data {
     for (const char* prefix : kPrefixes) {
       const int body = mj_name2id(m, mjOBJ_BODY, (std::string(prefix) + "coupler").c_str());
       if (body >= 0) body_segment[body] = coupler;
+    }
+    geom_segment.resize(m->ngeom);
+    for (int g = 0; g < m->ngeom; ++g) geom_segment[g] = body_segment[m->geom_bodyid[g]];
+    // Distractors come after the coupler, so the arms' ids do not depend on them.
+    for (std::size_t i = 0; i < appearance.distractors.size(); ++i) {
+      const std::string name = kDistractorGeomPrefix + std::to_string(i);
+      const int g = mj_name2id(m, mjOBJ_GEOM, name.c_str());
+      if (g < 0) throw RenderError(RenderErrorKind::kModel, "the scene has no geom '" + name + "'");
+      geom_segment[g] = NewSegment("distractor/" + std::to_string(i));
     }
     mjv_defaultOption(&vopt);
     for (int g = 0; g < mjNGROUP; ++g) vopt.geomgroup[g] = g != kHiddenGroup;
@@ -215,7 +234,8 @@ struct CellScene::Data {
       if (body.rfind(prefix, 0) != 0) continue;
       body_robot[b] = i;
       if (b == coupler) {
-        const std::array<float, 4> c = RoleColor(ShapeRole::kCoupler);
+        const std::array<float, 4> c =
+            appearance.coupler_rgba.value_or(RoleColor(ShapeRole::kCoupler));
         for (int k = 0; k < 4; ++k) m->geom_rgba[4 * g + k] = c[k];
       } else {
         m->geom_group[g] = kHiddenGroup;
@@ -248,7 +268,7 @@ struct CellScene::Data {
         }
         const ShapeRole role =
             ClassifyShape(s, static_cast<int>(l), static_cast<int>(links.size()));
-        v.rgba = RoleColor(role);
+        v.rgba = appearance.link_rgba.value_or(RoleColor(role));
         v.caps = role == ShapeRole::kHousing;
         v.segment = body_segment[body];
         v.robot = i;
@@ -376,7 +396,8 @@ struct CellScene::Data {
       for (const double side : {-1.0, 1.0}) {
         const Eigen::Vector3d centre =
             p_W_g + R_W_g.col(2) * side * (half + kCapOverhang_m - cap_half);
-        AddGeom(mjGEOM_CYLINDER, cap_size, centre, R_W_g, JointCapColor(), v.segment);
+        AddGeom(mjGEOM_CYLINDER, cap_size, centre, R_W_g,
+                appearance.cap_rgba.value_or(JointCapColor()), v.segment);
       }
     }
   }
@@ -489,7 +510,7 @@ struct CellRenderer::Impl {
     for (int k = 0; k < scn->ngeom; ++k) {
       const mjvGeom& g = scn->geoms[k];
       if (g.objtype == mjOBJ_GEOM && g.objid >= 0 && g.objid < m->ngeom) {
-        cell->SetSegment(g.segid, cell->body_segment[m->geom_bodyid[g.objid]]);
+        cell->SetSegment(g.segid, cell->geom_segment[g.objid]);
       }
     }
     cell->AddShapes();

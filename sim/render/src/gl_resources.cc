@@ -24,6 +24,9 @@ bool SameGlResources(const mjModel* a, const mjModel* b, std::string* why) {
   }
   mjVisual va = a->vis, vb = b->vis;
   va.global.fovy = vb.global.fovy = 0.0f;
+  // The headlight is read by mjv_updateScene for every picture, not by mjr_makeContext: two
+  // cells lit differently (kinecal/sim/appearance.h) share a render context.
+  va.headlight = vb.headlight;
   if (std::memcmp(&va, &vb, sizeof(mjVisual)) != 0) return Differs("visual settings", why);
   if (a->stat.extent != b->stat.extent) return Differs("statistic extent", why);
   if (a->ntex != b->ntex || a->ntexdata != b->ntexdata || !SameArray(a->tex_type, b->tex_type, a->ntex) ||

@@ -1,8 +1,12 @@
 #include "scene_decor.h"
 
+#include <cmath>
 #include <sstream>
 
+#include <Eigen/Geometry>
+
 #include "kinecal/render/render_error.h"
+#include "kinecal/se3.h"
 
 namespace kinecal::render {
 namespace {
@@ -33,6 +37,50 @@ constexpr std::array<float, 4> kFlangeMetal{0.50f, 0.51f, 0.53f, 1.0f};
 constexpr std::array<float, 4> kUrCapBlue{0.42f, 0.64f, 0.86f, 1.0f};
 constexpr std::array<float, 4> kCouplerDark{0.20f, 0.21f, 0.24f, 1.0f};
 
+// "a a a" (a grey of intensity a).
+std::string Grey(double a) {
+  std::ostringstream out;
+  out << a << " " << a << " " << a;
+  return out.str();
+}
+
+std::string Rgba(const sim::Rgba& c) {
+  std::ostringstream out;
+  out << c[0] << " " << c[1] << " " << c[2] << " " << c[3];
+  return out.str();
+}
+
+std::string Vec(const Eigen::Vector3d& v) {
+  std::ostringstream out;
+  out.precision(17);
+  out << v.x() << " " << v.y() << " " << v.z();
+  return out.str();
+}
+
+// MJCF geom attributes of a distractor: type, size (MuJoCo's half sizes), pose.
+std::string DistractorGeom(const sim::DistractorSpec& d, std::size_t index) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "<geom name=\"" << kDistractorGeomPrefix << index << "\" type=\"";
+  switch (d.shape) {
+    case sim::DistractorSpec::Shape::kBox:
+      out << "box\" size=\"" << 0.5 * d.size_m[0] << " " << 0.5 * d.size_m[1] << " "
+          << 0.5 * d.size_m[2];
+      break;
+    case sim::DistractorSpec::Shape::kSphere:
+      out << "sphere\" size=\"" << d.size_m[0];
+      break;
+    case sim::DistractorSpec::Shape::kCylinder:
+      out << "cylinder\" size=\"" << d.size_m[0] << " " << 0.5 * d.size_m[1];
+      break;
+  }
+  const Eigen::Quaterniond q(RotationFromRpy(d.rpy_rad));
+  out << "\" pos=\"" << Vec(d.position_W) << "\" quat=\"" << q.w() << " " << q.x() << " "
+      << q.y() << " " << q.z() << "\" rgba=\"" << Rgba(d.rgba) << "\" group=\"" << kFloorGroup
+      << "\" contype=\"0\" conaffinity=\"0\"/>";
+  return out.str();
+}
+
 }  // namespace
 
 std::string DecorateMjcf(const std::string& mjcf, const DecorSpec& spec) {
@@ -47,14 +95,15 @@ std::string DecorateMjcf(const std::string& mjcf, const DecorSpec& spec) {
                                                      own + " section; the renderer adds its own");
     }
   }
+  const sim::LightSpec& light = spec.appearance.light;
   std::ostringstream head, body;
   head << "<statistic extent=\"" << kSceneExtent_m << "\"/>\n  <visual>\n"
        << "    <global offwidth=\"" << spec.width << "\" offheight=\"" << spec.height << "\"/>\n"
        << "    <quality offsamples=\"" << spec.samples << "\" numslices=\"" << kNumSlices
        << "\" numstacks=\"" << kNumStacks << "\" shadowsize=\"" << kShadowMapSide
        << "\"/>\n"
-       << "    <headlight ambient=\"0.30 0.30 0.30\" diffuse=\"0.45 0.45 0.45\" "
-          "specular=\"0.05 0.05 0.05\"/>\n"
+       << "    <headlight ambient=\"" << Grey(light.headlight_ambient) << "\" diffuse=\""
+       << Grey(light.headlight_diffuse) << "\" specular=\"0.05 0.05 0.05\"/>\n"
        << "    <map znear=\"0.01\" zfar=\"50\" shadowclip=\"4\"/>\n"
        << "  </visual>\n"
        << "  <asset>\n"
@@ -64,15 +113,22 @@ std::string DecorateMjcf(const std::string& mjcf, const DecorSpec& spec) {
           "rgb1=\"0.78 0.78 0.76\" rgb2=\"0.66 0.66 0.64\" width=\""
        << kFloorTextureSide << "\" height=\"" << kFloorTextureSide << "\"/>\n"
        << "    <material name=\"kinecal_floor\" texture=\"kinecal_checker\" texrepeat=\""
-       << kFloorTileRepeat << " " << kFloorTileRepeat << "\"/>\n"
+       << kFloorTileRepeat << " " << kFloorTileRepeat << "\" rgba=\""
+       << Rgba(spec.appearance.floor_rgba) << "\"/>\n"
        << "  </asset>\n  ";
-  body << "\n    <light name=\"kinecal_key\" directional=\"true\" castshadow=\"false\" "
-          "pos=\"0.7 -2 4\" dir=\"0.15 0.45 -1\" diffuse=\"0.55 0.55 0.55\" "
-          "specular=\"0.2 0.2 0.2\"/>\n"
+  const Eigen::Vector3d dir = light.direction_W.normalized();
+  body << "\n    <light name=\"kinecal_key\" directional=\"true\" castshadow=\""
+       << (light.shadows ? "true" : "false") << "\" pos=\""
+       << Vec(spec.light_target_W - kLightDistance_m * dir) << "\" dir=\"" << Vec(light.direction_W)
+       << "\" diffuse=\"" << Grey(light.diffuse) << "\" specular=\"" << Grey(light.specular)
+       << "\"/>\n"
        << "    <geom name=\"" << kFloorGeom << "\" type=\"plane\" size=\""
        << spec.floor_half_size_m << " " << spec.floor_half_size_m
        << " 0.05\" material=\"kinecal_floor\" group=\"" << kFloorGroup
        << "\" contype=\"0\" conaffinity=\"0\"/>";
+  for (std::size_t i = 0; i < spec.appearance.distractors.size(); ++i) {
+    body << "\n    " << DistractorGeom(spec.appearance.distractors[i], i);
+  }
   std::string out = mjcf;
   out.insert(at + worldbody.size(), body.str());
   out.insert(at, head.str());
