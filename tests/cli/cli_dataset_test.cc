@@ -64,7 +64,8 @@ TEST(CliDataset, PicturesAreTheSameWhateverJobsIs) {
   EXPECT_GT(with.size(), ReadFile(dir + "/p.h5").size() + 50000);
 }
 
-// Depth, segmentation and keypoints (scenarios/dataset_ur10_vision.yaml: two cameras) do not
+// Depth, segmentation and keypoints (scenarios/dataset_ur10_vision.yaml: two cameras), with the
+// look drawn per episode (lighting, shadows, colours, distractors, seeded sensor noise), do not
 // depend on --jobs either.
 TEST(CliDataset, LabelsAreTheSameWhateverJobsIs) {
 #ifndef KINECAL_TEST_HAVE_RENDER
@@ -75,6 +76,8 @@ TEST(CliDataset, LabelsAreTheSameWhateverJobsIs) {
       FreshTempDir("cli_dataset_labels"));
   EXPECT_NE(with.find("front_segmentation"), std::string::npos);
   EXPECT_NE(with.find("oblique_keypoint_visibility"), std::string::npos);
+  EXPECT_NE(with.find("appearance.light.shadows"), std::string::npos);  // a drawn parameter
+  EXPECT_NE(with.find("distractor/1"), std::string::npos);              // a segment name
 }
 
 TEST(CliDataset, AStoppedRunExitsSixAndTheSameCommandFinishesIt) {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <set>
 
+#include "kinecal/sim/appearance.h"
 #include "kinecal_testing.h"
 
 namespace kinecal::dataset {
@@ -189,7 +190,9 @@ TEST_F(EpisodeTest, PicturesOfEveryStationaryPose) {
 }
 
 // The labels of scenarios/dataset_ur10_vision.yaml's pictures: sizes, keypoints on their own
-// robot's pixels with a depth not behind them, the bases in the camera, the logged joints.
+// robot's pixels with a depth not behind them (but for the sensor's noise), the bases in the
+// camera, the logged joints. The same episode without sensor noise has the same labels and the
+// noiseless pictures, from which the noisy ones differ by about the drawn noise.
 TEST(RunEpisode, LabelsBesideEveryPicture) {
   if (!ImagesSupported()) GTEST_SKIP() << "built without rendering";
   const sim::Scenario s =
@@ -197,6 +200,48 @@ TEST(RunEpisode, LabelsBesideEveryPicture) {
   const DatasetSpec spec = ParseDatasetSpec(s);
   const Episode ep = RunEpisode(s, spec, 0, true);
   ASSERT_EQ(ep.sim.status, sim::SimStatus::kOk) << ep.sim.message;
+  const sim::SensorNoiseSpec noise = sim::ReadAppearance(ep.sim.scenario).sensor;
+  ASSERT_GT(noise.rgb_sigma, 0.0);
+  ASSERT_GT(noise.depth_sigma_m, 0.0);
+  {
+    // The noise ranges pinned at 0 (still drawn, so every other parameter is the same).
+    DatasetSpec quiet_spec = spec;
+    for (Range& r : quiet_spec.ranges) {
+      if (r.key.rfind("appearance.sensor.", 0) == 0) r.lo = r.hi = {0.0};
+    }
+    const Episode quiet = RunEpisode(s, quiet_spec, 0, true);
+    ASSERT_EQ(quiet.sim.status, sim::SimStatus::kOk);
+    EXPECT_FALSE(sim::ReadAppearance(quiet.sim.scenario).sensor.any());
+    for (int si = 0; si < 2; ++si) {
+      const SessionImages& a = ep.sessions[si].images;
+      const SessionImages& b = quiet.sessions[si].images;
+      ASSERT_EQ(a.rgb.size(), b.rgb.size());
+      for (std::size_t c = 0; c < a.rgb.size(); ++c) {
+        EXPECT_EQ(a.segmentation[c], b.segmentation[c]);
+        EXPECT_EQ(a.keypoint_visibility[c], b.keypoint_visibility[c]);
+        ASSERT_EQ(a.rgb[c].size(), b.rgb[c].size());
+        std::size_t changed = 0;
+        for (std::size_t i = 0; i < a.rgb[c].size(); ++i) {
+          const int d = std::abs(a.rgb[c][i] - b.rgb[c][i]);
+          changed += d != 0;
+          EXPECT_LE(d, 6.0 * noise.rgb_sigma + 1) << i;
+        }
+        EXPECT_GT(changed, a.rgb[c].size() / 4);
+        ASSERT_EQ(a.depth_m[c].size(), b.depth_m[c].size());
+        std::size_t surfaces = 0, moved = 0;
+        for (std::size_t i = 0; i < a.depth_m[c].size(); ++i) {
+          if (b.depth_m[c][i] == 0.0f) {
+            EXPECT_EQ(a.depth_m[c][i], 0.0f);
+          } else {
+            ++surfaces;
+            moved += a.depth_m[c][i] != b.depth_m[c][i];
+            EXPECT_NEAR(a.depth_m[c][i], b.depth_m[c][i], 6.0 * noise.depth_sigma_m);
+          }
+        }
+        EXPECT_GT(moved, surfaces * 99 / 100);
+      }
+    }
+  }
   const Episode other = RunEpisode(s, spec, 1, true);
   ASSERT_EQ(other.sim.status, sim::SimStatus::kOk) << other.sim.message;
   EXPECT_GT((other.sessions[0].images.T_W_C[0][0].translation() -
@@ -211,7 +256,10 @@ TEST(RunEpisode, LabelsBesideEveryPicture) {
     const std::size_t k = im.pose.size(), n = im.keypoint_names.size();
     ASSERT_GT(k, 0u);
     ASSERT_EQ(n, 16u);
-    ASSERT_EQ(im.segment_names.size(), 16u);
+    ASSERT_EQ(im.segment_names.size(), 18u);  // the arms' 14 links, the coupler, 2 distractors
+    EXPECT_EQ(im.segment_names[15], "coupler");
+    EXPECT_EQ(im.segment_names[16], "distractor/0");
+    EXPECT_EQ(im.segment_names[17], "distractor/1");
     ASSERT_EQ(im.keypoints_W_m.size(), k * n * 3);
     for (int r = 0; r < 2; ++r) {
       ASSERT_EQ(im.q_true_rad[r].size(), k * 6);
@@ -262,7 +310,8 @@ TEST(RunEpisode, LabelsBesideEveryPicture) {
           const std::string robot = im.keypoint_names[q].substr(0, 7);  // "robotN/"
           EXPECT_TRUE(part.rfind(robot, 0) == 0 || part == "coupler")
               << im.keypoint_names[q] << " shows " << part;
-          EXPECT_LE(im.depth_m[c][at], uvz[2] + 1e-3) << im.keypoint_names[q];
+          EXPECT_LE(im.depth_m[c][at], uvz[2] + 1e-3 + 6.0 * noise.depth_sigma_m)
+              << im.keypoint_names[q];
           EXPECT_GT(im.depth_m[c][at], uvz[2] - 0.2) << im.keypoint_names[q];
           // Its world position projects to its pixel.
           const Eigen::Vector3d p_W(&im.keypoints_W_m[(p * n + q) * 3]);

@@ -91,7 +91,9 @@ def test_pictures_are_the_files_arrays_one_per_picture_and_camera(vision):
     pics = Pictures(vision)
     assert pics.labels == ("depth", "segmentation", "keypoints")
     assert pics.cameras == ("front", "oblique")
-    assert pics.segmentation_names[0] == "background" and pics.segmentation_names[-1] == "coupler"
+    names = list(pics.segmentation_names)  # the arms' links, the coupler, the 2 distractors
+    assert names[0] == "background" and names[15] == "coupler"
+    assert names[16:] == ["distractor/0", "distractor/1"]
     assert len(pics.keypoint_names) == 16 and pics.keypoint_names[7] == "robot1/flange"
     with h5py.File(vision, "r") as f:
         e = f["episodes/000000"]
@@ -126,6 +128,9 @@ def test_pictures_are_the_files_arrays_one_per_picture_and_camera(vision):
 def test_visible_keypoints_show_their_robot_at_their_depth(vision):
     pics = Pictures(vision)
     names = pics.segmentation_names
+    with h5py.File(vision, "r") as f:
+        sigma = {name: json.loads(e.attrs["parameters"])["appearance.sensor.depth_noise_sigma_m"]
+                 for name, e in f["episodes"].items()}
     seen = 0
     for s in pics:
         for name, (u, v, z), vis in zip(pics.keypoint_names, s["keypoints"], s["visibility"]):
@@ -134,7 +139,8 @@ def test_visible_keypoints_show_their_robot_at_their_depth(vision):
             col, row = int(np.floor(u + 0.5)), int(np.floor(v + 0.5))
             part = names[s["segmentation"][row, col]]
             assert part.startswith(name[:7]) or part == "coupler", (name, part)
-            assert z - 0.2 < s["depth"][row, col] <= z + 1e-3, name
+            # (the stored depth has the sensor's noise, drawn per episode)
+            assert z - 0.2 < s["depth"][row, col] <= z + 1e-3 + 6 * sigma[s["episode"]], name
             seen += 1
     assert seen > 0.5 * 16 * len(pics)
     # The sky has no depth; every pixel of a robot has some.
