@@ -9,6 +9,7 @@ kinecal_library(dataset
     src/sensor_noise.cc
     src/episode_h5.cc
     src/dataset.cc
+    src/coco_export.cc
     src/whole_scenario.cc
   PUBLIC kinecal::base kinecal::sim kinecal::core
   PRIVATE kinecal::base_h5 kinecal::yaml nlohmann_json::nlohmann_json Threads::Threads

@@ -1,5 +1,5 @@
 // kinecal dataset SCENARIO.yaml --episodes N [--seed S] [--jobs J] [--images] [--episode K] [--force]
-//   [--quiet] --out data.h5
+//   [--quiet] [--export-coco DIR] --out data.h5
 // Thin: parses arguments, runs kinecal::dataset, prints what was done. Layout: docs/dataset.md.
 #include <unistd.h>
 
@@ -9,14 +9,16 @@
 
 #include "commands.h"
 #include "kinecal/input_error.h"
+#include "kinecal/dataset/coco_export.h"
 #include "kinecal/dataset/dataset.h"
+#include "kinecal/dataset/ranges.h"
 #include "kinecal/dataset/whole_scenario.h"
 
 namespace kinecal::cli {
 
 RunFn AddDatasetCommand(CLI::App& app) {
   struct Args {
-    std::string scenario, out;
+    std::string scenario, out, coco;
     std::int64_t episodes = 0, only = -1, stop_after = -1;
     std::optional<std::uint64_t> seed;
     int jobs = 0;
@@ -38,6 +40,9 @@ RunFn AddDatasetCommand(CLI::App& app) {
   sub->add_option("--out", args->out, "the HDF5 file (rerun to resume)")->required();
   sub->add_flag("--force", args->force, "replace another dataset's file or parts at --out");
   sub->add_flag("--quiet", args->quiet, "no progress on stderr");
+  sub->add_option("--export-coco", args->coco,
+                  "then write the pictures and their labels in COCO's keypoint format to DIR "
+                  "(needs --images and the segmentation and keypoints labels)");
   // Test hook, hidden from --help: stop after N episodes as if killed (docs/dataset.md).
   sub->add_option("--stop-after", args->stop_after)->group("");
   return [args, episode]() {
@@ -65,10 +70,29 @@ RunFn AddDatasetCommand(CLI::App& app) {
     o.force = args->force;
     o.progress = args->quiet ? nullptr : stderr;
     o.stop_after = args->stop_after;
-    (void)dataset::LoadWholeScenario(o.scenario_path);  // every section, not only those of a dataset
+    const sim::Scenario whole = dataset::LoadWholeScenario(o.scenario_path);  // every section
+    if (!args->coco.empty()) {
+      // Checked before anything is simulated or written.
+      const dataset::ImageSpec images = dataset::ParseDatasetSpec(whole).images;
+      if (!o.images || !images.segmentation || !images.keypoints) {
+        throw InputError("--export-coco", 0, "",
+                         "needs --images and the labels segmentation and keypoints in the "
+                         "scenario's dataset.images.labels");
+      }
+      if (!dataset::CocoExportSupported()) {
+        throw InputError("--export-coco", 0, "", "this kinecal was built without rendering");
+      }
+    }
+    auto export_coco = [&]() {
+      if (args->coco.empty()) return;
+      const dataset::CocoExport c = dataset::ExportCoco(o.out, args->coco);
+      std::printf("COCO export: %zu images, %zu annotations in %s\n", c.images, c.annotations,
+                  args->coco.c_str());
+    };
     const dataset::DatasetOutcome r = dataset::RunDataset(o);
     if (r.up_to_date) {
       std::printf("%s already holds this dataset; nothing to do\n", o.out.c_str());
+      export_coco();
       return int{kExitOk};
     }
     std::printf("%zu episodes run (%zu failed), %zu already done; %.3f episodes/s with %d jobs\n",
@@ -78,6 +102,7 @@ RunFn AddDatasetCommand(CLI::App& app) {
       return int{kExitIncomplete};
     }
     std::printf("dataset written to %s\n", o.out.c_str());
+    export_coco();
     return int{kExitOk};
   };
 }

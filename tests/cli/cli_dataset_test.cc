@@ -203,6 +203,18 @@ TEST(CliDataset, BadRangesAreExitTwoWithFileLineAndField) {
       RunCli("dataset " + Scenario() + " --episodes 1 --seed -1 --out " + dir + "/s.h5");
   EXPECT_EQ(seed.exit_code, 2) << seed.output;
   EXPECT_FALSE(fs::exists(dir + "/s.h5.parts"));
+  // --export-coco needs pictures with the segmentation and keypoints labels: refused before
+  // anything is simulated or written (scenarios/dataset_ur10_pair.yaml has no labels).
+  for (const std::string images : {"", " --images"}) {
+    const RunResult coco = RunCli("dataset " + Scenario() + " --episodes 1" + images +
+                                  " --export-coco " + dir + "/coco --out " + dir + "/c.h5");
+    EXPECT_EQ(coco.exit_code, 2) << coco.output;
+    EXPECT_NE(coco.output.find("--export-coco: needs --images and the labels"), std::string::npos)
+        << coco.output;
+    EXPECT_FALSE(fs::exists(dir + "/c.h5"));
+    EXPECT_FALSE(fs::exists(dir + "/c.h5.parts"));
+    EXPECT_FALSE(fs::exists(dir + "/coco"));
+  }
 }
 
 }  // namespace

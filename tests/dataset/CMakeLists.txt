@@ -9,6 +9,8 @@ foreach(name episode_h5 dataset)
   kinecal_test(${name}_test ${name}_test.cc LIBS kinecal::dataset kinecal::base_h5 LABELS "dataset;sim")
 endforeach()
 target_include_directories(episode_h5_test PRIVATE ${PROJECT_SOURCE_DIR}/dataset/src)
+kinecal_test(coco_export_test coco_export_test.cc
+             LIBS kinecal::dataset kinecal::base_h5 nlohmann_json::nlohmann_json LABELS "dataset;sim")
 # The dataset read the way its users read it: Debian's python3-h5py (scripts/install-deps), with
 # /usr/bin/python3, not whatever python3 comes first on PATH.
 find_program(KINECAL_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)

@@ -233,6 +233,49 @@ def test_coco_export_follows_the_format_and_decodes_to_the_stored_labels(vision,
             np.testing.assert_allclose(np.array(a["T_C_M"]), s["T_C_M%d" % a["robot"]])
 
 
+def read_png_sub(path):
+    """(H,W,3) of an 8-bit RGB PNG whose rows use filter 0 or 1 (SUB): what the C++ export's
+    libpng writer writes (sim/render/src/png_io.cc), decoded by hand."""
+    data = open(path, "rb").read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    at, chunks = 8, {}
+    while at < len(data):
+        n = struct.unpack(">I", data[at:at + 4])[0]
+        kind = data[at + 4:at + 8]
+        chunks[kind] = chunks.get(kind, b"") + data[at + 8:at + 8 + n]
+        at += 12 + n
+    w, h, depth, colour = struct.unpack(">IIBB", chunks[b"IHDR"][:10])
+    assert (depth, colour) == (8, 2)
+    raw = np.frombuffer(zlib.decompress(chunks[b"IDAT"]), dtype=np.uint8).reshape(h, 1 + 3 * w)
+    rows = raw[:, 1:].astype(np.int64).reshape(h, w, 3)
+    for r in range(h):
+        assert raw[r, 0] in (0, 1)
+        if raw[r, 0] == 1:
+            rows[r] = np.cumsum(rows[r], axis=0) % 256
+    return rows.astype(np.uint8)
+
+
+def test_cli_export_coco_is_pythons_export(vision, tmp_path):
+    """`kinecal dataset ... --export-coco DIR` (C++, on a dataset that is already complete) writes
+    the annotations python's export_coco writes, and PNGs of the same pixels."""
+    r = cli("dataset", VISION, "--episodes", 1, "--images", "--jobs", 2, "--quiet", "--out", vision,
+            "--export-coco", tmp_path / "cpp")
+    assert "already holds this dataset" in r.stdout and "COCO export:" in r.stdout
+    export_coco(vision, tmp_path / "py")
+    cpp = json.load(open(tmp_path / "cpp" / "annotations.json"))
+    py = json.load(open(tmp_path / "py" / "annotations.json"))
+    assert cpp == py
+    assert len(cpp["images"]) > 0
+    for image in cpp["images"]:
+        np.testing.assert_array_equal(read_png_sub(tmp_path / "cpp" / image["file_name"]),
+                                      read_png(tmp_path / "py" / image["file_name"]))
+    # Without the labels it needs, nothing is simulated or written: exit 2.
+    r = cli("dataset", SCENARIO, "--episodes", 1, "--images", "--quiet", "--out",
+            tmp_path / "plain.h5", "--export-coco", tmp_path / "none", expect=2)
+    assert "--export-coco" in r.stderr and "segmentation and keypoints" in r.stderr
+    assert not (tmp_path / "plain.h5").exists() and not (tmp_path / "none").exists()
+
+
 def test_rle_round_trip_and_bad_names():
     rng = np.random.default_rng(3)
     for mask in (rng.random((7, 5)) > 0.5, np.ones((3, 4), bool), np.zeros((2, 2), bool)):
