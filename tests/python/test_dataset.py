@@ -159,8 +159,10 @@ def test_a_dataset_without_labels_has_pictures_only(tmp_path):
     assert not (tmp_path / "coco").exists(), "nothing written for bad input"
 
 
-def read_png(path):
-    """(H,W,3) of an 8-bit RGB PNG without filters (what write_png writes), read by hand."""
+def read_png(path, filters=(0,)):
+    """(H,W,3) of an 8-bit RGB PNG read by hand, its rows filtered with one of `filters`: 0 (none:
+    what write_png writes) or 1 (SUB: what the C++ export's libpng writer writes,
+    sim/render/src/png_io.cc)."""
     data = open(path, "rb").read()
     assert data[:8] == b"\x89PNG\r\n\x1a\n"
     at, chunks = 8, {}
@@ -174,8 +176,11 @@ def read_png(path):
     w, h, depth, colour = struct.unpack(">IIBB", chunks[b"IHDR"][:10])
     assert (depth, colour) == (8, 2)
     raw = np.frombuffer(zlib.decompress(chunks[b"IDAT"]), dtype=np.uint8).reshape(h, 1 + 3 * w)
-    assert np.all(raw[:, 0] == 0)
-    return raw[:, 1:].reshape(h, w, 3)
+    assert set(raw[:, 0]) <= set(filters)
+    rgb = raw[:, 1:].reshape(h, w, 3).astype(np.int64)
+    sub = raw[:, 0] == 1
+    rgb[sub] = np.cumsum(rgb[sub], axis=1) % 256  # SUB: each byte plus the pixel's to its left
+    return rgb.astype(np.uint8)
 
 
 # COCO's published field list (cocodataset.org/#format-data, "Object Keypoint Detection").
@@ -233,28 +238,6 @@ def test_coco_export_follows_the_format_and_decodes_to_the_stored_labels(vision,
             np.testing.assert_allclose(np.array(a["T_C_M"]), s["T_C_M%d" % a["robot"]])
 
 
-def read_png_sub(path):
-    """(H,W,3) of an 8-bit RGB PNG whose rows use filter 0 or 1 (SUB): what the C++ export's
-    libpng writer writes (sim/render/src/png_io.cc), decoded by hand."""
-    data = open(path, "rb").read()
-    assert data[:8] == b"\x89PNG\r\n\x1a\n"
-    at, chunks = 8, {}
-    while at < len(data):
-        n = struct.unpack(">I", data[at:at + 4])[0]
-        kind = data[at + 4:at + 8]
-        chunks[kind] = chunks.get(kind, b"") + data[at + 8:at + 8 + n]
-        at += 12 + n
-    w, h, depth, colour = struct.unpack(">IIBB", chunks[b"IHDR"][:10])
-    assert (depth, colour) == (8, 2)
-    raw = np.frombuffer(zlib.decompress(chunks[b"IDAT"]), dtype=np.uint8).reshape(h, 1 + 3 * w)
-    rows = raw[:, 1:].astype(np.int64).reshape(h, w, 3)
-    for r in range(h):
-        assert raw[r, 0] in (0, 1)
-        if raw[r, 0] == 1:
-            rows[r] = np.cumsum(rows[r], axis=0) % 256
-    return rows.astype(np.uint8)
-
-
 def test_cli_export_coco_is_pythons_export(vision, tmp_path):
     """`kinecal dataset ... --export-coco DIR` (C++, on a dataset that is already complete) writes
     the annotations python's export_coco writes, and PNGs of the same pixels."""
@@ -267,7 +250,7 @@ def test_cli_export_coco_is_pythons_export(vision, tmp_path):
     assert cpp == py
     assert len(cpp["images"]) > 0
     for image in cpp["images"]:
-        np.testing.assert_array_equal(read_png_sub(tmp_path / "cpp" / image["file_name"]),
+        np.testing.assert_array_equal(read_png(tmp_path / "cpp" / image["file_name"], (0, 1)),
                                       read_png(tmp_path / "py" / image["file_name"]))
     # Without the labels it needs, nothing is simulated or written: exit 2.
     r = cli("dataset", SCENARIO, "--episodes", 1, "--images", "--quiet", "--out",
