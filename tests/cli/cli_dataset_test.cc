@@ -180,6 +180,20 @@ TEST(CliDataset, BadRangesAreExitTwoWithFileLineAndField) {
       << r.output;
   EXPECT_FALSE(fs::exists(dir + "/d.h5"));
   EXPECT_FALSE(fs::exists(dir + "/d.h5.parts"));
+  // A bad value of the look, drawn by a range (kinecal/sim/appearance.h): the same.
+  std::string look = ScenarioText();
+  look.replace(look.find(good), good.size(), "appearance.light.diffuse: {uniform: [0.5, 1.5]}");
+  WriteFileAtomic(dir + "/look.yaml", look);
+  const RunResult l = RunCli("dataset " + dir + "/look.yaml --episodes 2 --out " + dir + "/l.h5");
+  EXPECT_EQ(l.exit_code, 2) << l.output;
+  EXPECT_NE(l.output.find(dir + "/look.yaml:" + std::to_string(line) + ": field "
+                          "'dataset.ranges.appearance.light.diffuse': cannot be applied"),
+            std::string::npos)
+      << l.output;
+  EXPECT_NE(l.output.find("to the scenario: field 'appearance.light.diffuse'"), std::string::npos)
+      << l.output;
+  EXPECT_FALSE(fs::exists(dir + "/l.h5"));
+  EXPECT_FALSE(fs::exists(dir + "/l.h5.parts"));
   const RunResult zero = RunCli("dataset " + Scenario() + " --episodes 0 --out " + dir + "/z.h5");
   EXPECT_EQ(zero.exit_code, 2) << zero.output;
   const RunResult negative =

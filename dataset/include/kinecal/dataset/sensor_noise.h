@@ -21,7 +21,9 @@ std::string NoiseStream(int session, std::size_t picture, std::size_t camera);
 
 /// Adds noise.rgb_sigma * N(0, 1) to every byte of `rgb` (rounded to the nearest level, clamped
 /// to 0..255), then noise.depth_sigma_m * N(0, 1) to every depth > 0 of `depth_m` (clamped to at
-/// least kMinNoisyDepth_m; zeros stay zero), drawn in that order from sim::Rng(seed, stream).
+/// least kMinNoisyDepth_m; zeros stay zero), in that order from sim::Rng(seed, stream). N(0, 1)
+/// is one of the standard normal's 65536 bin-centre quantiles (|x| < 4.4), picked by 16 bits
+/// of the stream (four per 64-bit draw).
 /// A zero sigma leaves its image untouched and draws nothing. `depth_m` may be null.
 void AddSensorNoise(const sim::SensorNoiseSpec& noise, std::uint64_t seed,
                     const std::string& stream, std::vector<std::uint8_t>* rgb,
