@@ -17,7 +17,11 @@ constexpr double kOnOrigin_m = 1e-6;
 constexpr double kAlignedCos = 1.0 - 1e-9;
 constexpr int kFloorTextureSide = 512;
 constexpr double kFloorTileRepeat = 6.0;  // checker repeats over the floor half size
-constexpr int kShadowMapSide = 2048;
+// The key light's shadow map (appearance.light.shadows): kShadowMapSide texels; MuJoCo scales
+// the region a directional light's map covers by map.shadowclip (kShadowClip) and the extent.
+// 2048 with shadowclip 4 made a labelled episode with shadows ~13 % slower, and its shadows
+// looked coarser (docs/dataset.md, "Speed").
+constexpr int kShadowMapSide = 1024;
 // Tessellation of cylinders and spheres. llvmpipe's time per picture is mostly vertex work:
 // MuJoCo's default (28 slices, 16 stacks) costs 1.5x more than this at 640x480, and 20 slices
 // still look round in the coupler close-up.
@@ -28,6 +32,7 @@ constexpr int kNumStacks = 2;
 // fixed value keeps the pictures of two cells independent of where their bases stand and lets
 // one render context serve both (CellRenderer::Load). About a two-arm cell's size.
 constexpr double kSceneExtent_m = 4.0;
+constexpr double kShadowClip = 1.0;
 
 // Universal Robots CB3 colours (approximate): light grey aluminium with light blue joint caps.
 constexpr std::array<float, 4> kUrGrey{0.80f, 0.81f, 0.82f, 1.0f};
@@ -104,7 +109,7 @@ std::string DecorateMjcf(const std::string& mjcf, const DecorSpec& spec) {
        << "\"/>\n"
        << "    <headlight ambient=\"" << Grey(light.headlight_ambient) << "\" diffuse=\""
        << Grey(light.headlight_diffuse) << "\" specular=\"0.05 0.05 0.05\"/>\n"
-       << "    <map znear=\"0.01\" zfar=\"50\" shadowclip=\"4\"/>\n"
+       << "    <map znear=\"0.01\" zfar=\"50\" shadowclip=\"" << kShadowClip << "\"/>\n"
        << "  </visual>\n"
        << "  <asset>\n"
        << "    <texture name=\"kinecal_sky\" type=\"skybox\" builtin=\"gradient\" "
