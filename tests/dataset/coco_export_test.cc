@@ -27,10 +27,13 @@ using nlohmann::json;
 
 constexpr int kWidth = 48, kHeight = 36;
 
-// One episode of the vision scenario at 48x36 (two cameras, every label), made once.
+// One episode of the vision scenario at 48x36 (two cameras, every label), made once per process
+// in a folder of the running test's own (ctest runs this file's tests as parallel processes).
 const std::string& SmallDataset() {
   static const std::string path = [] {
-    const std::string dir = testing::FreshTempDir("coco_export_data");
+    const std::string dir = testing::FreshTempDir(
+        std::string("coco_export_data_") +
+        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::string text = testing::ScenarioTextWithAbsoluteModels("dataset_ur10_vision.yaml");
     const std::string size = "size: [160, 120]";
     text.replace(text.find(size), size.size(), "size: [48, 36]");
