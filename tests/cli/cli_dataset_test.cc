@@ -64,7 +64,8 @@ TEST(CliDataset, PicturesAreTheSameWhateverJobsIs) {
   EXPECT_GT(with.size(), ReadFile(dir + "/p.h5").size() + 50000);
 }
 
-// Depth, segmentation and keypoints (scenarios/dataset_ur10_vision.yaml: two cameras) do not
+// Depth, segmentation and keypoints (scenarios/dataset_ur10_vision.yaml: two cameras), with the
+// look drawn per episode (lighting, shadows, colours, distractors, seeded sensor noise), do not
 // depend on --jobs either.
 TEST(CliDataset, LabelsAreTheSameWhateverJobsIs) {
 #ifndef KINECAL_TEST_HAVE_RENDER
@@ -75,6 +76,8 @@ TEST(CliDataset, LabelsAreTheSameWhateverJobsIs) {
       FreshTempDir("cli_dataset_labels"));
   EXPECT_NE(with.find("front_segmentation"), std::string::npos);
   EXPECT_NE(with.find("oblique_keypoint_visibility"), std::string::npos);
+  EXPECT_NE(with.find("appearance.light.shadows"), std::string::npos);  // a drawn parameter
+  EXPECT_NE(with.find("distractor/1"), std::string::npos);              // a segment name
 }
 
 TEST(CliDataset, AStoppedRunExitsSixAndTheSameCommandFinishesIt) {
@@ -177,6 +180,20 @@ TEST(CliDataset, BadRangesAreExitTwoWithFileLineAndField) {
       << r.output;
   EXPECT_FALSE(fs::exists(dir + "/d.h5"));
   EXPECT_FALSE(fs::exists(dir + "/d.h5.parts"));
+  // A bad value of the look, drawn by a range (kinecal/sim/appearance.h): the same.
+  std::string look = ScenarioText();
+  look.replace(look.find(good), good.size(), "appearance.light.diffuse: {uniform: [0.5, 1.5]}");
+  WriteFileAtomic(dir + "/look.yaml", look);
+  const RunResult l = RunCli("dataset " + dir + "/look.yaml --episodes 2 --out " + dir + "/l.h5");
+  EXPECT_EQ(l.exit_code, 2) << l.output;
+  EXPECT_NE(l.output.find(dir + "/look.yaml:" + std::to_string(line) + ": field "
+                          "'dataset.ranges.appearance.light.diffuse': cannot be applied"),
+            std::string::npos)
+      << l.output;
+  EXPECT_NE(l.output.find("to the scenario: field 'appearance.light.diffuse'"), std::string::npos)
+      << l.output;
+  EXPECT_FALSE(fs::exists(dir + "/l.h5"));
+  EXPECT_FALSE(fs::exists(dir + "/l.h5.parts"));
   const RunResult zero = RunCli("dataset " + Scenario() + " --episodes 0 --out " + dir + "/z.h5");
   EXPECT_EQ(zero.exit_code, 2) << zero.output;
   const RunResult negative =
@@ -200,6 +217,18 @@ TEST(CliDataset, BadRangesAreExitTwoWithFileLineAndField) {
       RunCli("dataset " + Scenario() + " --episodes 1 --seed -1 --out " + dir + "/s.h5");
   EXPECT_EQ(seed.exit_code, 2) << seed.output;
   EXPECT_FALSE(fs::exists(dir + "/s.h5.parts"));
+  // --export-coco needs pictures with the segmentation and keypoints labels: refused before
+  // anything is simulated or written (scenarios/dataset_ur10_pair.yaml has no labels).
+  for (const std::string images : {"", " --images"}) {
+    const RunResult coco = RunCli("dataset " + Scenario() + " --episodes 1" + images +
+                                  " --export-coco " + dir + "/coco --out " + dir + "/c.h5");
+    EXPECT_EQ(coco.exit_code, 2) << coco.output;
+    EXPECT_NE(coco.output.find("--export-coco: needs --images and the labels"), std::string::npos)
+        << coco.output;
+    EXPECT_FALSE(fs::exists(dir + "/c.h5"));
+    EXPECT_FALSE(fs::exists(dir + "/c.h5.parts"));
+    EXPECT_FALSE(fs::exists(dir + "/coco"));
+  }
 }
 
 }  // namespace

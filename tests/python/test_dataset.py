@@ -96,7 +96,9 @@ def test_pictures_are_the_files_arrays_one_per_picture_and_camera(vision):
     pics = Pictures(vision)
     assert pics.labels == ("depth", "segmentation", "keypoints")
     assert pics.cameras == ("front", "oblique")
-    assert pics.segmentation_names[0] == "background" and pics.segmentation_names[-1] == "coupler"
+    names = list(pics.segmentation_names)  # the arms' links, the coupler, the 2 distractors
+    assert names[0] == "background" and names[15] == "coupler"
+    assert names[16:] == ["distractor/0", "distractor/1"]
     assert len(pics.keypoint_names) == 16 and pics.keypoint_names[7] == "robot1/flange"
     with h5py.File(vision, "r") as f:
         e = f["episodes/000000"]
@@ -131,6 +133,9 @@ def test_pictures_are_the_files_arrays_one_per_picture_and_camera(vision):
 def test_visible_keypoints_show_their_robot_at_their_depth(vision):
     pics = Pictures(vision)
     names = pics.segmentation_names
+    with h5py.File(vision, "r") as f:
+        sigma = {name: json.loads(e.attrs["parameters"])["appearance.sensor.depth_noise_sigma_m"]
+                 for name, e in f["episodes"].items()}
     seen = 0
     for s in pics:
         for name, (u, v, z), vis in zip(pics.keypoint_names, s["keypoints"], s["visibility"]):
@@ -139,7 +144,8 @@ def test_visible_keypoints_show_their_robot_at_their_depth(vision):
             col, row = int(np.floor(u + 0.5)), int(np.floor(v + 0.5))
             part = names[s["segmentation"][row, col]]
             assert part.startswith(name[:7]) or part == "coupler", (name, part)
-            assert z - 0.2 < s["depth"][row, col] <= z + 1e-3, name
+            # (the stored depth has the sensor's noise, drawn per episode)
+            assert z - 0.2 < s["depth"][row, col] <= z + 1e-3 + 6 * sigma[s["episode"]], name
             seen += 1
     assert seen > 0.5 * 16 * len(pics)
     # The sky has no depth; every pixel of a robot has some.
@@ -158,8 +164,10 @@ def test_a_dataset_without_labels_has_pictures_only(tmp_path):
     assert not (tmp_path / "coco").exists(), "nothing written for bad input"
 
 
-def read_png(path):
-    """(H,W,3) of an 8-bit RGB PNG without filters (what write_png writes), read by hand."""
+def read_png(path, filters=(0,)):
+    """(H,W,3) of an 8-bit RGB PNG read by hand, its rows filtered with one of `filters`: 0 (none:
+    what write_png writes) or 1 (SUB: what the C++ export's libpng writer writes,
+    sim/render/src/png_io.cc)."""
     data = open(path, "rb").read()
     assert data[:8] == b"\x89PNG\r\n\x1a\n"
     at, chunks = 8, {}
@@ -173,8 +181,11 @@ def read_png(path):
     w, h, depth, colour = struct.unpack(">IIBB", chunks[b"IHDR"][:10])
     assert (depth, colour) == (8, 2)
     raw = np.frombuffer(zlib.decompress(chunks[b"IDAT"]), dtype=np.uint8).reshape(h, 1 + 3 * w)
-    assert np.all(raw[:, 0] == 0)
-    return raw[:, 1:].reshape(h, w, 3)
+    assert set(raw[:, 0]) <= set(filters)
+    rgb = raw[:, 1:].reshape(h, w, 3).astype(np.int64)
+    sub = raw[:, 0] == 1
+    rgb[sub] = np.cumsum(rgb[sub], axis=1) % 256  # SUB: each byte plus the pixel's to its left
+    return rgb.astype(np.uint8)
 
 
 # COCO's published field list (cocodataset.org/#format-data, "Object Keypoint Detection").
@@ -230,6 +241,27 @@ def test_coco_export_follows_the_format_and_decodes_to_the_stored_labels(vision,
             rows, cols = np.nonzero(mask)
             assert (x, y, x + w - 1, y + h - 1) == (cols.min(), rows.min(), cols.max(), rows.max())
             np.testing.assert_allclose(np.array(a["T_C_M"]), s["T_C_M%d" % a["robot"]])
+
+
+def test_cli_export_coco_is_pythons_export(vision, tmp_path):
+    """`kinecal dataset ... --export-coco DIR` (C++, on a dataset that is already complete) writes
+    the annotations python's export_coco writes, and PNGs of the same pixels."""
+    r = cli("dataset", VISION, "--episodes", 1, "--images", "--jobs", 2, "--quiet", "--out", vision,
+            "--export-coco", tmp_path / "cpp")
+    assert "already holds this dataset" in r.stdout and "COCO export:" in r.stdout
+    export_coco(vision, tmp_path / "py")
+    cpp = json.load(open(tmp_path / "cpp" / "annotations.json"))
+    py = json.load(open(tmp_path / "py" / "annotations.json"))
+    assert cpp == py
+    assert len(cpp["images"]) > 0
+    for image in cpp["images"]:
+        np.testing.assert_array_equal(read_png(tmp_path / "cpp" / image["file_name"], (0, 1)),
+                                      read_png(tmp_path / "py" / image["file_name"]))
+    # Without the labels it needs, nothing is simulated or written: exit 2.
+    r = cli("dataset", SCENARIO, "--episodes", 1, "--images", "--quiet", "--out",
+            tmp_path / "plain.h5", "--export-coco", tmp_path / "none", expect=2)
+    assert "--export-coco" in r.stderr and "segmentation and keypoints" in r.stderr
+    assert not (tmp_path / "plain.h5").exists() and not (tmp_path / "none").exists()
 
 
 def test_rle_round_trip_and_bad_names():
