@@ -5,20 +5,20 @@
 namespace kinecal::sim {
 
 StampLine FitStampLine(const std::vector<Packet>& packets, StampClock clock) {
+  if (packets.size() < 2) throw std::invalid_argument("FitStampLine: fewer than two packets");
   // Centred sums: sample times of a long session are large against their spread per step.
   double mean_x = 0, mean_y = 0;
   for (const Packet& p : packets) {
     mean_x += p.sample_time_s;
-    mean_y += clock == StampClock::kArrival ? p.arrival_s : p.controller_time_s;
+    mean_y += Stamp(p, clock);
   }
   const double n = static_cast<double>(packets.size());
-  if (packets.size() < 2) throw std::invalid_argument("FitStampLine: fewer than two packets");
   mean_x /= n;
   mean_y /= n;
   double sxx = 0, sxy = 0;
   for (const Packet& p : packets) {
     const double x = p.sample_time_s - mean_x;
-    const double y = (clock == StampClock::kArrival ? p.arrival_s : p.controller_time_s) - mean_y;
+    const double y = Stamp(p, clock) - mean_y;
     sxx += x * x;
     sxy += x * y;
   }

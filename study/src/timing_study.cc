@@ -19,11 +19,16 @@ constexpr double kPpm = 1e-6;
 // Every this many merged samples enters the closure RMS.
 constexpr std::size_t kClosureEvery = 5;
 
+// The packet stamp the study's clock reads.
+sim::StampClock StampClockOf(StudyClock clock) {
+  return clock == StudyClock::kArrival ? sim::StampClock::kArrival : sim::StampClock::kController;
+}
+
 // Robot `robot`'s log with the timestamps the study's clock gives.
 JointLog LogOf(const sim::SessionResult& session, int robot, StudyClock clock) {
   JointLog log;
   for (const sim::Packet& p : session.packets[robot]) {
-    log.t.push_back(clock == StudyClock::kArrival ? p.arrival_s : p.controller_time_s);
+    log.t.push_back(sim::Stamp(p, StampClockOf(clock)));
     log.q.push_back(p.q.head<kLogJoints>());
   }
   return log;
@@ -75,7 +80,7 @@ TimingRun RunOne(const sim::Scenario& base, const TimingStudyOptions& o, std::si
   const double t_ref = e.ok() ? e.mapping.reference_time_s : 0.5 * (log1.t.front() + log1.t.back());
   const ClockMapping truth = sim::TrueClockMapping(
       r.calibration.packets[0], r.calibration.packets[1],
-      o.clock == StudyClock::kArrival ? sim::StampClock::kArrival : sim::StampClock::kController,
+      StampClockOf(o.clock),
       t_ref);
   run.true_offset_ms = truth.offset_s / kMs;
   run.true_drift_ppm = truth.drift / kPpm;

@@ -14,6 +14,11 @@ namespace kinecal::sim {
 /// `timestamp`, what `kinecal run` reads) or the controller's own clock (`controller_timestamp`).
 enum class StampClock { kArrival, kController };
 
+/// The stamp `clock` gives packet `p`.
+inline double Stamp(const Packet& p, StampClock clock) {
+  return clock == StampClock::kArrival ? p.arrival_s : p.controller_time_s;
+}
+
 /// The least-squares line stamp = a + b * sample_time_s of one robot's packets (b = 1 + the
 /// clock's rate error). Needs two packets with different sample times (std::invalid_argument).
 struct StampLine {
